@@ -1,0 +1,215 @@
+"""``pyliggghts``: the command line of ``liggghts``, flag for flag.
+
+    pyliggghts -in in.deck [-var NAME VALUE ...] [-log FILE|none] [-echo none|screen|log|both]
+               [-screen FILE|none] [-h]
+    pyliggghts --list-styles
+
+Without ``-in`` the deck is read from standard input.  ``-suffix``, ``-partition``, ``-nocite``,
+``-package`` and ``-cuda`` are accepted and ignored with a warning.
+"""
+
+import os
+import sys
+
+from . import __version__
+from .errors import DeckError
+
+HELP = f"""\
+pyliggghts {__version__}: runs LIGGGHTS 3.8 input decks.
+
+Usage: pyliggghts [options] [-in FILE]    (the deck is read from stdin without -in)
+
+Options (the same as liggghts'):
+  -in FILE, -i FILE               read the deck from FILE
+  -var NAME VALUE ..., -v         define an index-style variable (several values allowed)
+  -log FILE|none, -l              log file (default log.liggghts)
+  -echo none|screen|log|both, -e  echo deck lines (default: log)
+  -screen FILE|none, -sc          screen output to FILE, or nowhere
+  -h, -help                       this help
+  -suffix X, -sf X                accepted, ignored (no accelerated styles)
+  -partition ..., -p              accepted, ignored (one partition only)
+  -nocite, -nc                    accepted, ignored
+  --list-styles                   print every command and style pyliggghts knows
+  --version                       print the version
+"""
+
+# flags accepted for compatibility: name -> (aliases, number of values, warning)
+IGNORED = {
+    "-suffix": (("-sf",), 1, "-suffix has no effect in pyliggghts (no accelerated styles)"),
+    "-partition": (("-p",), None, "-partition has no effect in pyliggghts (one partition only)"),
+    "-nocite": (("-nc",), 0, "-nocite has no effect in pyliggghts"),
+    "-package": (("-pk",), None, "-package has no effect in pyliggghts"),
+    "-cuda": (("-c",), 1, "-cuda has no effect in pyliggghts"),
+    "-reorder": (("-ro",), 2, "-reorder has no effect in pyliggghts"),
+}
+ALIASES = {"-i": "-in", "-v": "-var", "-l": "-log", "-e": "-echo", "-sc": "-screen", "-help": "-h"}
+for _flag, (_aliases, _n, _w) in IGNORED.items():
+    for _a in _aliases:
+        ALIASES[_a] = _flag
+
+
+class Options:
+    def __init__(self):
+        self.infile = None
+        self.variables = []  # (name, [values])
+        self.log = "log.liggghts"
+        self.echo = None
+        self.screen = None  # None = stdout
+        self.help = False
+        self.list_styles = False
+        self.version = False
+        self.warnings = []
+
+
+def parse_args(argv):
+    """Parse argv as liggghts does; raise DeckError('Invalid command-line argument') on misuse."""
+    opts = Options()
+    bad = DeckError("Invalid command-line argument")
+    i = 0
+    n = len(argv)
+    while i < n:
+        flag = ALIASES.get(argv[i], argv[i])
+        if flag == "--list-styles":
+            opts.list_styles = True
+            i += 1
+        elif flag == "--version":
+            opts.version = True
+            i += 1
+        elif flag == "-h":
+            opts.help = True
+            i += 1
+        elif flag in ("-in", "-log", "-screen", "-echo"):
+            if i + 1 >= n:
+                raise bad
+            value = argv[i + 1]
+            if flag == "-in":
+                opts.infile = value
+            elif flag == "-log":
+                opts.log = value
+            elif flag == "-screen":
+                opts.screen = value
+            else:
+                if value not in ("none", "screen", "log", "both"):
+                    raise DeckError("Illegal echo command")
+                opts.echo = value
+            i += 2
+        elif flag == "-var":
+            if i + 2 >= n:
+                raise bad
+            j = i + 3
+            while j < n and not argv[j].startswith("-"):
+                j += 1
+            opts.variables.append((argv[i + 1], argv[i + 2 : j]))
+            i = j
+        elif flag in IGNORED:
+            _, count, warning = IGNORED[flag]
+            opts.warnings.append(warning)
+            if count is None:  # all following values up to the next flag
+                j = i + 1
+                while j < n and not argv[j].startswith("-"):
+                    j += 1
+                i = j
+            else:
+                if i + count >= n:
+                    raise bad
+                i += 1 + count
+        else:
+            raise bad
+    return opts
+
+
+def _open_screen(opts):
+    if opts.screen is None:
+        return sys.stdout
+    if opts.screen == "none":
+        return False
+    try:
+        return open(opts.screen, "w", encoding="utf-8")
+    except OSError:
+        raise DeckError(f"Cannot open screen file {opts.screen}") from None
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else list(argv)
+    try:
+        opts = parse_args(argv)
+    except DeckError as err:
+        print(err, file=sys.stderr)
+        return 1
+    if opts.help:
+        sys.stdout.write(HELP)
+        return 0
+    if opts.version:
+        print(f"pyliggghts {__version__}")
+        return 0
+    if opts.list_styles:
+        from . import registry
+
+        print("\n".join(registry.listing()))
+        return 0
+    return run(opts)
+
+
+def run(opts):
+    from .deck.interpreter import BANNER, Interpreter
+
+    interp = None
+    screen = None
+    try:
+        screen = _open_screen(opts)
+        log = None if opts.log == "none" else opts.log
+        interp = Interpreter(screen=screen, log=log)
+        if opts.echo is not None:
+            interp.echo_screen = opts.echo in ("screen", "both")
+            interp.echo_log = opts.echo in ("log", "both")
+        interp.message(BANNER.format(version=__version__))
+        for warning in opts.warnings:
+            interp.warning(warning)
+        for name, values in opts.variables:
+            interp.variables.set_index(name, values)
+        if opts.infile is None:
+            interp.run_text(sys.stdin.read(), "<stdin>")
+        else:
+            if not os.path.exists(opts.infile):
+                raise DeckError(f"Cannot open input script {opts.infile}")
+            interp.run_file(opts.infile)
+    except DeckError as err:
+        _report(interp, err)
+        _close(interp, screen)
+        return 1
+    except KeyboardInterrupt:
+        _close(interp, screen)
+        return 130
+    status = 0
+    try:
+        _close(interp, screen, raise_errors=True)
+    except DeckError as err:
+        _report(None, err)
+        status = 1
+    return status
+
+
+def _report(interp, err):
+    text = str(err)
+    if interp is not None:
+        interp.flush()
+        if interp.logfile is not None:
+            interp.logfile.write(text + "\n")
+    sys.stdout.flush()
+    print(text, file=sys.stderr)
+
+
+def _close(interp, screen, raise_errors=False):
+    try:
+        if interp is not None:
+            interp.close()
+    except DeckError:
+        if raise_errors:
+            raise
+    finally:
+        if screen and screen is not sys.stdout:
+            screen.close()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,269 @@
+"""LIGGGHTS' input-language commands (input.cpp): they act on the interpreter, not the engine.
+
+clear, echo, if, include, jump, label, log, next, partition, print, quit, shell, variable.
+"""
+
+import os
+import subprocess
+
+from ..deck.interpreter import Quit
+from ..deck.lines import Source
+from ..errors import DeckError
+from ..registry import command
+
+
+@command("clear")
+def clear(ctx, cmd):
+    if cmd.args:
+        raise cmd.illegal()
+    reset = getattr(ctx.sim, "clear", None)
+    if callable(reset):
+        reset()
+
+
+@command("echo")
+def echo(ctx, cmd):
+    if len(cmd.args) != 1:
+        raise cmd.illegal()
+    modes = {"none": (False, False), "screen": (True, False), "log": (False, True), "both": (True, True)}
+    try:
+        ctx.echo_screen, ctx.echo_log = modes[cmd.args[0]]
+    except KeyError:
+        raise cmd.illegal() from None
+
+
+def _run_commands(ctx, commands, cmd):
+    if not commands or any(c == "" for c in commands):
+        raise cmd.illegal()
+    ctx.ifthenelse_depth += 1
+    try:
+        for text in commands:
+            ctx.one(text)
+    finally:
+        ctx.ifthenelse_depth -= 1
+
+
+@command("if")
+def if_(ctx, cmd):
+    args = cmd.args
+    if len(args) < 3:
+        raise cmd.illegal()
+    # the test may have been quoted, so it is substituted again here
+    test = ctx.substitute(args[0])
+    btest = _boolean(ctx, test)
+    if args[1] != "then":
+        raise cmd.illegal()
+    first = iarg = 2
+    while iarg < len(args) and args[iarg] not in ("elif", "else"):
+        iarg += 1
+    if btest != 0.0:
+        _run_commands(ctx, list(args[first:iarg]), cmd)
+        return
+    while iarg < len(args):
+        if iarg + 2 > len(args):
+            raise cmd.illegal()
+        if args[iarg] == "elif":
+            btest = _boolean(ctx, ctx.substitute(args[iarg + 1]))
+            first = iarg + 2
+        else:
+            btest = 1.0
+            first = iarg + 1
+        iarg = first
+        while iarg < len(args) and args[iarg] not in ("elif", "else"):
+            iarg += 1
+        if btest != 0.0:
+            _run_commands(ctx, list(args[first:iarg]), cmd)
+            return
+
+
+def _boolean(ctx, text):
+    if text.startswith("property_"):
+        # LIGGGHTS: true if a fix property/global of that name exists
+        if len(text) < 11:
+            raise DeckError("Illegal if command, length of argument too short")
+        has = getattr(ctx.sim, "has_fix_property", None)
+        return 1.0 if callable(has) and has(text[9:]) else 0.0
+    return ctx.evaluator.evaluate_boolean(text)
+
+
+@command("include")
+def include(ctx, cmd):
+    if len(cmd.args) != 1:
+        raise cmd.illegal()
+    if ctx.ifthenelse_depth:
+        raise cmd.error("Cannot use include command within an if command")
+    ctx.push_source(Source.open(cmd.args[0]))
+
+
+@command("jump")
+def jump(ctx, cmd):
+    if len(cmd.args) not in (1, 2):
+        raise cmd.illegal()
+    if ctx.jump_skip:
+        ctx.jump_skip = False
+        return
+    target = cmd.args[0]
+    if not ctx.files:
+        raise cmd.error("Jump command outside an input file")
+    if target == "SELF":
+        source = ctx.files[-1]
+        if source.name == "<stdin>":
+            raise cmd.error("jump SELF is not allowed when using stdin, use -in instead")
+        # LIGGGHTS rewinds the open file and reads it again from the start
+        source.rewind()
+    else:
+        ctx.files[-1] = Source.open(target)
+    if len(cmd.args) == 2:
+        ctx.label_active = True
+        ctx.labelstr = cmd.args[1]
+
+
+@command("label")
+def label(ctx, cmd):
+    if len(cmd.args) != 1:
+        raise cmd.illegal()
+    if ctx.label_active and ctx.labelstr == cmd.args[0]:
+        ctx.label_active = False
+
+
+@command("log")
+def log(ctx, cmd):
+    if len(cmd.args) not in (1, 2):
+        raise cmd.illegal()
+    append = False
+    if len(cmd.args) == 2:
+        if cmd.args[1] != "append":
+            raise cmd.illegal()
+        append = True
+    ctx.set_log(cmd.args[0], append)
+
+
+@command("next")
+def next_(ctx, cmd):
+    if ctx.variables.next(list(cmd.args)):
+        ctx.jump_skip = True
+
+
+@command("partition")
+def partition(ctx, cmd):
+    # one partition: "partition yes 1 cmd ..." runs the command, "partition no 1 ..." does not
+    args = cmd.args
+    if len(args) < 3 or args[0] not in ("yes", "no"):
+        raise cmd.illegal()
+    lo, hi = _bounds(args[1], 1, cmd)
+    inside = lo <= 1 <= hi
+    if inside == (args[0] == "yes"):
+        ctx.one(" ".join(args[2:]))
+
+
+def _bounds(text, nmax, cmd):
+    try:
+        if "*" not in text:
+            v = int(text)
+            return v, v
+        lo, hi = text.split("*", 1)
+        return (int(lo) if lo else 1), (int(hi) if hi else nmax)
+    except ValueError:
+        raise cmd.illegal() from None
+
+
+@command("print")
+def print_(ctx, cmd):
+    args = cmd.args
+    if not args:
+        raise cmd.illegal()
+    text = ctx.substitute(args[0])
+    files = []
+    screen = True
+    newline = True
+    iarg = 1
+    while iarg < len(args):
+        key = args[iarg]
+        if key in ("file", "append", "screen", "newline") and iarg + 2 > len(args):
+            raise cmd.illegal(f"missing value after '{key}'")
+        if key in ("file", "append"):
+            files.append((args[iarg + 1], "w" if key == "file" else "a"))
+        elif key in ("screen", "newline"):
+            if args[iarg + 1] not in ("yes", "no"):
+                raise cmd.illegal(f"'{key}' must be yes or no, not '{args[iarg + 1]}'")
+            if key == "screen":
+                screen = args[iarg + 1] == "yes"
+            else:
+                newline = args[iarg + 1] == "yes"
+        else:
+            raise cmd.illegal(f"unknown keyword '{key}'")
+        iarg += 2
+    end = "\n" if newline else ""
+    handles = []
+    for path, mode in files:
+        try:
+            handles.append(open(path, mode, encoding="utf-8"))
+        except OSError:
+            raise cmd.error(f"Cannot open print file {path}") from None
+    if screen:
+        ctx.write(text + end)
+    for fh in handles:
+        with fh:
+            fh.write(text + end)
+
+
+@command("quit")
+def quit_(ctx, cmd):
+    if cmd.args:
+        raise cmd.illegal()
+    raise Quit()
+
+
+@command("shell")
+def shell(ctx, cmd):
+    args = cmd.args
+    if not args:
+        raise cmd.illegal()
+    sub = args[0]
+    if sub == "cd":
+        if len(args) != 2:
+            raise cmd.error("Illegal shell cd command")
+        try:
+            os.chdir(args[1])
+        except OSError:
+            ctx.warning(f"Shell command 'cd {args[1]}' failed")
+    elif sub == "mkdir":
+        if len(args) < 2:
+            raise cmd.error("Illegal shell mkdir command")
+        for d in args[1:]:
+            try:
+                os.mkdir(d, 0o750)
+            except OSError:
+                pass  # LIGGGHTS ignores mkdir's result (the directory may exist)
+    elif sub == "mv":
+        if len(args) != 3:
+            raise cmd.error("Illegal shell mv command")
+        try:
+            os.rename(args[1], args[2])
+        except OSError:
+            pass
+    elif sub in ("rm", "rmdir"):
+        if len(args) < 2:
+            raise cmd.error(f"Illegal shell {sub} command")
+        for p in args[1:]:
+            try:
+                (os.unlink if sub == "rm" else os.rmdir)(p)
+            except OSError:
+                pass
+    elif sub == "putenv":
+        if len(args) < 2:
+            raise cmd.error("Illegal shell putenv command")
+        for item in args[1:]:
+            key, _, value = item.partition("=")
+            os.environ[key] = value
+    else:
+        ctx.flush()
+        subprocess.run(" ".join(args), shell=True, check=False)
+
+
+@command("variable")
+def variable(ctx, cmd):
+    try:
+        ctx.variables.set(list(cmd.args))
+    except DeckError as err:
+        raise err.located(cmd.file, cmd.line) from None

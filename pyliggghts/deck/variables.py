@@ -1,0 +1,233 @@
+"""The variable table: LIGGGHTS' ``variable`` command, ``next`` and retrieval for ``$`` and ``v_``."""
+
+import os
+import re
+
+from ..errors import DeckError
+
+ILLEGAL = "Illegal variable command"
+_NAME = re.compile(r"[A-Za-z0-9_]*\Z")
+# styles whose second definition is silently ignored (the value set first, e.g. by -var, wins)
+KEEP_FIRST = {"index", "loop", "world", "universe", "uloop", "file", "atomfile"}
+# styles that may be redefined, as long as the style stays the same
+REDEFINABLE = {"string", "getenv", "equal", "atom", "format"}
+
+
+class Variable:
+    __slots__ = ("name", "style", "values", "which", "num", "pad", "reader")
+
+    def __init__(self, name, style, values, num=None, which=0, pad=0, reader=None):
+        self.name = name
+        self.style = style
+        self.values = list(values)
+        self.num = len(self.values) if num is None else num
+        self.which = which
+        self.pad = pad
+        self.reader = reader
+
+
+class FileReader:
+    """Reads the values of a file-style variable one non-blank line at a time."""
+
+    def __init__(self, path):
+        try:
+            with open(path, encoding="utf-8", errors="surrogateescape") as fh:
+                self.lines = fh.read().split("\n")
+        except OSError:
+            raise DeckError(f"Cannot open file variable file {path}") from None
+        self.pos = 0
+
+    def read_scalar(self):
+        while self.pos < len(self.lines):
+            text = self.lines[self.pos].split("#", 1)[0]
+            self.pos += 1
+            words = text.split()
+            if words:
+                return words[0]
+        return None
+
+
+def _inumeric(text):
+    """LIGGGHTS' force->inumeric: an integer or an error naming the text."""
+    if not re.fullmatch(r"[+-]?[0-9]+", text):
+        raise DeckError(f"Expected integer parameter instead of '{text}' in input script or data file")
+    return int(text)
+
+
+class Variables:
+    """All variables of one interpreter, in definition order."""
+
+    def __init__(self):
+        self.table = {}
+        self.evaluator = None  # set by the interpreter: evaluates equal-style formulas
+        self._evaluating = []  # names of equal-style variables being evaluated (cycle check)
+
+    # ---- the variable command -----------------------------------------------------------
+    def set(self, args):
+        if len(args) < 2:
+            raise DeckError(ILLEGAL)
+        name, style = args[0], args[1]
+        rest = list(args[2:])
+        existing = self.table.get(name)
+        if style == "delete":
+            if rest:
+                raise DeckError(ILLEGAL)
+            self.table.pop(name, None)
+            return
+        if style in KEEP_FIRST:
+            if style != "loop" and not rest:
+                raise DeckError(ILLEGAL)
+            if existing is not None:
+                return
+        elif style in REDEFINABLE:
+            nwant = 2 if style == "format" else 1
+            if len(rest) != nwant:
+                raise DeckError(ILLEGAL)
+            if existing is not None:
+                if existing.style != style:
+                    raise DeckError("Cannot redefine variable as a different style")
+                del self.table[name]
+        else:
+            raise DeckError(ILLEGAL)
+        if not _NAME.match(name):
+            raise DeckError("Variable name must be alphanumeric or underscore characters")
+
+        if style in ("index", "universe"):
+            var = Variable(name, style, rest)
+        elif style == "world":
+            if len(rest) != 1:  # one partition
+                raise DeckError("World variable count doesn't match # of partitions")
+            var = Variable(name, style, rest)
+        elif style == "loop":
+            var = self._loop(name, rest)
+        elif style == "uloop":
+            if len(rest) not in (1, 2) or (len(rest) == 2 and rest[1] != "pad"):
+                raise DeckError(ILLEGAL)
+            n = _inumeric(rest[0])
+            if n < 1:
+                raise DeckError("Universe/uloop variable count < # of partitions")
+            var = Variable(name, "loop", [], num=n, pad=len(str(n)) if len(rest) == 2 else 0)
+        elif style == "file":
+            if len(rest) != 1:
+                raise DeckError(ILLEGAL)
+            reader = FileReader(rest[0])
+            value = reader.read_scalar()
+            if value is None:
+                raise DeckError("File variable could not read value")
+            var = Variable(name, style, [value], reader=reader)
+        elif style == "atomfile":
+            raise DeckError("Atomfile variable could not read values")
+        else:  # string getenv equal atom format
+            var = Variable(name, style, rest)
+        self.table[name] = var
+
+    def _loop(self, name, rest):
+        pad = len(rest) >= 2 and rest[-1] == "pad"
+        nums = rest[:-1] if pad else rest
+        if len(nums) == 1:
+            first, last = 1, _inumeric(nums[0])
+            if last <= 0:
+                raise DeckError(ILLEGAL)
+        elif len(nums) == 2:
+            first, last = _inumeric(nums[0]), _inumeric(nums[1])
+            if first > last or last < 0:
+                raise DeckError(ILLEGAL)
+        else:
+            raise DeckError(ILLEGAL)
+        return Variable(name, "loop", [], num=last, which=first - 1, pad=len(str(last)) if pad else 0)
+
+    def set_index(self, name, values):
+        """``-var NAME VALUE...`` on the command line: an index variable the deck cannot redefine."""
+        self.set([name, "index", *values])
+
+    # ---- next -------------------------------------------------------------------------------
+    def next(self, names):
+        """Advance the variables; return True if one of them ran out (it is then deleted)."""
+        if not names:
+            raise DeckError("Illegal next command")
+        for n in names:
+            if n not in self.table:
+                raise DeckError("Invalid variable in next command")
+        style0 = self.table[names[0]].style
+        for n in names:
+            if self.table[n].style != style0:
+                raise DeckError("All variables in next command must be same style")
+        if style0 in ("string", "equal", "world", "getenv", "atom", "format"):
+            raise DeckError("Invalid variable style with next command")
+        exhausted = False
+        for n in names:
+            var = self.table[n]
+            if var.style == "file":
+                value = var.reader.read_scalar()
+                if value is None:
+                    exhausted = True
+                    del self.table[n]
+                else:
+                    var.values[0] = value
+            else:
+                var.which += 1
+                if var.which >= var.num:
+                    exhausted = True
+                    del self.table[n]
+        return exhausted
+
+    # ---- retrieval --------------------------------------------------------------------------
+    def retrieve(self, name):
+        """The text of a variable as ``$name`` inserts it, or None (undefined, exhausted, atom)."""
+        var = self.table.get(name)
+        if var is None or var.which >= var.num:
+            return None
+        style = var.style
+        if style in ("index", "world", "universe", "string", "file"):
+            return var.values[var.which]
+        if style == "loop":
+            return f"{var.which + 1:0{var.pad}d}" if var.pad else str(var.which + 1)
+        if style == "equal":
+            return "%.15g" % self.compute_equal(name)  # noqa: UP031 -- C printf semantics
+        if style == "getenv":
+            return os.environ.get(var.values[0], "")
+        if style == "format":
+            return self._format(var)
+        return None  # atom
+
+    def compute_equal(self, name):
+        var = self.table[name]
+        if name in self._evaluating:
+            raise DeckError("Variable has circular dependency")
+        self._evaluating.append(name)
+        try:
+            return self.evaluator.evaluate(var.values[0])
+        finally:
+            self._evaluating.pop()
+
+    def _format(self, var):
+        from .substitute import format_immediate
+
+        target = self.table.get(var.values[0])
+        if target is None or target.style != "equal":
+            raise DeckError(f"Variable {var.name}: format variable {var.values[0]} has incompatible style")
+        return format_immediate(self.compute_equal(var.values[0]), var.values[1])
+
+    def retrieve_for_formula(self, name):
+        """``v_name`` inside a formula: the retrieved text, read back as a number by the caller."""
+        var = self.table.get(name)
+        if var is None:
+            raise DeckError("Invalid variable name in variable formula")
+        if var.style == "atom":
+            raise DeckError("Atom-style variable in equal-style variable formula")
+        text = self.retrieve(name)
+        if text is None:
+            raise DeckError("Invalid variable evaluation in variable formula")
+        return text
+
+    def value(self, name):
+        """Float value of a variable (equal-style evaluated, others read as numbers)."""
+        from .expression import atof
+
+        return atof(self.retrieve_for_formula(name))
+
+    def __contains__(self, name):
+        return name in self.table
+
+    def __getitem__(self, name):
+        return self.table[name]
