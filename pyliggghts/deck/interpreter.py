@@ -149,7 +149,7 @@ class Interpreter:
                 if got is None:
                     if self.label_active:
                         raise DeckError(
-                            f"Label wasn't found in input script (label {self.labelstr})",
+                            "Label wasn't found in input script",
                             source.name,
                             len(source.lines),
                         )

@@ -43,7 +43,8 @@ class FileReader:
             self.pos += 1
             words = text.split()
             if words:
-                return words[0]
+                # LIGGGHTS keeps the leading blanks of the line in front of the first word
+                return text[: text.index(words[0]) + len(words[0])]
         return None
 
 
