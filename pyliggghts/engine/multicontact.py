@@ -1,0 +1,207 @@
+"""Multicontact model of Brodu et al. (Phys. Rev. E 91, 032201, 2015): ``fix multicontact/halfspace``.
+
+Each contact c of a particle i feels the elastic half-space displacement caused by the loads at the
+other contacts k of the same particle.  The displacement ``delta[c]`` enlarges the radius of i for
+contact c only (``r_i + delta[c]``) when the pair and wall forces of the next force computation are
+evaluated.  The kernels here compute those sums over a generic per-particle contact list in CSR
+form; building the list (pair neighbours and wall elements) and applying the corrected radii belong
+to the pair and wall routines.  docs/multicontact.md states the definitions.
+
+Conventions, those of LIGGGHTS 3.8:
+
+* ``cpos[m]`` is the contact (surface) point of contact m relative to the centre of its particle.
+* ``normal[m]`` is the *outward* normal: from the centre of i towards the contact point, i.e.
+  ``cpos[m] / max(|cpos[m]|, 1e-6 r_i)`` (``surface_normals``).  The formula of the manual is
+  written with the inward normal (the direction of the load on i), which is ``-normal[m]``.
+* ``fn[m]`` is |F.n| of contact m from the previous force computation (0 for partners that are
+  close but not touching).
+* The (1 - 2 nu) term is dropped when |1 - 2 nu| <= 1e-6 or when its divisor 1 - u.n_k is <= 1e-6
+  (the divisor vanishes when the receiving point lies straight outward of the loaded one).
+* Two contact points closer than 1e-10 (length units) do not act on each other; a load at or below
+  1e-14 Y_i r_i^2 acts on nothing.
+
+Float64 throughout and no fastmath, so the sums follow the order of LIGGGHTS' loops.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+# thresholds of LIGGGHTS 3.8's fix multicontact/halfspace
+FORCE_EPS_FACTOR = 1e-14  # loads below Y_i r_i^2 times this are "no load"
+NORMAL_FLOOR = 1e-6  # |cpos| floor, relative to r_i, when normalising
+MIN_DISTANCE = 1e-10  # contact points closer than this do not interact (absolute length)
+C3_EPS = 1e-6  # |1 - 2 nu| at or below this: incompressible, the third term vanishes
+DIVISOR_EPS = 1e-6  # the third term is dropped when its divisor is at or below this
+
+
+@njit(cache=True)
+def force_epsilon(youngs_i, radius_i):
+    """The load below which a contact of particle i counts as unloaded."""
+    return youngs_i * radius_i * radius_i * FORCE_EPS_FACTOR
+
+
+@njit(cache=True)
+def correction_active(overlap_ratio, mpr):
+    """Whether the correction of a contact applies (``max_penetration_ratio``).
+
+    mpr >= 1 is the standard model (always, exactly LIGGGHTS 3.8); mpr <= 0 is the base law
+    (never); in between, while the contact's base overlap / r_i is below mpr (a partner that does
+    not touch has a negative ratio, so it keeps its correction).
+    """
+    if mpr >= 1.0:
+        return True
+    if mpr <= 0.0:
+        return False
+    return overlap_ratio < mpr
+
+
+@njit(cache=True)
+def multicontact_delta(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, overlap_ratio, mpr):
+    """Radius corrections ``delta[m]`` for every contact of a CSR contact list.
+
+    offsets[n+1]        int64, contacts of particle i are m in offsets[i]:offsets[i+1]
+    cpos[M,3]           contact point of contact m relative to the centre of its particle
+    normal[M,3]         outward normal of contact m (see ``surface_normals``)
+    fn[M]               |F.n| of contact m (previous force computation), >= 0
+    radius[n], youngs[n], poisson[n]   r_i (base radius), Y_i and nu_i of particle i
+    gamma               geometric_prefactor
+    overlap_ratio[M]    base overlap of contact m divided by r_i (negative: gap); read only when
+                        0 < mpr < 1, so it may be empty otherwise
+    mpr                 max_penetration_ratio (1 when the keyword is absent)
+
+    Returns delta[M] = H_m * sum over k != m of delta_{m<-k}.
+    """
+    n = offsets.shape[0] - 1
+    delta = np.zeros(cpos.shape[0])
+    use_ratio = 0.0 < mpr < 1.0
+    for i in range(n):
+        start = offsets[i]
+        end = offsets[i + 1]
+        if end - start < 2:
+            # a single contact has nothing to feel; none at all, nothing to do
+            continue
+        y = youngs[i]
+        nu = poisson[i]
+        c1 = -(1.0 + nu) / (2.0 * math.pi * y) * gamma
+        c2 = 3.0 - 4.0 * nu
+        c3 = 1.0 - 2.0 * nu
+        keep_c3 = abs(c3) > C3_EPS
+        f_eps = force_epsilon(y, radius[i])
+        # every unordered pair once, both directions, as LIGGGHTS does: each receiver then sums its
+        # sources in ascending list order
+        for p in range(start, end - 1):
+            fp = fn[p]
+            for q in range(p + 1, end):
+                fq = fn[q]
+                if not (fp > f_eps or fq > f_eps):
+                    continue
+                # w points from contact q to contact p
+                wx = cpos[p, 0] - cpos[q, 0]
+                wy = cpos[p, 1] - cpos[q, 1]
+                wz = cpos[p, 2] - cpos[q, 2]
+                d2 = wx * wx + wy * wy + wz * wz
+                if d2 <= 0.0:
+                    continue
+                inv_d = 1.0 / math.sqrt(d2)
+                if not inv_d < 1.0 / MIN_DISTANCE:
+                    continue
+                nn = normal[p, 0] * normal[q, 0] + normal[p, 1] * normal[q, 1] + normal[p, 2] * normal[q, 2]
+                # a_x = u.(inward normal of x), u = w/|w| from q to p
+                a_p = -(wx * normal[p, 0] + wy * normal[p, 1] + wz * normal[p, 2]) * inv_d
+                a_q = -(wx * normal[q, 0] + wy * normal[q, 1] + wz * normal[q, 2]) * inv_d
+                common = c2 * nn + a_q * a_p
+                if fq > f_eps:
+                    # load at q displaces the surface at p
+                    t3 = 0.0
+                    if keep_c3:
+                        divisor = 1.0 + a_q
+                        if divisor > DIVISOR_EPS:
+                            t3 = -c3 * (nn + a_p) / divisor
+                    delta[p] += c1 * fq * (common + t3) * inv_d
+                if fp > f_eps:
+                    # load at p displaces the surface at q (u reversed)
+                    t3 = 0.0
+                    if keep_c3:
+                        divisor = 1.0 - a_p
+                        if divisor > DIVISOR_EPS:
+                            t3 = -c3 * (nn - a_q) / divisor
+                    delta[q] += c1 * fp * (common + t3) * inv_d
+        if use_ratio:
+            for m in range(start, end):
+                if not overlap_ratio[m] < mpr:
+                    delta[m] = 0.0
+        elif mpr <= 0.0:
+            for m in range(start, end):
+                delta[m] = 0.0
+    return delta
+
+
+@njit(cache=True)
+def surface_normals(offsets, cpos, radius):
+    """LIGGGHTS' contact normals: cpos / max(|cpos|, 1e-6 r_i), outward, zero for a zero cpos."""
+    n = offsets.shape[0] - 1
+    out = np.zeros_like(cpos)
+    for i in range(n):
+        floor = NORMAL_FLOOR * radius[i]
+        for m in range(offsets[i], offsets[i + 1]):
+            mag = math.sqrt(cpos[m, 0] * cpos[m, 0] + cpos[m, 1] * cpos[m, 1] + cpos[m, 2] * cpos[m, 2])
+            den = max(mag, floor)
+            if den <= 0.0:
+                continue
+            inv = 1.0 / den
+            out[m, 0] = cpos[m, 0] * inv
+            out[m, 1] = cpos[m, 1] * inv
+            out[m, 2] = cpos[m, 2] * inv
+    return out
+
+
+@njit(cache=True)
+def pair_surface_positions(dx, rad_i, rad_j, fn, f_eps):
+    """Contact points of sphere pairs from the previous step's per-contact data (LIGGGHTS 3.8).
+
+    dx[P,3]   x_j - x_i at the positions of the current step
+    rad_i[P]  radius recorded for the i side of the pair by the last force computation
+    rad_j[P]  radius recorded for the j side
+    fn[P]     |F.n| recorded by the last force computation
+    f_eps[P]  force_epsilon of particle i
+
+    A loaded pair meets in the middle of the overlap of the two recorded spheres; an unloaded one
+    (close, not touching) gets the point of each sphere facing the other.  Returns (s_ij, s_ji),
+    the points relative to x_i and x_j.  A zero record (never in range) gives zero vectors.
+    """
+    npair = dx.shape[0]
+    s_ij = np.zeros((npair, 3))
+    s_ji = np.zeros((npair, 3))
+    for m in range(npair):
+        length = math.sqrt(dx[m, 0] * dx[m, 0] + dx[m, 1] * dx[m, 1] + dx[m, 2] * dx[m, 2])
+        if length <= 0.0:
+            continue
+        if fn[m] > f_eps[m]:
+            shift = (rad_i[m] - rad_j[m]) * 0.5 / length
+            for c in range(3):
+                t = dx[m, c] * shift
+                s_ij[m, c] = t + 0.5 * dx[m, c]
+                s_ji[m, c] = t - 0.5 * dx[m, c]
+        else:
+            a = rad_i[m] / length
+            b = -rad_j[m] / length
+            for c in range(3):
+                s_ij[m, c] = dx[m, c] * a
+                s_ji[m, c] = dx[m, c] * b
+    return s_ij, s_ji
+
+
+def csr_from_owners(owner, n):
+    """CSR layout of contacts given the particle that owns each one.
+
+    Returns (offsets, order): the contacts of particle i are ``order[offsets[i]:offsets[i+1]]``,
+    kept in their original relative order (stable), which is the order the sums run in.
+    """
+    owner = np.asarray(owner, dtype=np.int64)
+    order = np.argsort(owner, kind="stable")
+    counts = np.bincount(owner, minlength=n)
+    offsets = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    return offsets, order
