@@ -9,44 +9,216 @@ simulation for values through three methods:
 * ``group_function(name, args)``    -> float   (``count(all)``, ``xcm(all,z)``, ``bound(all,zmax)`` …)
 
 Each raises ``DeckError`` with LIGGGHTS' wording when the name is unknown.
+
+Outputs (thermo, dumps) are scheduled here; the styles only format and write.
 """
 
 import time
 
-from ..errors import DeckError
+import numpy as np
+
+from ..errors import DeckError, SimulationError
 from .state import AtomState
+
+MAX_GROUPS = 32
 
 
 class Simulation:
-    def __init__(self):
+    def __init__(self, ctx=None):
+        self.ctx = ctx  # the interpreter, for messages and variable evaluation
         self.clear()
 
     def clear(self):
         """Back to the state before the first command (LIGGGHTS' ``clear``)."""
+        for obj in getattr(self, "fixes", []) + getattr(self, "dumps", []):
+            obj.close()
         self.atoms = AtomState()
         self.ntimestep = 0
-        self.dt = None  # set by units / timestep
+        self.dt = None
         self.units = "lj"
+        self.atom_style = None
+        self.box = None  # (lo, hi) arrays once a box exists
+        self.boundary = ("p", "p", "p")
+        self.newton = False
+        self.soft_particles = False
+        self.hard_particles = False
+        self.contact_distance_factor = 1.0
+        self.ntypes = 0
+        self.next_reneighbor = -1
+        self.lost_ignore = False  # thermo_modify lost ignore
+        self.natoms_original = 0
+        self.groups = {"all": 1}
+        self.fixes = []
+        self.computes = {}
+        self.dumps = []
+        self.pair = None
+        self.neighbor_skin = None
+        self.neigh_every, self.neigh_delay, self.neigh_check = 1, 10, True
+        self.thermo = None  # created lazily by the thermo commands
+        self.meshes = {}  # mesh ID -> engine mesh (owned by fix mesh/surface)
+        self.regions = {}  # region ID -> bounds (3, 2)
+        self.first_run = True
         self.wall_start = time.perf_counter()
         self.run_start = None
+        self.firststep = self.laststep = 0
+        self.setupflag = False
+
+    # ---- messages ------------------------------------------------------------------------------
+    def message(self, text):
+        if self.ctx is not None:
+            self.ctx.message(text)
+        else:
+            print(text)
+
+    def warning(self, text):
+        if self.ctx is not None:
+            self.ctx.warning(text)
+        else:
+            print(f"WARNING: {text}")
+
+    def request_reneighbor(self, step):
+        """A fix asks for a neighbour list rebuild at ``step`` (a moving mesh)."""
+        if self.next_reneighbor < self.ntimestep or step < self.next_reneighbor:
+            self.next_reneighbor = step
+
+    # ---- groups --------------------------------------------------------------------------------
+    def group_bit(self, name, cmd=None):
+        try:
+            return self.groups[name]
+        except KeyError:
+            err = DeckError("Could not find fix group ID" if cmd is None else f"Could not find group ID {name}")
+            raise (cmd.error(err.message) if cmd is not None else err) from None
+
+    def add_group(self, name):
+        if name not in self.groups:
+            if len(self.groups) >= MAX_GROUPS:
+                raise DeckError("Too many groups")
+            self.groups[name] = 1 << len(self.groups)
+        return self.groups[name]
+
+    def group_mask(self, bit):
+        return (self.atoms.mask & bit) != 0
+
+    # ---- fixes, computes ------------------------------------------------------------------------
+    def find_fix(self, ident):
+        for fix in self.fixes:
+            if fix.id == ident:
+                return fix
+        return None
+
+    def fixes_of_style(self, style_name):
+        return [f for f in self.fixes if f.style_name == style_name]
+
+    def add_fix(self, fix):
+        old = self.find_fix(fix.id)
+        if old is not None:
+            # LIGGGHTS replaces a fix of the same ID in place, keeping its position
+            idx = self.fixes.index(old)
+            old.unfix()
+            old.close()
+            self.fixes[idx] = fix
+        else:
+            self.fixes.append(fix)
+
+    def remove_fix(self, ident, cmd):
+        fix = self.find_fix(ident)
+        if fix is None:
+            raise cmd.error(f"Could not find fix ID {ident} to delete")
+        fix.unfix()
+        fix.close()
+        self.fixes.remove(fix)
+
+    def property_global(self, name):
+        """The ``fix property/global`` of that variable name, or None."""
+        for fix in self.fixes:
+            if getattr(fix, "variable_name", None) == name:
+                return fix
+        return None
 
     # ---- values for expressions and thermo -------------------------------------------------
     def thermo_keyword(self, name):
+        a = self.atoms
         if name == "step":
             return float(self.ntimestep)
         if name == "atoms":
-            return float(self.atoms.n)
+            return float(a.n)
         if name == "dt":
             return float(self.dt if self.dt is not None else 0.0)
         if name == "time":
             return float(self.ntimestep * (self.dt or 0.0))
         if name == "cpu":
             return 0.0 if self.run_start is None else time.perf_counter() - self.run_start
+        if name == "ke":
+            if a.n == 0:
+                return 0.0
+            return float(0.5 * np.sum(a.rmass * np.einsum("ij,ij->i", a.v, a.v)))
+        if name == "vol":
+            if self.box is None:
+                raise DeckError("Variable uses thermo keyword vol before simulation box is defined")
+            lo, hi = self.box
+            return float(np.prod(hi - lo))
+        for axis, key in enumerate(("lx", "ly", "lz")):
+            if name == key and self.box is not None:
+                return float(self.box[1][axis] - self.box[0][axis])
+        for axis, c in enumerate("xyz"):
+            if self.box is not None and name == c + "lo":
+                return float(self.box[0][axis])
+            if self.box is not None and name == c + "hi":
+                return float(self.box[1][axis])
         raise DeckError(f"Invalid thermo keyword in variable formula: {name}")
 
     def reference(self, prefix, ident, index):
-        kind = "Compute" if prefix == "c" else "Fix"
-        raise DeckError(f"Invalid {kind.lower()} ID '{ident}' in variable formula")
+        if prefix == "c":
+            comp = self.computes.get(ident)
+            if comp is None:
+                raise DeckError(f"Invalid compute ID '{ident}' in variable formula")
+            return float(comp.scalar() if index is None else comp.vector(index))
+        fix = self.find_fix(ident)
+        if fix is None:
+            raise DeckError(f"Invalid fix ID '{ident}' in variable formula")
+        return float(fix.scalar() if index is None else fix.vector(index))
 
     def group_function(self, name, args):
-        raise DeckError(f"Invalid group function '{name}' in variable formula")
+        from .group_functions import evaluate
+
+        return evaluate(self, name, args)
+
+    # ---- runs ----------------------------------------------------------------------------------
+    def init_run(self):
+        """Checks and per-run set-up of every style (LIGGGHTS' init())."""
+        if self.pair is None and not any(f.style_name == "wall/gran" for f in self.fixes):
+            self.warning("No pair style defined")
+        if self.neighbor_skin is None:
+            self.neighbor_skin = {"si": 0.001, "cgs": 0.1, "lj": 0.3}.get(self.units, 0.3)
+        if self.pair is not None:
+            self.pair.init()
+        for fix in self.fixes:
+            fix.init()
+        for comp in self.computes.values():
+            init = getattr(comp, "init", None)
+            if init is not None:
+                init()
+        for dump in self.dumps:
+            init = getattr(dump, "init", None)
+            if init is not None:
+                init()
+
+    def stability_check(self, integrator):
+        """Stop with a clear error, before anything is written, when the physics breaks down."""
+        from .stability import first_non_finite
+
+        a = self.atoms
+        bad = first_non_finite(a.x, a.v, a.f)
+        if bad >= 0:
+            raise SimulationError(
+                f"Non-finite position, velocity or force of atom {int(a.tag[bad])} at step {self.ntimestep} "
+                "(the time step is too large or the contacts overlap too far)")
+
+    # ---- lifetime ------------------------------------------------------------------------------
+    def close(self):
+        """Flush every file a fix or dump writes (on normal exit and on error)."""
+        for obj in self.fixes + self.dumps:
+            try:
+                obj.close()
+            except Exception:  # closing must never hide the error that brought us here
+                pass

@@ -1,0 +1,182 @@
+"""Commands that create atoms: read_data and create_atoms (sphere / granular atom style)."""
+
+import math
+import os
+
+import numpy as np
+
+from ..errors import DeckError
+from ..registry import command
+
+HEADER_KEYS = {
+    "atoms": 1, "atom types": 2, "xlo xhi": 2, "ylo yhi": 2, "zlo zhi": 2,
+    "bonds": 1, "bond types": 2, "angles": 1, "angle types": 2,
+    "dihedrals": 1, "dihedral types": 2, "impropers": 1, "improper types": 2, "xy xz yz": 3,
+    "extra bond per atom": 4, "ellipsoids": 1,
+}
+SECTIONS = ("Atoms", "Velocities", "Masses", "Bonds", "Angles", "Dihedrals", "Impropers",
+            "Pair Coeffs", "Bond Coeffs", "Angle Coeffs", "Dihedral Coeffs", "Improper Coeffs")
+
+
+def sphere_mass(radius, density):
+    """LIGGGHTS' rmass of a sphere (a zero radius takes the density as the mass)."""
+    mass = 4.0 * math.pi / 3.0 * radius * radius * radius * density
+    return np.where(radius == 0.0, density, mass)
+
+
+def _strip(line):
+    return line.split("#", 1)[0].strip()
+
+
+def parse_data_file(path, cmd):
+    if not os.path.exists(path):
+        raise cmd.error(f"Cannot open file {path}")
+    with open(path, encoding="utf-8", errors="replace") as fh:
+        lines = fh.read().splitlines()
+    header = {}
+    i = 1  # the first line is a title
+    while i < len(lines):
+        text = _strip(lines[i])
+        if not text:
+            i += 1
+            continue
+        if text.split()[0] in SECTIONS or text in SECTIONS:
+            break
+        for key in sorted(HEADER_KEYS, key=len, reverse=True):
+            if text.endswith(key):
+                vals = text[: -len(key)].split()
+                try:
+                    header[key] = [float(v) for v in vals]
+                except ValueError:
+                    raise cmd.error(f"Invalid header line in data file: {lines[i].strip()}") from None
+                break
+        else:
+            raise DeckError(f"Unknown identifier in data file: {text}")
+        i += 1
+    sections = {}
+    while i < len(lines):
+        text = _strip(lines[i])
+        if not text:
+            i += 1
+            continue
+        name = text
+        if name not in SECTIONS:
+            raise DeckError(f"Unknown identifier in data file: {name}")
+        count = None
+        if name in ("Atoms", "Velocities"):
+            count = int(header.get("atoms", [0])[0])
+        elif name == "Masses":
+            count = int(header.get("atom types", [0])[0])
+        else:
+            raise cmd.error(f"Data file section '{name}' is not supported by pyliggghts")
+        i += 1
+        rows = []
+        while i < len(lines) and len(rows) < count:
+            t = _strip(lines[i])
+            i += 1
+            if t:
+                rows.append(t.split())
+        if len(rows) < count:
+            raise DeckError("Unexpected end of data file")
+        sections[name] = rows
+    return header, sections
+
+
+@command("read_data")
+def read_data(ctx, cmd):
+    sim = ctx.sim
+    if len(cmd.args) < 1:
+        raise cmd.error("Illegal read_data command")
+    if sim.box is not None:
+        raise cmd.error("Cannot read_data after simulation box is defined")
+    if sim.atom_style is None:
+        sim.atom_style = "sphere"
+        ctx.warning("atom_style not set before read_data; using atom_style sphere")
+    ctx.message("Reading data file ...")
+    header, sections = parse_data_file(cmd.args[0], cmd)
+    natoms = int(header.get("atoms", [0])[0])
+    ntypes = int(header.get("atom types", [0])[0])
+    if ntypes <= 0:
+        raise cmd.error("Atom types must start from 1 for granular simulations")
+    lo = np.array([header.get(k, [-0.5, 0.5])[0] for k in ("xlo xhi", "ylo yhi", "zlo zhi")])
+    hi = np.array([header.get(k, [-0.5, 0.5])[1] for k in ("xlo xhi", "ylo yhi", "zlo zhi")])
+    sim.box = (lo, hi)
+    sim.ntypes = ntypes
+    ctx.message(f"  orthogonal box = ({lo[0]:g} {lo[1]:g} {lo[2]:g}) to ({hi[0]:g} {hi[1]:g} {hi[2]:g})")
+    ctx.message("  1 by 1 by 1 MPI processor grid")
+    rows = sections.get("Atoms", [])
+    if natoms and not rows:
+        raise cmd.error("No Atoms section in data file")
+    if rows:
+        if any(len(r) not in (7, 10) for r in rows):
+            raise DeckError("Incorrect atom format in data file")
+        try:
+            arr = np.array([[float(v) for v in r[:7]] for r in rows])
+        except ValueError:
+            raise DeckError("Incorrect atom format in data file") from None
+        tag = arr[:, 0].astype(np.int64)
+        atype = arr[:, 1].astype(np.int32)
+        if np.any(atype < 1) or np.any(atype > ntypes):
+            raise DeckError("Invalid atom type in Atoms section of data file")
+        radius = 0.5 * arr[:, 2]
+        if np.any(radius < 0.0):
+            raise DeckError("Invalid radius in Atoms section of data file")
+        density = arr[:, 3]
+        if np.any(density <= 0.0):
+            raise DeckError("Invalid density in Atoms section of data file")
+        image = np.array([[int(v) for v in r[7:10]] for r in rows], dtype=np.int32) if len(rows[0]) == 10 \
+            else np.zeros((len(rows), 3), dtype=np.int32)
+        sim.atoms.add(x=arr[:, 4:7], tag=tag, type=atype, radius=radius, density=density,
+                      rmass=sphere_mass(radius, density), mask=np.ones(len(rows), dtype=np.int64),
+                      image=image)
+        ctx.message(f"  {len(rows)} atoms")
+    vel = sections.get("Velocities")
+    if vel:
+        if any(len(r) != 7 for r in vel):
+            raise DeckError("Incorrect velocity format in data file")
+        arr = np.array([[float(v) for v in r] for r in vel])
+        index = {int(t): k for k, t in enumerate(sim.atoms.tag)}
+        try:
+            rows_idx = np.array([index[int(t)] for t in arr[:, 0]])
+        except KeyError:
+            raise DeckError("Invalid atom ID in Velocities section of data file") from None
+        sim.atoms.v[rows_idx] = arr[:, 1:4]
+        sim.atoms.omega[rows_idx] = arr[:, 4:7]
+        ctx.message(f"  {len(vel)} velocities")
+    sim.natoms_original = sim.atoms.n
+
+
+@command("create_atoms")
+def create_atoms(ctx, cmd):
+    sim = ctx.sim
+    w = cmd.args
+    if sim.box is None:
+        raise cmd.error("Create_atoms command before simulation box is defined")
+    if len(w) < 2:
+        raise cmd.error("Illegal create_atoms command")
+    try:
+        atype = int(w[0])
+    except ValueError:
+        raise cmd.error("Expected integer parameter in input script or data file") from None
+    if atype <= 0 or atype > sim.ntypes:
+        raise cmd.error("Invalid atom type in create_atoms command")
+    if w[1] != "single":
+        raise cmd.error(f"create_atoms style {w[1]} is not supported by pyliggghts (single only)")
+    if len(w) < 5:
+        raise cmd.error("Illegal create_atoms command")
+    try:
+        pos = np.array([float(v) for v in w[2:5]])
+    except ValueError:
+        raise cmd.error("Expected floating point parameter in input script or data file") from None
+    rest = w[5:]
+    if rest and not (len(rest) == 2 and rest[0] == "units" and rest[1] == "box"):
+        raise cmd.error("Illegal create_atoms command")
+    tag = int(sim.atoms.tag.max()) + 1 if sim.atoms.n else 1
+    # LIGGGHTS' defaults for a new granular atom: diameter 1, density 1
+    radius = np.array([0.5])
+    density = np.array([1.0])
+    sim.atoms.add(x=pos[None, :], tag=np.array([tag]), type=np.array([atype], dtype=np.int32),
+                  radius=radius, density=density, rmass=sphere_mass(radius, density),
+                  mask=np.ones(1, dtype=np.int64))
+    sim.natoms_original = sim.atoms.n
+    ctx.message("Created 1 atoms")

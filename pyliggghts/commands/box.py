@@ -1,0 +1,169 @@
+"""Commands that define the simulation domain: units, atom_style, boundary, region, create_box…"""
+
+import numpy as np
+
+from ..registry import command
+
+UNITS_DT = {"lj": 0.005, "real": 1.0, "metal": 0.001, "si": 1.0e-8, "cgs": 1.0e-8, "electron": 0.001,
+            "micro": 2.0}
+UNITS_SKIN = {"lj": 0.3, "real": 2.0, "metal": 2.0, "si": 0.001, "cgs": 0.1, "electron": 2.0, "micro": 0.1}
+
+
+@command("units")
+def units(ctx, cmd):
+    sim = ctx.sim
+    if len(cmd.args) != 1:
+        raise cmd.error("Illegal units command")
+    if sim.box is not None:
+        raise cmd.error("Units command after simulation box is defined")
+    if cmd.args[0] not in UNITS_DT:
+        raise cmd.error("Illegal units command")
+    if cmd.args[0] not in ("si", "cgs", "lj"):
+        raise cmd.error(f"units {cmd.args[0]} is not supported by pyliggghts (use si, cgs or lj)")
+    sim.units = cmd.args[0]
+    sim.dt = UNITS_DT[sim.units]
+
+
+@command("atom_style")
+def atom_style(ctx, cmd):
+    sim = ctx.sim
+    if not cmd.args:
+        raise cmd.error("Illegal atom_style command")
+    if sim.box is not None:
+        raise cmd.error("Atom_style command after simulation box is defined")
+    name = cmd.args[0]
+    if name not in ("sphere", "granular"):
+        raise cmd.error("Invalid atom style")
+    sim.atom_style = name
+
+
+@command("atom_modify")
+def atom_modify(ctx, cmd):
+    w = cmd.args
+    i = 0
+    while i < len(w):
+        if w[i] == "map" and i + 1 < len(w) and w[i + 1] in ("array", "hash"):
+            i += 2
+        elif w[i] == "sort" and i + 2 < len(w):
+            # sorting reorders memory only; results do not depend on it here
+            i += 3
+        elif w[i] == "first" and i + 1 < len(w):
+            i += 2
+        else:
+            raise cmd.error("Illegal atom_modify command")
+
+
+@command("boundary")
+def boundary(ctx, cmd):
+    sim = ctx.sim
+    if sim.box is not None:
+        raise cmd.error("Boundary command after simulation box is defined")
+    if len(cmd.args) != 3:
+        raise cmd.error("Illegal boundary command")
+    flags = []
+    for word in cmd.args:
+        if word not in ("p", "f", "s", "m", "fs", "fm", "sf", "mf", "ss", "mm", "ff"):
+            raise cmd.error("Illegal boundary command")
+        if "p" in word:
+            raise cmd.error("Periodic boundaries (p) are not supported by pyliggghts yet")
+        if "s" in word or "m" in word:
+            # shrink-wrapping changes only the box bounds; atoms are never lost through them
+            pass
+        flags.append(word)
+    sim.boundary = tuple(flags)
+
+
+@command("newton")
+def newton(ctx, cmd):
+    if not cmd.args or cmd.args[0] not in ("on", "off") or len(cmd.args) > 2:
+        raise cmd.error("Illegal newton command")
+    # one process and a half neighbour list: every pair force is applied to both atoms either way
+    ctx.sim.newton = cmd.args[0] == "on"
+
+
+@command("soft_particles")
+def soft_particles(ctx, cmd):
+    if len(cmd.args) != 1 or cmd.args[0] not in ("yes", "no"):
+        raise cmd.error("soft_particles expects 'yes' or 'no'")
+    ctx.sim.soft_particles = cmd.args[0] == "yes"
+
+
+@command("hard_particles")
+def hard_particles(ctx, cmd):
+    if len(cmd.args) != 1 or cmd.args[0] not in ("yes", "no"):
+        raise cmd.error("hard_particles expects 'yes' or 'no'")
+    ctx.sim.hard_particles = cmd.args[0] == "yes"
+
+
+@command("communicate")
+def communicate(ctx, cmd):
+    if not cmd.args or cmd.args[0] not in ("single", "multi"):
+        raise cmd.error("Illegal communicate command")
+    # one process: no ghost atoms to communicate, the settings cannot change results
+
+
+@command("comm_modify")
+def comm_modify(ctx, cmd):
+    if not cmd.args:
+        raise cmd.error("Illegal comm_modify command")
+
+
+@command("processors")
+def processors(ctx, cmd):
+    if len(cmd.args) < 3:
+        raise cmd.error("Illegal processors command")
+    # pyliggghts runs in one process; a processor grid cannot change results
+
+
+@command("region")
+def region(ctx, cmd):
+    w = cmd.args
+    if len(w) < 2:
+        raise cmd.error("Illegal region command")
+    rid, kind = w[0], w[1]
+    if kind != "block":
+        raise cmd.error(f"Region style {kind} is not supported by pyliggghts (block only)")
+    if len(w) < 8:
+        raise cmd.error("Illegal region command")
+    vals = []
+    for word in w[2:8]:
+        try:
+            vals.append(float(word))
+        except ValueError:
+            raise cmd.error(f"Expected floating point parameter instead of '{word}' in input script or "
+                            "data file") from None
+    rest = w[8:]
+    i = 0
+    while i < len(rest):
+        if rest[i] == "units" and i + 1 < len(rest) and rest[i + 1] in ("box", "lattice"):
+            if rest[i + 1] == "lattice":
+                raise cmd.error("Region units lattice is not supported by pyliggghts (use units box)")
+            i += 2
+        elif rest[i] == "side" and i + 1 < len(rest) and rest[i + 1] in ("in", "out"):
+            i += 2
+        else:
+            raise cmd.error("Illegal region command")
+    ctx.sim.regions[rid] = np.array(vals).reshape(3, 2)
+
+
+@command("create_box")
+def create_box(ctx, cmd):
+    sim = ctx.sim
+    if len(cmd.args) < 2:
+        raise cmd.error("Illegal create_box command")
+    if sim.box is not None:
+        raise cmd.error("Cannot create_box after simulation box is defined")
+    try:
+        ntypes = int(cmd.args[0])
+    except ValueError:
+        raise cmd.error(f"Expected integer parameter instead of '{cmd.args[0]}' in input script or "
+                        "data file") from None
+    if ntypes <= 0:
+        raise cmd.error("Illegal create_box command")
+    reg = sim.regions.get(cmd.args[1])
+    if reg is None:
+        raise cmd.error("Create_box region ID does not exist")
+    sim.ntypes = ntypes
+    sim.box = (reg[:, 0].copy(), reg[:, 1].copy())
+    ctx.message(f"Created orthogonal box = ({reg[0, 0]:g} {reg[1, 0]:g} {reg[2, 0]:g}) to "
+                f"({reg[0, 1]:g} {reg[1, 1]:g} {reg[2, 1]:g})")

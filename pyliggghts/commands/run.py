@@ -1,0 +1,151 @@
+"""Commands that set up and drive the time integration: neighbor, neigh_modify, timestep, run,
+reset_timestep, fix, unfix."""
+
+from ..engine.verlet import run as verlet_run
+from ..registry import command, lookup_style
+
+
+def _float(cmd, word):
+    try:
+        return float(word)
+    except ValueError:
+        raise cmd.error(f"Expected floating point parameter instead of '{word}' in input script or "
+                        "data file") from None
+
+
+def _int(cmd, word):
+    try:
+        value = float(word)
+    except ValueError:
+        value = None
+    if value is None or value != int(value):
+        raise cmd.error(f"Expected integer parameter instead of '{word}' in input script or data file")
+    return int(value)
+
+
+@command("neighbor")
+def neighbor(ctx, cmd):
+    if len(cmd.args) != 2:
+        raise cmd.error("Illegal neighbor command")
+    skin = _float(cmd, cmd.args[0])
+    if skin < 0.0:
+        raise cmd.error("Illegal neighbor command")
+    if cmd.args[1] not in ("bin", "nsq", "multi"):
+        raise cmd.error("Illegal neighbor command")
+    # bin, nsq and multi build the same list; only the way of finding pairs differs
+    ctx.sim.neighbor_skin = skin
+
+
+@command("neigh_modify")
+def neigh_modify(ctx, cmd):
+    sim = ctx.sim
+    w = cmd.args
+    if not w:
+        raise cmd.error("Illegal neigh_modify command")
+    i = 0
+    while i < len(w):
+        key = w[i]
+        if i + 1 >= len(w):
+            raise cmd.error("Illegal neigh_modify command")
+        val = w[i + 1]
+        if key == "every":
+            sim.neigh_every = _int(cmd, val)
+            if sim.neigh_every <= 0:
+                raise cmd.error("Illegal neigh_modify command")
+        elif key == "delay":
+            sim.neigh_delay = _int(cmd, val)
+            if sim.neigh_delay < 0:
+                raise cmd.error("Illegal neigh_modify command")
+        elif key == "check":
+            if val not in ("yes", "no"):
+                raise cmd.error("Illegal neigh_modify command")
+            sim.neigh_check = val == "yes"
+        elif key in ("once", "cluster"):
+            if val not in ("yes", "no"):
+                raise cmd.error("Illegal neigh_modify command")
+        elif key in ("page", "one", "binsize"):
+            _float(cmd, val)  # memory and binning tuning only
+        elif key == "contact_distance_factor":
+            factor = _float(cmd, val)
+            if factor < 1.0:
+                raise cmd.error("Illegal neigh_modify command. Please set contact_distance_factor value >=1")
+            sim.contact_distance_factor = factor
+        elif key == "exclude":
+            raise cmd.error("neigh_modify exclude is not supported by pyliggghts")
+        else:
+            raise cmd.error("Illegal neigh_modify command")
+        i += 2
+
+
+@command("timestep")
+def timestep(ctx, cmd):
+    if len(cmd.args) != 1:
+        raise cmd.error("Illegal timestep command")
+    dt = _float(cmd, cmd.args[0])
+    if dt <= 0.0:
+        raise cmd.error("Timestep must be > 0")
+    ctx.sim.dt = dt
+
+
+@command("reset_timestep")
+def reset_timestep(ctx, cmd):
+    if len(cmd.args) != 1:
+        raise cmd.error("Illegal reset_timestep command")
+    step = _int(cmd, cmd.args[0])
+    if step < 0:
+        raise cmd.error("Timestep must be >= 0")
+    ctx.sim.ntimestep = step
+
+
+@command("run")
+def run(ctx, cmd):
+    w = cmd.args
+    if not w:
+        raise cmd.error("Illegal run command")
+    nsteps = _int(cmd, w[0])
+    upto, pre, post, every, commands = False, True, True, None, ()
+    i = 1
+    while i < len(w):
+        key = w[i]
+        if key == "upto":
+            upto = True
+            i += 1
+        elif key in ("start", "stop"):
+            if i + 1 >= len(w):
+                raise cmd.error("Illegal run command")
+            _int(cmd, w[i + 1])  # only ramp-style variables read these; none depend on them here
+            i += 2
+        elif key in ("pre", "post"):
+            if i + 1 >= len(w) or w[i + 1] not in ("yes", "no"):
+                raise cmd.error("Illegal run command")
+            i += 2
+        elif key == "every":
+            if i + 1 >= len(w):
+                raise cmd.error("Illegal run command")
+            every = _int(cmd, w[i + 1])
+            if every <= 0:
+                raise cmd.error("Illegal run command")
+            commands = tuple(w[i + 2:])
+            if commands == ("NULL",):
+                commands = ()
+            break
+        else:
+            raise cmd.error("Illegal run command")
+    if nsteps < 0 and not upto:
+        raise cmd.error("Invalid run command N value")
+    verlet_run(ctx.sim, nsteps, upto=upto, pre=pre, post=post, every=every, commands=commands, ctx=ctx)
+
+
+@command("fix")
+def fix(ctx, cmd):
+    if len(cmd.args) < 3:
+        raise cmd.error("Illegal fix command")
+    cls = lookup_style("fix", cmd.args[2], cmd)
+    ctx.sim.add_fix(cls(ctx.sim, cmd))
+
+
+@command("unfix")
+def unfix(ctx, cmd):
+    if len(cmd.args) != 1:
+        raise cmd.error("Illegal unfix command")
+    ctx.sim.remove_fix(cmd.args[0], cmd)

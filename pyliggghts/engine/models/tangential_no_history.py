@@ -1,0 +1,13 @@
+"""Tangential model ``no_history``: viscous tangential damping capped by Coulomb friction."""
+
+import math
+
+from numba import njit
+
+
+@njit(cache=True)
+def tangential_no_history(vtr1, vtr2, vtr3, gammat, xmu, Fn):
+    vrel = math.sqrt(vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3)
+    Ft_friction = xmu * abs(Fn)
+    gamma = Ft_friction / vrel if Ft_friction < gammat * vrel else gammat
+    return -gamma * vtr1, -gamma * vtr2, -gamma * vtr3

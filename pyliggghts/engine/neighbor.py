@@ -1,0 +1,190 @@
+"""Binned half neighbour list with skin, and the transfer of pair contact history across rebuilds.
+
+The list holds every pair (i < j) whose surfaces are closer than ``skin`` (times the contact
+distance factor the models ask for).  It is rebuilt only when an atom has moved more than half
+the skin since the last build (LIGGGHTS' ``neigh_modify check yes``), or when a fix asks for it
+(a moving mesh).  History rows live beside the list; at a rebuild a pair keeps its history only if
+it still overlaps, exactly as LIGGGHTS' contact history does.
+"""
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def _bin_atoms(x, n, lo, cell, nbins):
+    nb = nbins[0] * nbins[1] * nbins[2]
+    head = -np.ones(nb, dtype=np.int64)
+    nxt = -np.ones(n, dtype=np.int64)
+    cell_of = np.empty(n, dtype=np.int64)
+    # insert in reverse so that each bin lists its atoms in increasing index order
+    for i in range(n - 1, -1, -1):
+        c = np.empty(3, dtype=np.int64)
+        for d in range(3):
+            k = int(np.floor((x[i, d] - lo[d]) / cell))
+            if k < 0:
+                k = 0
+            if k >= nbins[d]:
+                k = nbins[d] - 1
+            c[d] = k
+        b = (c[2] * nbins[1] + c[1]) * nbins[0] + c[0]
+        cell_of[i] = b
+        nxt[i] = head[b]
+        head[b] = i
+    return head, nxt, cell_of
+
+
+@njit(cache=True)
+def build_half_list(x, radius, n, skin, factor):
+    """Pairs (i<j) with |xi-xj| <= (ri+rj)*factor + skin, sorted by i then j."""
+    if n == 0:
+        return np.empty(0, np.int64), np.empty(0, np.int64)
+    rmax = 0.0
+    for i in range(n):
+        if radius[i] > rmax:
+            rmax = radius[i]
+    cell = 2.0 * rmax * factor + skin
+    if cell <= 0.0:
+        cell = 1.0
+    # bins cover the atoms' extent (atoms may sit outside a fixed box until they are lost)
+    blo = np.empty(3)
+    extent = np.empty(3)
+    for d in range(3):
+        mn = x[0, d]
+        mx = x[0, d]
+        for i in range(n):
+            mn = min(mn, x[i, d])
+            mx = max(mx, x[i, d])
+        blo[d] = mn
+        extent[d] = mx - mn
+    cell = max(cell, extent.max() / 200.0)  # bounds the bin count for far-flung atoms
+    nbins = np.empty(3, dtype=np.int64)
+    for d in range(3):
+        nbins[d] = int(extent[d] / cell) + 1
+    head, nxt, cell_of = _bin_atoms(x, n, blo, cell, nbins)
+
+    cap = 16 * n
+    pi = np.empty(cap, dtype=np.int64)
+    pj = np.empty(cap, dtype=np.int64)
+    npair = 0
+    row = np.empty(64, dtype=np.int64)
+    for i in range(n):
+        b = cell_of[i]
+        cx = b % nbins[0]
+        cy = (b // nbins[0]) % nbins[1]
+        cz = b // (nbins[0] * nbins[1])
+        nrow = 0
+        for dz in range(-1, 2):
+            z = cz + dz
+            if z < 0 or z >= nbins[2]:
+                continue
+            for dy in range(-1, 2):
+                y = cy + dy
+                if y < 0 or y >= nbins[1]:
+                    continue
+                for dx in range(-1, 2):
+                    xx = cx + dx
+                    if xx < 0 or xx >= nbins[0]:
+                        continue
+                    j = head[(z * nbins[1] + y) * nbins[0] + xx]
+                    while j >= 0:
+                        if j > i:
+                            ddx = x[i, 0] - x[j, 0]
+                            ddy = x[i, 1] - x[j, 1]
+                            ddz = x[i, 2] - x[j, 2]
+                            rsq = ddx * ddx + ddy * ddy + ddz * ddz
+                            radsum = (radius[i] + radius[j]) * factor
+                            cut = radsum + skin
+                            if rsq <= cut * cut:
+                                if nrow == row.shape[0]:
+                                    bigger = np.empty(2 * nrow, dtype=np.int64)
+                                    bigger[:nrow] = row[:nrow]
+                                    row = bigger
+                                row[nrow] = j
+                                nrow += 1
+                        j = nxt[j]
+        row_sorted = np.sort(row[:nrow])
+        if npair + nrow > cap:
+            cap = max(2 * cap, npair + nrow)
+            pi2 = np.empty(cap, dtype=np.int64)
+            pj2 = np.empty(cap, dtype=np.int64)
+            pi2[:npair] = pi[:npair]
+            pj2[:npair] = pj[:npair]
+            pi, pj = pi2, pj2
+        for k in range(nrow):
+            pi[npair] = i
+            pj[npair] = row_sorted[k]
+            npair += 1
+    return pi[:npair].copy(), pj[:npair].copy()
+
+
+@njit(cache=True)
+def transfer_history(old_keys, old_hist, new_keys, overlapping, new_hist):
+    """Copy the history row of each new pair that overlaps now from the old pair of the same
+    (tag, tag) key; every other new row starts at zero.  ``old_keys`` is sorted."""
+    nold = old_keys.shape[0]
+    for m in range(new_keys.shape[0]):
+        if not overlapping[m] or nold == 0:
+            continue
+        k = np.searchsorted(old_keys, new_keys[m])
+        if k < nold and old_keys[k] == new_keys[m]:
+            for d in range(old_hist.shape[1]):
+                new_hist[m, d] = old_hist[k, d]
+
+
+@njit(cache=True)
+def pair_keys(tag, pi, pj):
+    keys = np.empty(pi.shape[0], dtype=np.int64)
+    for m in range(pi.shape[0]):
+        a = tag[pi[m]]
+        b = tag[pj[m]]
+        if a > b:
+            a, b = b, a
+        keys[m] = a * 4294967296 + b
+    return keys
+
+
+@njit(cache=True)
+def overlaps(x, radius, pi, pj):
+    out = np.zeros(pi.shape[0], dtype=np.bool_)
+    for m in range(pi.shape[0]):
+        i = pi[m]
+        j = pj[m]
+        dx = x[i, 0] - x[j, 0]
+        dy = x[i, 1] - x[j, 1]
+        dz = x[i, 2] - x[j, 2]
+        rs = radius[i] + radius[j]
+        out[m] = dx * dx + dy * dy + dz * dz < rs * rs
+    return out
+
+
+@njit(cache=True)
+def max_displacement_exceeds(x, xhold, n, triggersq):
+    for i in range(n):
+        dx = x[i, 0] - xhold[i, 0]
+        dy = x[i, 1] - xhold[i, 1]
+        dz = x[i, 2] - xhold[i, 2]
+        if dx * dx + dy * dy + dz * dz > triggersq:
+            return True
+    return False
+
+
+class PairList:
+    """The half list plus its history rows (``hist``, ``dnum`` values per pair)."""
+
+    def __init__(self, dnum):
+        self.dnum = dnum
+        self.pi = np.empty(0, np.int64)
+        self.pj = np.empty(0, np.int64)
+        self.keys = np.empty(0, np.int64)
+        self.hist = np.zeros((0, max(dnum, 1)))
+
+    def rebuild(self, atoms, skin, factor):
+        x, r, n = atoms.x, atoms.radius, atoms.n
+        pi, pj = build_half_list(x, r, n, skin, factor)
+        keys = pair_keys(atoms.tag, pi, pj)
+        hist = np.zeros((pi.shape[0], self.hist.shape[1]))
+        if self.dnum > 0 and self.keys.shape[0] > 0:
+            order = np.argsort(self.keys, kind="stable")
+            transfer_history(self.keys[order], self.hist[order], keys, overlaps(x, r, pi, pj), hist)
+        self.pi, self.pj, self.keys, self.hist = pi, pj, keys, hist

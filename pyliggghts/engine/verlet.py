@@ -1,0 +1,148 @@
+"""The run: LIGGGHTS' velocity-Verlet step (verlet.cpp) and output schedule (output.cpp).
+
+Each step: initial_integrate → post_integrate → neighbour rebuild if needed (pre_neighbor) →
+force clear → pre_force → pair force → post_force (fixes in deck order) → final_integrate →
+end_of_step → output.  Every stage calls only the fixes that take part in it.
+"""
+
+import time
+from datetime import datetime
+
+import numpy as np
+
+from ..errors import DeckError, SimulationError
+from ..styles.base import HOOKS
+from .neighbor import max_displacement_exceeds
+
+
+class Verlet:
+    def __init__(self, sim):
+        self.sim = sim
+        self.hooks = {h: [f for f in sim.fixes if f.overrides(h)] for h in HOOKS}
+        self.xhold = None
+        self.ago = 0
+        self.nbuilds = 0
+        self.ndanger = 0
+
+    # ---- pieces of a step ------------------------------------------------------------------------
+    def call(self, hook):
+        for fix in self.hooks[hook]:
+            getattr(fix, hook)()
+
+    def force_clear(self):
+        a = self.sim.atoms
+        a.f[:] = 0.0
+        a.torque[:] = 0.0
+
+    def rebuild_neighbors(self):
+        sim = self.sim
+        self.drop_lost_atoms()
+        self.call("pre_neighbor")
+        if sim.pair is not None:
+            sim.pair.rebuild()
+        self.xhold = sim.atoms.x.copy()
+        self.ago = 0
+        self.nbuilds += 1
+
+    def decide(self):
+        sim = self.sim
+        if sim.ntimestep == sim.next_reneighbor:
+            return True
+        self.ago += 1
+        if self.ago >= sim.neigh_delay and self.ago % sim.neigh_every == 0:
+            if not sim.neigh_check:
+                return True
+            triggersq = 0.25 * sim.neighbor_skin * sim.neighbor_skin
+            return max_displacement_exceeds(sim.atoms.x, self.xhold, sim.atoms.n, triggersq)
+        return False
+
+    def drop_lost_atoms(self):
+        """Atoms outside a fixed (f) boundary are lost, as in LIGGGHTS' exchange of atoms."""
+        sim = self.sim
+        a = sim.atoms
+        if a.n == 0 or sim.box is None:
+            return
+        lo, hi = sim.box
+        x = a.x
+        inside = np.ones(a.n, dtype=bool)
+        for d in range(3):
+            if sim.boundary[d] != "p":
+                inside &= (x[:, d] >= lo[d]) & (x[:, d] < hi[d])
+        if inside.all():
+            return
+        if not sim.lost_ignore:
+            raise SimulationError(f"Lost atoms: original {sim.natoms_original} current {int(inside.sum())}")
+        a.remove(inside)
+        for fix in sim.fixes:
+            hook = getattr(fix, "atoms_removed", None)
+            if hook is not None:
+                hook(inside)
+
+    # ---- setup and loop ------------------------------------------------------------------------
+    def setup(self):
+        sim = self.sim
+        sim.message(f"Setting up run at {datetime.now().strftime('%a %b %d %H:%M:%S %Y')}\n")
+        sim.setupflag = True
+        self.rebuild_neighbors()
+        self.nbuilds = 0
+        self.force_clear()
+        self.call("setup_pre_force")
+        if sim.pair is not None:
+            sim.pair.compute(False)
+        for fix in sim.fixes:
+            fix.setup()
+        sim.setupflag = False
+
+    def step(self):
+        sim = self.sim
+        sim.ntimestep += 1
+        self.call("initial_integrate")
+        self.call("post_integrate")
+        if self.decide():
+            self.rebuild_neighbors()
+        self.force_clear()
+        self.call("pre_force")
+        if sim.pair is not None:
+            sim.pair.compute(True)
+        self.call("post_force")
+        self.call("final_integrate")
+        self.call("end_of_step")
+
+
+def run(sim, nsteps, upto=False, pre=True, post=True, every=None, commands=(), ctx=None):
+    """The ``run`` command: ``nsteps`` steps (or up to step ``nsteps`` with ``upto``)."""
+    if sim.box is None:
+        raise DeckError("Run command before simulation box is defined")
+    if sim.dt is None:
+        raise DeckError("Run command without a timestep (set units or timestep)")
+    if upto:
+        nsteps = nsteps - sim.ntimestep
+        if nsteps < 0:
+            raise DeckError("Invalid run command upto value")
+    chunks = [nsteps] if not every else [every] * (nsteps // every) + ([nsteps % every] if nsteps % every else [])
+    for k, chunk in enumerate(chunks):
+        run_chunk(sim, chunk)
+        if every and ctx is not None:
+            for text in commands:
+                ctx.one(text)
+
+
+def run_chunk(sim, nsteps):
+    from ..io.schedule import OutputSchedule
+
+    sim.init_run()
+    integrator = Verlet(sim)
+    sim.firststep = sim.ntimestep
+    sim.laststep = sim.ntimestep + nsteps
+    sim.run_start = time.perf_counter()
+    integrator.setup()
+    out = OutputSchedule(sim)
+    out.setup()
+    t0 = time.perf_counter()
+    check = sim.stability_check
+    for _ in range(nsteps):
+        integrator.step()
+        check(integrator)
+        out.maybe_write()
+    loop = time.perf_counter() - t0
+    out.finish(loop, nsteps, integrator)

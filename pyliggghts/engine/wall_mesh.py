@@ -1,0 +1,313 @@
+"""Contact of spheres with triangle meshes (fix wall/gran mesh), with LIGGGHTS' face, edge and
+corner resolution and per-atom contact history keyed by triangle.
+
+Contacts of atom i live in slots ``partner[i, s]`` (triangle index or -1) with history
+``hist[i, s]``.  Each step every slot is unmarked, the triangles are visited in order, and a
+contact found again keeps its slot; a new face contact whose coplanar neighbour already holds a
+contact this step is dropped (one contact across a flat seam), and otherwise takes over the
+history of a coplanar neighbour's slot, so the shear spring survives rolling across the seam.
+Unmarked slots are freed at the end of the step.
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .wall_primitive import wall_contact
+
+SMALL = 1.0e-10
+LARGE = 1.0e6
+
+
+@njit(cache=True)
+def _dist(px, py, pz, qx, qy, qz):
+    dx = qx - px
+    dy = qy - py
+    dz = qz - pz
+    return math.sqrt(dx * dx + dy * dy + dz * dz), dx, dy, dz
+
+
+@njit(cache=True)
+def _edge(nodes, ev, el, ea, ca, t, k, p):
+    """Closest point on edge k (or its end corners); returns (dist, dx, dy, dz, b0, b1, b2)."""
+    ip = (k + 1) % 3
+    ipp = (k + 2) % 3
+    b = np.zeros(3)
+    n = nodes[t, k]
+    s = (p[0] - n[0]) * ev[t, k, 0] + (p[1] - n[1]) * ev[t, k, 1] + (p[2] - n[2]) * ev[t, k, 2]
+    if s < -SMALL:
+        if not ca[t, k]:
+            return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
+        d, dx, dy, dz = _dist(p[0], p[1], p[2], n[0], n[1], n[2])
+        b[k] = 1.0
+    elif s > el[t, k] + SMALL:
+        if not ca[t, ip]:
+            return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
+        m = nodes[t, ip]
+        d, dx, dy, dz = _dist(p[0], p[1], p[2], m[0], m[1], m[2])
+        b[ip] = 1.0
+    else:
+        if not ea[t, k]:
+            return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
+        cx = n[0] + s * ev[t, k, 0]
+        cy = n[1] + s * ev[t, k, 1]
+        cz = n[2] + s * ev[t, k, 2]
+        d, dx, dy, dz = _dist(p[0], p[1], p[2], cx, cy, cz)
+        b[ipp] = 0.0
+        b[k] = 1.0 - s / el[t, k]
+        b[ip] = 1.0 - b[k]
+    return d, dx, dy, dz, b[0], b[1], b[2]
+
+
+@njit(cache=True)
+def _corner(nodes, ev, el, ea, ca, t, k, obtuse, p):
+    ip = (k + 1) % 3
+    ipp = (k + 2) % 3
+    b = np.zeros(3)
+    n = nodes[t, k]
+    if obtuse:
+        tp0 = p[0] - n[0]
+        tp1 = p[1] - n[1]
+        tp2 = p[2] - n[2]
+        s = tp0 * ev[t, ipp, 0] + tp1 * ev[t, ipp, 1] + tp2 * ev[t, ipp, 2]
+        if s < SMALL:
+            if s > -el[t, ipp]:
+                if not ea[t, ipp]:
+                    return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
+                cx = n[0] + s * ev[t, ipp, 0]
+                cy = n[1] + s * ev[t, ipp, 1]
+                cz = n[2] + s * ev[t, ipp, 2]
+                b[ip] = 0.0
+                b[k] = 1.0 + s / el[t, ipp]
+                b[ipp] = 1.0 - b[k]
+                d, dx, dy, dz = _dist(p[0], p[1], p[2], cx, cy, cz)
+                return d, dx, dy, dz, b[0], b[1], b[2]
+            if not ca[t, ipp]:
+                return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
+            b[ipp] = 1.0
+            m = nodes[t, ipp]
+            d, dx, dy, dz = _dist(p[0], p[1], p[2], m[0], m[1], m[2])
+            return d, dx, dy, dz, b[0], b[1], b[2]
+        s = tp0 * ev[t, k, 0] + tp1 * ev[t, k, 1] + tp2 * ev[t, k, 2]
+        if s > -SMALL:
+            if s < el[t, k]:
+                if not ea[t, k]:
+                    return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
+                cx = n[0] + s * ev[t, k, 0]
+                cy = n[1] + s * ev[t, k, 1]
+                cz = n[2] + s * ev[t, k, 2]
+                b[ipp] = 0.0
+                b[k] = 1.0 - s / el[t, k]
+                b[ip] = 1.0 - b[k]
+                d, dx, dy, dz = _dist(p[0], p[1], p[2], cx, cy, cz)
+                return d, dx, dy, dz, b[0], b[1], b[2]
+            if not ca[t, ip]:
+                return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
+            b[ip] = 1.0
+            m = nodes[t, ip]
+            d, dx, dy, dz = _dist(p[0], p[1], p[2], m[0], m[1], m[2])
+            return d, dx, dy, dz, b[0], b[1], b[2]
+    if not ca[t, k]:
+        return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
+    b[k] = 1.0
+    d, dx, dy, dz = _dist(p[0], p[1], p[2], n[0], n[1], n[2])
+    return d, dx, dy, dz, b[0], b[1], b[2]
+
+
+@njit(cache=True)
+def resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ca, t, p, r):
+    """Gap between sphere (p, r) and triangle t, the vector from the centre to the closest point,
+    barycentric weights of that point, and whether it lies on the face (bary sign 7)."""
+    n0 = nodes[t, 0]
+    a0 = p[0] - n0[0]
+    a1 = p[1] - n0[1]
+    a2 = p[2] - n0[2]
+    a = a0 * ev[t, 0, 0] + a1 * ev[t, 0, 1] + a2 * ev[t, 0, 2]
+    bb = a0 * ev[t, 2, 0] + a1 * ev[t, 2, 1] + a2 * ev[t, 2, 2]
+    c = ev[t, 0, 0] * ev[t, 2, 0] + ev[t, 0, 1] * ev[t, 2, 1] + ev[t, 0, 2] * ev[t, 2, 2]
+    one_min_csqr = 1.0 - c * c
+    b1 = (a - bb * c) / (el[t, 0] * one_min_csqr)
+    b2 = (a * c - bb) / (el[t, 2] * one_min_csqr)
+    b0 = 1.0 - b1 - b2
+    tol = -1e-8 / (2.0 * rbound[t])
+    sign = int(b0 > tol) + 2 * int(b1 > tol) + 4 * int(b2 > tol)
+    ob = obtuse[t]
+    if sign == 7:
+        dnorm = normal[t, 0] * a0 + normal[t, 1] * a1 + normal[t, 2] * a2
+        cx = p[0] - normal[t, 0] * dnorm
+        cy = p[1] - normal[t, 1] * dnorm
+        cz = p[2] - normal[t, 2] * dnorm
+        d, dx, dy, dz = _dist(p[0], p[1], p[2], cx, cy, cz)
+        return d - r, dx, dy, dz, b0, b1, b2, True
+    if sign == 1:
+        d, dx, dy, dz, b0, b1, b2 = _corner(nodes, ev, el, ea, ca, t, 0, ob == 0, p)
+    elif sign == 2:
+        d, dx, dy, dz, b0, b1, b2 = _corner(nodes, ev, el, ea, ca, t, 1, ob == 1, p)
+    elif sign == 4:
+        d, dx, dy, dz, b0, b1, b2 = _corner(nodes, ev, el, ea, ca, t, 2, ob == 2, p)
+    elif sign == 3:
+        d, dx, dy, dz, b0, b1, b2 = _edge(nodes, ev, el, ea, ca, t, 0, p)
+    elif sign == 5:
+        d, dx, dy, dz, b0, b1, b2 = _edge(nodes, ev, el, ea, ca, t, 2, p)
+    elif sign == 6:
+        d, dx, dy, dz, b0, b1, b2 = _edge(nodes, ev, el, ea, ca, t, 1, p)
+    else:
+        d, dx, dy, dz = LARGE, 0.0, 0.0, 0.0
+    return d - r, dx, dy, dz, b0, b1, b2, False
+
+
+@njit(cache=True)
+def _find_slot(partner, i, t):
+    for s in range(partner.shape[1]):
+        if partner[i, s] == t:
+            return s
+    return -1
+
+
+@njit(cache=True)
+def _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx):
+    for s in range(partner.shape[1]):
+        o = partner[i, s]
+        if o >= 0 and o != t and keep[i, s]:
+            for q in range(cp_ptr[t], cp_ptr[t + 1]):
+                if cp_idx[q] == o:
+                    return True
+    return False
+
+
+@njit(cache=True)
+def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
+                      cand_ptr, cand_idx, x, v, omega, radius, rmass, atype, mask, groupbit,
+                      f, torque, partner, keep, hist, flags, mat, char_vel, wall_type, dt,
+                      update_history, f_tri, f_total, torque_total, p_ref, radius_add, fn_slot):
+    """Forces of one mesh on the atoms listed per triangle in ``cand_ptr``/``cand_idx``.
+
+    Returns -1 on success, or the index of an atom that needed more contact slots than
+    ``partner`` has (the caller grows the slot arrays and repeats the step's mesh force).
+    ``radius_add[i, s]`` enlarges atom i for the contact in slot s (multicontact; empty when
+    unused); ``fn_slot[i, s]`` receives that contact's normal force when it has rows.
+    """
+    nslot = partner.shape[1]
+    use_add = radius_add.shape[0] > 0
+    store_fn = fn_slot.shape[0] > 0
+    keep[:, :] = False
+    if store_fn:
+        fn_slot[:, :] = 0.0
+    p = np.empty(3)
+    vw = np.empty(3)
+    for t in range(nodes.shape[0]):
+        for q in range(cand_ptr[t], cand_ptr[t + 1]):
+            i = cand_idx[q]
+            if (mask[i] & groupbit) == 0:
+                continue
+            p[0] = x[i, 0]
+            p[1] = x[i, 1]
+            p[2] = x[i, 2]
+            s = _find_slot(partner, i, t)
+            radi = radius[i]
+            if use_add and s >= 0:
+                radi += radius_add[i, s]
+            gap, dx, dy, dz, b0, b1, b2, face = resolve_tri_sphere(
+                nodes, ev, el, normal, rbound, obtuse, ea, ca, t, p, radi)
+            if gap > 0.0:
+                continue
+            if s < 0:
+                if face and _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx):
+                    continue
+                s = _find_slot(partner, i, -1)
+                if s < 0:
+                    return i
+                partner[i, s] = t
+                for d in range(hist.shape[2]):
+                    hist[i, s, d] = 0.0
+                if face:
+                    # take over the shear of a coplanar neighbour's contact (rolling over a seam)
+                    for s2 in range(nslot):
+                        o = partner[i, s2]
+                        if o >= 0 and o != t:
+                            for qq in range(cp_ptr[t], cp_ptr[t + 1]):
+                                if cp_idx[qq] == o:
+                                    for d in range(hist.shape[2]):
+                                        hist[i, s, d] = hist[i, s2, d]
+            keep[i, s] = True
+            for d in range(3):
+                vw[d] = b0 * node_vel[t, 0, d] + b1 * node_vel[t, 1, d] + b2 * node_vel[t, 2, d]
+            Fx, Fy, Fz, t1, t2, t3, _a, _b, _c, Fn = wall_contact(
+                flags, mat, char_vel, atype[i], wall_type, radi, -gap, -dx, -dy, -dz,
+                v[i], omega[i], vw, rmass[i], hist[i], s, dt, update_history)
+            # the force on the mesh is what the atom's force changed by, as LIGGGHTS measures it
+            f0 = f[i, 0]
+            f1 = f[i, 1]
+            f2 = f[i, 2]
+            f[i, 0] += Fx
+            f[i, 1] += Fy
+            f[i, 2] += Fz
+            torque[i, 0] += t1
+            torque[i, 1] += t2
+            torque[i, 2] += t3
+            fm0 = -(f[i, 0] - f0)
+            fm1 = -(f[i, 1] - f1)
+            fm2 = -(f[i, 2] - f2)
+            f_tri[t, 0] += fm0
+            f_tri[t, 1] += fm1
+            f_tri[t, 2] += fm2
+            f_total[0] += fm0
+            f_total[1] += fm1
+            f_total[2] += fm2
+            # torque about the reference point, applied at the contact point
+            rx = x[i, 0] + dx - p_ref[0]
+            ry = x[i, 1] + dy - p_ref[1]
+            rz = x[i, 2] + dz - p_ref[2]
+            torque_total[0] += ry * fm2 - rz * fm1
+            torque_total[1] += rz * fm0 - rx * fm2
+            torque_total[2] += rx * fm1 - ry * fm0
+            if store_fn:
+                fn_slot[i, s] = Fn
+    for i in range(partner.shape[0]):
+        for s in range(nslot):
+            if not keep[i, s]:
+                partner[i, s] = -1
+    return -1
+
+
+@njit(cache=True)
+def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin):
+    """Per triangle, the atoms within radius + skin of it (all edges and corners counted)."""
+    ntri = nodes.shape[0]
+    ea = np.ones((ntri, 3), dtype=np.bool_)
+    counts = np.zeros(ntri + 1, dtype=np.int64)
+    buf = np.empty(max(n * 4, 16), dtype=np.int64)
+    tri_of = np.empty(max(n * 4, 16), dtype=np.int64)
+    m = 0
+    p = np.empty(3)
+    for t in range(ntri):
+        cx = (nodes[t, 0, 0] + nodes[t, 1, 0] + nodes[t, 2, 0]) / 3.0
+        cy = (nodes[t, 0, 1] + nodes[t, 1, 1] + nodes[t, 2, 1]) / 3.0
+        cz = (nodes[t, 0, 2] + nodes[t, 1, 2] + nodes[t, 2, 2]) / 3.0
+        for i in range(n):
+            reach = radius[i] + skin
+            ddx = x[i, 0] - cx
+            ddy = x[i, 1] - cy
+            ddz = x[i, 2] - cz
+            lim = rbound[t] + reach
+            if ddx * ddx + ddy * ddy + ddz * ddz > lim * lim:
+                continue
+            p[0] = x[i, 0]
+            p[1] = x[i, 1]
+            p[2] = x[i, 2]
+            gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t, p, radius[i])[0]
+            if gap <= skin:
+                if m == buf.shape[0]:
+                    nb = np.empty(2 * m, dtype=np.int64)
+                    nb[:m] = buf[:m]
+                    buf = nb
+                    nt = np.empty(2 * m, dtype=np.int64)
+                    nt[:m] = tri_of[:m]
+                    tri_of = nt
+                buf[m] = i
+                tri_of[m] = t
+                m += 1
+                counts[t + 1] += 1
+    ptr = np.cumsum(counts)
+    return ptr, buf[:m].copy()

@@ -1,0 +1,118 @@
+"""Base classes of fix and compute styles.
+
+A fix takes part in the time step through the hooks it defines; the simulation calls, for each
+hook, only the fixes that override it, in the order the fixes were defined (LIGGGHTS' Modify):
+
+    setup_pre_force / setup         once per run, around the setup force computation
+    initial_integrate               first half of velocity Verlet
+    post_integrate
+    pre_neighbor                    only on steps that rebuild the neighbour list
+    pre_force                       after force_clear, before the pair force (multicontact)
+    post_force                      walls, gravity, … in deck order
+    final_integrate                 second half of velocity Verlet
+    end_of_step                     ave/time, check/timestep/gran, …
+
+``scalar()``/``vector(i)`` (i is 1-based) answer ``f_ID`` / ``f_ID[i]`` references.
+"""
+
+HOOKS = (
+    "setup_pre_force",
+    "setup",
+    "initial_integrate",
+    "post_integrate",
+    "pre_neighbor",
+    "pre_force",
+    "post_force",
+    "final_integrate",
+    "end_of_step",
+)
+
+
+class Fix:
+    style_name = None
+    # how many values f_ID[i] can take (0 = none), and whether f_ID alone is a scalar
+    size_vector = 0
+    has_scalar = False
+
+    def __init__(self, sim, cmd):
+        if len(cmd.args) < 3:
+            raise cmd.illegal()
+        self.sim = sim
+        self.cmd = cmd
+        self.id = cmd.args[0]
+        self.group = cmd.args[1]
+        self.groupbit = sim.group_bit(self.group, cmd)
+        self.args = list(cmd.args[3:])
+
+    def overrides(self, hook):
+        return getattr(type(self), hook) is not getattr(Fix, hook)
+
+    # hooks (no-ops unless a style overrides them)
+    def init(self):
+        pass
+
+    def setup_pre_force(self):
+        pass
+
+    def setup(self):
+        pass
+
+    def initial_integrate(self):
+        pass
+
+    def post_integrate(self):
+        pass
+
+    def pre_neighbor(self):
+        pass
+
+    def pre_force(self):
+        pass
+
+    def post_force(self):
+        pass
+
+    def final_integrate(self):
+        pass
+
+    def end_of_step(self):
+        pass
+
+    def unfix(self):
+        """Called when the fix is removed (``unfix``) or the simulation is cleared."""
+
+    def close(self):
+        """Flush and close any file this fix writes (also on error)."""
+
+    # values for f_ID references
+    def scalar(self):
+        raise self.cmd.error(f"Fix {self.id} does not compute a scalar")
+
+    def vector(self, i):
+        raise self.cmd.error(f"Fix {self.id} does not compute a vector")
+
+
+class Compute:
+    style_name = None
+    size_vector = 0
+    has_scalar = False
+
+    def __init__(self, sim, cmd):
+        if len(cmd.args) < 3:
+            raise cmd.illegal()
+        self.sim = sim
+        self.cmd = cmd
+        self.id = cmd.args[0]
+        self.group = cmd.args[1]
+        self.groupbit = sim.group_bit(self.group, cmd)
+        self.args = list(cmd.args[3:])
+
+    def modify(self, cmd, words):
+        """compute_modify keywords; unknown ones are a user error."""
+        raise cmd.error(f"Illegal compute_modify command: {' '.join(words)}")
+
+    def scalar(self):
+        raise self.cmd.error(f"Compute {self.id} does not compute a scalar")
+
+    def vector(self, i):
+        raise self.cmd.error(f"Compute {self.id} does not compute a vector")

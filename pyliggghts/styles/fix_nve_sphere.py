@@ -1,0 +1,30 @@
+"""fix nve/sphere: constant-energy integration of translation and rotation of spheres."""
+
+from ..engine.integrate import nve_sphere_final, nve_sphere_initial
+from ..registry import style
+from .base import Fix
+
+
+@style("fix", "nve/sphere")
+class FixNVESphere(Fix):
+    def __init__(self, sim, cmd):
+        super().__init__(sim, cmd)
+        if self.args:
+            if self.args[0] == "update" and len(self.args) == 2 and self.args[1] == "dipole":
+                raise cmd.error("Fix nve/sphere update dipole is not supported by pyliggghts")
+            raise cmd.error("Illegal fix nve/sphere command")
+        if sim.atom_style not in ("sphere", "granular"):
+            raise cmd.error("Fix nve/sphere requires atom style sphere")
+
+    def init(self):
+        self.dtv = self.sim.dt
+        self.dtf = 0.5 * self.sim.dt
+
+    def initial_integrate(self):
+        a = self.sim.atoms
+        nve_sphere_initial(a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.mask, self.groupbit,
+                           self.dtv, self.dtf)
+
+    def final_integrate(self):
+        a = self.sim.atoms
+        nve_sphere_final(a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.mask, self.groupbit, self.dtf)

@@ -1,0 +1,214 @@
+"""fix wall/gran: granular walls, either analytic (``primitive``) or triangle meshes (``mesh``),
+with the same contact models as ``pair_style gran``."""
+
+import numpy as np
+
+from ..engine import materials
+from ..engine.models.granular_args import parse_model_words
+from ..engine.wall_mesh import mesh_candidates, wall_mesh_compute
+from ..engine.wall_primitive import CYLINDER, PLANE, wall_primitive_compute
+from ..registry import style
+from .base import Fix
+
+# primitive wall styles: name -> (kind, axis, number of parameters)
+PRIMITIVES = {
+    "xplane": (PLANE, 0, 1),
+    "yplane": (PLANE, 1, 1),
+    "zplane": (PLANE, 2, 1),
+    "xcylinder": (CYLINDER, 0, 3),
+    "ycylinder": (CYLINDER, 1, 3),
+    "zcylinder": (CYLINDER, 2, 3),
+}
+
+_EMPTY1 = np.zeros(0)
+_EMPTY2 = np.zeros((0, 0))
+
+
+class MeshContacts:
+    """Per-atom contact slots of one mesh wall (triangle index, mark, history)."""
+
+    def __init__(self, fix_mesh, dnum, natoms, nslot=4):
+        self.fix_mesh = fix_mesh
+        self.mesh = fix_mesh.mesh
+        self.dnum = max(dnum, 1)
+        self.partner = -np.ones((natoms, nslot), dtype=np.int64)
+        self.keep = np.zeros((natoms, nslot), dtype=np.bool_)
+        self.hist = np.zeros((natoms, nslot, self.dnum))
+        self.cand_ptr = np.zeros(self.mesh.ntri + 1, dtype=np.int64)
+        self.cand_idx = np.zeros(0, dtype=np.int64)
+        # multicontact hooks (per slot), empty unless a multicontact fix sets them
+        self.radius_add = _EMPTY2
+        self.fn_slot = _EMPTY2
+
+    def grow_slots(self):
+        n, s = self.partner.shape
+        self.partner = np.concatenate([self.partner, -np.ones((n, s), dtype=np.int64)], axis=1)
+        self.keep = np.concatenate([self.keep, np.zeros((n, s), dtype=np.bool_)], axis=1)
+        self.hist = np.concatenate([self.hist, np.zeros((n, s, self.dnum))], axis=1)
+
+    def resize_atoms(self, keep_rows):
+        """Follow an atom removal (``keep_rows`` boolean) or an append (longer state)."""
+        self.partner = self.partner[keep_rows]
+        self.keep = self.keep[keep_rows]
+        self.hist = self.hist[keep_rows]
+
+    def ensure_atoms(self, n):
+        extra = n - self.partner.shape[0]
+        if extra > 0:
+            s = self.partner.shape[1]
+            self.partner = np.concatenate([self.partner, -np.ones((extra, s), dtype=np.int64)])
+            self.keep = np.concatenate([self.keep, np.zeros((extra, s), dtype=np.bool_)])
+            self.hist = np.concatenate([self.hist, np.zeros((extra, s, self.dnum))])
+
+
+@style("fix", "wall/gran")
+class FixWallGran(Fix):
+    def __init__(self, sim, cmd):
+        super().__init__(sim, cmd)
+        w = self.args
+        self.model, i = parse_model_words(w, 0, cmd, f"Fix wall/gran (id {self.id})")
+        self.primitive = None
+        self.meshes = []
+        meshwall = None
+        n_meshes = 0
+        while i < len(w):
+            key = w[i]
+            if key == "primitive":
+                if meshwall is True:
+                    raise self.fix_error("'mesh' and 'primitive' are incompatible, choose either of them")
+                meshwall = False
+                if i + 1 >= len(w) or w[i + 1] != "type":
+                    raise self.fix_error("expecting keyword 'type'")
+                self.wall_type = self._int(w, i + 2)
+                if self.wall_type < 1 or self.wall_type > sim.ntypes:
+                    raise self.fix_error("1 <= type <= max type as defined in create_box'")
+                if i + 3 >= len(w):
+                    raise self.fix_error("not enough arguments for primitive wall")
+                name = w[i + 3]
+                if name not in PRIMITIVES:
+                    raise self.fix_error("unknown primitive wall style")
+                kind, axis, nparam = PRIMITIVES[name]
+                if len(w) - (i + 4) < nparam:
+                    raise self.fix_error("not enough arguments for primitive wall")
+                params = np.array([self._num(w, i + 4 + k) for k in range(nparam)])
+                self.primitive = (kind, axis, params, name)
+                i += 4 + nparam
+            elif key == "mesh":
+                meshwall = True
+                i += 1
+            elif key == "n_meshes":
+                if meshwall is not True:
+                    raise self.fix_error("have to use keyword 'mesh' before using 'n_meshes'")
+                n_meshes = self._int(w, i + 1)
+                if n_meshes < 1:
+                    raise self.fix_error("'n_meshes' > 0 required")
+                i += 2
+            elif key == "meshes":
+                if meshwall is not True:
+                    raise self.fix_error("have to use keyword 'mesh' before using 'meshes'")
+                if n_meshes == 0:
+                    raise self.fix_error("have to define 'n_meshes' before 'meshes'")
+                if len(w) < i + 1 + n_meshes:
+                    raise self.fix_error("not enough arguments")
+                for k in range(1, n_meshes + 1):
+                    fm = sim.find_fix(w[i + k])
+                    if fm is None:
+                        raise self.fix_error("could not find fix mesh id you provided")
+                    if not fm.style_name.startswith("mesh/surface"):
+                        raise self.fix_error("the fix belonging to the id you provided is not of type mesh")
+                    self.meshes.append(fm)
+                i += 1 + n_meshes
+            else:
+                raise self.fix_error(f"unknown keyword {key}")
+        if meshwall is None:
+            raise self.fix_error("Need to use define style 'mesh' or 'primitive'")
+        if meshwall and not self.meshes:
+            raise self.fix_error("have to define 'n_meshes' and 'meshes'")
+        self.contacts = [MeshContacts(fm, self.model.history_values, sim.atoms.n) for fm in self.meshes]
+        self.hist = np.zeros((sim.atoms.n, max(self.model.history_values, 1)))
+        # multicontact hooks for primitive walls (per atom)
+        self.radius_add = _EMPTY1
+        self.fn_out = _EMPTY1
+
+    # --- argument helpers (LIGGGHTS' fix error wording) ------------------------------------------
+    def fix_error(self, text):
+        return self.cmd.error(f"Fix wall/gran (id {self.id}): {text}")
+
+    def _num(self, w, i):
+        if i >= len(w):
+            raise self.fix_error("not enough arguments")
+        try:
+            return float(w[i])
+        except ValueError:
+            raise self.cmd.error(
+                f"Expected floating point parameter instead of '{w[i]}' in input script or data file") from None
+
+    def _int(self, w, i):
+        if i >= len(w):
+            raise self.fix_error("not enough arguments")
+        try:
+            return int(w[i])
+        except ValueError:
+            raise self.cmd.error(
+                f"Expected integer parameter instead of '{w[i]}' in input script or data file") from None
+
+    # --- run --------------------------------------------------------------------------------------
+    def init(self):
+        sim = self.sim
+        caller = f"model {self.model.normal}"
+        self.mat = materials.mix(sim, sim.ntypes, self.model.normal, self.model.tangential, caller)
+        self.char_vel = materials.characteristic_velocity(sim, caller) if self.model.normal == "hooke" else 0.0
+        self.flags = self.model.flags()
+        n = sim.atoms.n
+        if self.hist.shape[0] < n:
+            self.hist = np.concatenate([self.hist, np.zeros((n - self.hist.shape[0], self.hist.shape[1]))])
+        for c in self.contacts:
+            c.ensure_atoms(n)
+
+    def atoms_removed(self, keep):
+        self.hist = self.hist[keep]
+        for c in self.contacts:
+            c.resize_atoms(keep)
+
+    def pre_neighbor(self):
+        a = self.sim.atoms
+        for c in self.contacts:
+            m = c.mesh
+            c.cand_ptr, c.cand_idx = mesh_candidates(m.nodes, m.edge_vec, m.edge_len, m.normal, m.rbound,
+                                                     m.obtuse, a.x, a.radius, a.n, self.sim.neighbor_skin)
+            m.nodes_last_rebuild = m.nodes.copy()
+            # an atom can touch at most the triangles it is a candidate of: size the slots for that
+            if len(c.cand_idx):
+                most = int(np.bincount(c.cand_idx, minlength=a.n).max())
+                while c.partner.shape[1] < 2 * most:  # stale slots free only at step end
+                    c.grow_slots()
+
+    def setup(self):
+        self.pre_neighbor()
+        self.post_force()
+
+    def post_force(self):
+        sim = self.sim
+        a = sim.atoms
+        update = not sim.setupflag
+        if self.primitive is not None:
+            kind, axis, params, _ = self.primitive
+            wall_primitive_compute(kind, axis, params, a.x, a.v, a.omega, a.radius, a.rmass, a.type,
+                                   a.mask, self.groupbit, a.f, a.torque, self.hist, self.flags, self.mat,
+                                   self.char_vel, self.wall_type, sim.dt, update, self.radius_add,
+                                   self.fn_out)
+        for c in self.contacts:
+            m = c.mesh
+            wall_type = c.fix_mesh.atom_type_wall
+            if wall_type > sim.ntypes:
+                raise self.cmd.error(f"Fix mesh/surface (id {c.fix_mesh.id}): type {wall_type} is larger "
+                                     f"than the number of atom types")
+            bad = wall_mesh_compute(m.nodes, m.node_velocity, m.edge_vec, m.edge_len, m.normal, m.rbound,
+                                    m.obtuse, m.edge_active, m.corner_active, m.coplanar_ptr,
+                                    m.coplanar_idx, c.cand_ptr, c.cand_idx, a.x, a.v, a.omega, a.radius,
+                                    a.rmass, a.type, a.mask, self.groupbit, a.f, a.torque, c.partner,
+                                    c.keep, c.hist, self.flags, self.mat, self.char_vel, wall_type,
+                                    sim.dt, update, m.f_tri, m.f_total, m.torque_total,
+                                    c.fix_mesh.reference_point, c.radius_add, c.fn_slot)
+            if bad >= 0:
+                raise RuntimeError(f"mesh contact slots of atom {bad} overflowed")

@@ -1,0 +1,88 @@
+"""pair_style gran: granular sphere-sphere contacts composed from sub-models."""
+
+import numpy as np
+
+from ..engine import materials
+from ..engine.models.granular_args import parse_model_words
+from ..engine.neighbor import PairList
+from ..engine.pair_contact import pair_gran_compute
+from ..registry import command, style
+
+_EMPTY_ADD = np.zeros((0, 2))
+_EMPTY_FN = np.zeros(0)
+
+
+@style("pair", "gran")
+class PairGran:
+    def __init__(self, sim, cmd):
+        self.sim = sim
+        self.cmd = cmd
+        words = list(cmd.args[1:])
+        if not words:
+            raise cmd.error("Illegal pair_style gran command: expecting keyword 'model'")
+        self.model, end = parse_model_words(words, 0, cmd, "pair gran")
+        if end != len(words):
+            raise cmd.error(f"Illegal pair_style gran command: unknown keyword '{words[end]}'")
+        self.coeff_set = False
+        self.list = PairList(self.model.history_values)
+        self.mat = None
+        self.char_vel = 0.0
+        # multicontact hooks: per-pair radius corrections and normal forces (set by the fix)
+        self.radius_add = _EMPTY_ADD
+        self.fn_out = _EMPTY_FN
+
+    @property
+    def contact_distance_factor(self):
+        # the deck's neigh_modify contact_distance_factor, widened by a model that needs
+        # partners that do not touch yet (multicontact)
+        return max(self.sim.contact_distance_factor, getattr(self, "model_distance_factor", 1.0))
+
+    def init(self):
+        sim = self.sim
+        if not self.coeff_set:
+            raise self.cmd.error("All pair coeffs are not set")
+        caller = f"model {self.model.normal}"
+        self.mat = materials.mix(sim, sim.ntypes, self.model.normal, self.model.tangential, caller)
+        if self.model.normal == "hooke":
+            self.char_vel = materials.characteristic_velocity(sim, caller)
+        self.flags = self.model.flags()
+
+    def rebuild(self):
+        self.list.rebuild(self.sim.atoms, self.sim.neighbor_skin, self.contact_distance_factor)
+
+    def compute(self, update_history):
+        a = self.sim.atoms
+        lst = self.list
+        pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, a.f, a.torque,
+                          lst.pi, lst.pj, lst.hist, self.flags, self.mat, self.char_vel,
+                          self.sim.dt, update_history, self.radius_add, self.fn_out)
+
+
+@command("pair_coeff")
+def pair_coeff(ctx, cmd):
+    sim = ctx.sim
+    if sim.box is None:
+        raise cmd.error("Pair_coeff command before simulation box is defined")
+    if sim.pair is None:
+        raise cmd.error("Pair_coeff command before pair_style is defined")
+    if len(cmd.args) != 2:
+        raise cmd.error("Incorrect args for pair coefficients")
+    for word in cmd.args:
+        if word != "*":
+            try:
+                t = int(word)
+            except ValueError:
+                raise cmd.error("Incorrect args for pair coefficients") from None
+            if not 1 <= t <= sim.ntypes:
+                raise cmd.error("Incorrect args for pair coefficients")
+    sim.pair.coeff_set = True
+
+
+@command("pair_style")
+def pair_style(ctx, cmd):
+    from ..registry import lookup_style
+
+    if not cmd.args:
+        raise cmd.illegal()
+    cls = lookup_style("pair", cmd.args[0], cmd)
+    ctx.sim.pair = cls(ctx.sim, cmd)
