@@ -1,0 +1,96 @@
+"""fix multicontact/halfspace: the multicontact model of Brodu et al. (2015).
+
+    fix ID group multicontact/halfspace [geometric_prefactor gamma] [contact_property_cutOff d]
+                                         [max_penetration_ratio mpr]
+
+The keywords may come in any order; a repeated keyword keeps its last value.  LIGGGHTS 3.8 knows
+only ``geometric_prefactor``; the other two follow the newer manual (docs/multicontact.md gives
+their definitions).  With neither of them the model is exactly LIGGGHTS 3.8's.
+
+The checks that need the rest of the deck (a granular pair style with ``surface multicontact``,
+the same surface model on every ``fix wall/gran``, Young's modulus and Poisson's ratio) run in
+``init()`` at the start of a run; their messages still name this fix's line.  The sums themselves
+are ``pyliggghts.engine.multicontact``.
+"""
+
+import re
+
+from ..engine import materials
+from ..errors import DeckError
+from ..registry import style
+from .base import Fix
+
+DEFAULT_GAMMA = 1.125
+
+# what LIGGGHTS' numeric() accepts in a word, and what atof() then reads of it
+_NUMERIC_CHARS = re.compile(r"[0-9eE.+\-]+\r?")
+_ATOF_PREFIX = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
+
+
+def numeric(word, cmd):
+    """A floating point parameter the way LIGGGHTS reads one (force->numeric)."""
+    if not _NUMERIC_CHARS.fullmatch(word):
+        raise cmd.error("Expected floating point parameter in input script or data file")
+    found = _ATOF_PREFIX.match(word)
+    return float(found.group(0)) if found else 0.0
+
+
+@style("fix", "multicontact/halfspace")
+class FixMultiContactHalfSpace(Fix):
+    def __init__(self, sim, cmd):
+        super().__init__(sim, cmd)
+        self.gamma = DEFAULT_GAMMA
+        self.cutoff = None  # contact_property_cutOff; None: LIGGGHTS 3.8's range
+        self.mpr = 1.0  # max_penetration_ratio; 1: the standard model
+        words = self.args
+        i = 0
+        while i < len(words):
+            key = words[i]
+            if key not in ("geometric_prefactor", "contact_property_cutOff", "max_penetration_ratio"):
+                raise self.fix_error(f"unknown keyword or wrong keyword order: {key}")
+            if i + 2 > len(words):
+                raise self.fix_error(f"not enough arguments for keyword '{key}'")
+            value = numeric(words[i + 1], cmd)
+            if key == "geometric_prefactor":
+                if value <= 0.0:
+                    raise self.fix_error("geometric_prefactor > 0 required")
+                self.gamma = value
+            elif key == "contact_property_cutOff":
+                if value <= 0.0:
+                    raise self.fix_error("contact_property_cutOff > 0 required")
+                self.cutoff = value
+            else:
+                if not 0.0 <= value <= 1.0:
+                    raise self.fix_error("0 <= max_penetration_ratio <= 1 required")
+                self.mpr = value
+            i += 2
+        # per-type material of the particle that deforms (index 0 unused), read in init()
+        self.youngs = None
+        self.poisson = None
+
+    def fix_error(self, text):
+        return self.cmd.error(f"Fix {self.style_name} (id {self.id}): {text}")
+
+    @property
+    def standard(self):
+        """True when the model is LIGGGHTS 3.8's (no cutoff keyword, mpr = 1)."""
+        return self.cutoff is None and self.mpr >= 1.0
+
+    def init(self):
+        sim = self.sim
+        pair = sim.pair
+        if pair is None or "gran" not in (getattr(pair, "style_name", None) or ""):
+            raise self.fix_error("Please use a granular pair style before using this fix")
+        if getattr(getattr(pair, "model", None), "surface", None) != "multicontact":
+            raise self.fix_error("Surface model is not multicontact")
+        for wall in sim.fixes_of_style("wall/gran"):
+            if getattr(getattr(wall, "model", None), "surface", None) != "multicontact":
+                raise self.fix_error("Surface model of wall is not multicontact")
+        ntypes = sim.ntypes
+        caller = self.style_name
+        try:
+            self.youngs = materials.require(sim, "youngsModulus", caller).per_type(ntypes, caller)
+            self.poisson = materials.require(sim, "poissonsRatio", caller).per_type(ntypes, caller)
+        except DeckError as err:
+            # the message is LIGGGHTS'; the place, unless known better, is this fix's line
+            raise err.located(self.cmd.file, self.cmd.line) from None
