@@ -6,6 +6,7 @@ force and ``f_ID[4..6]`` the total torque about the reference point.
 
 import math
 import os
+import warnings
 
 import meshio
 import numpy as np
@@ -19,7 +20,10 @@ def read_stl(path, cmd):
     if not os.path.exists(path):
         raise cmd.error(f"Cannot open mesh file {path}")
     try:
-        data = meshio.read(path, file_format="stl")
+        with warnings.catch_warnings():
+            # meshio probes an ASCII file as binary first, which overflows a header count
+            warnings.simplefilter("ignore", RuntimeWarning)
+            data = meshio.read(path, file_format="stl")
     except Exception as exc:  # meshio raises several types for malformed files
         raise cmd.error(f"Cannot read STL file {path}: {exc}") from None
     tris = [c.data for c in data.cells if c.type == "triangle"]
