@@ -81,8 +81,8 @@ def _boolean(ctx, text):
         # LIGGGHTS: true if a fix property/global of that name exists
         if len(text) < 11:
             raise DeckError("Illegal if command, length of argument too short")
-        has = getattr(ctx.sim, "has_fix_property", None)
-        return 1.0 if callable(has) and has(text[9:]) else 0.0
+        find = getattr(ctx.sim, "property_global", None)
+        return 1.0 if callable(find) and find(text[9:]) is not None else 0.0
     return ctx.evaluator.evaluate_boolean(text)
 
 
@@ -116,6 +116,7 @@ def jump(ctx, cmd):
     if len(cmd.args) == 2:
         ctx.label_active = True
         ctx.labelstr = cmd.args[1]
+        ctx.label_from = (cmd.file, cmd.line)
 
 
 @command("label")

@@ -331,9 +331,17 @@ class Evaluator:
 
     # -- time-dependent functions: need the current step and the bounds of the current run
     def _run_bounds(self, what):
+        # LIGGGHTS' update->beginstep/endstep, valid only while a run is in progress: the
+        # simulation gives them as run_bounds, or as beginstep/endstep (else firststep/laststep)
+        # with a true ``running`` flag
         sim = self.sim
         bounds = getattr(sim, "run_bounds", None)
         b = bounds() if callable(bounds) else bounds
+        if b is None and getattr(sim, "running", False):
+            b = (
+                getattr(sim, "beginstep", getattr(sim, "firststep", 0)),
+                getattr(sim, "endstep", getattr(sim, "laststep", 0)),
+            )
         if not b:
             raise DeckError(f"Cannot use {what} in variable formula between runs")
         return b

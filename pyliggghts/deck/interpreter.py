@@ -60,6 +60,7 @@ class Interpreter:
         self.files = []  # stack of open Sources; the last one is being read
         self.label_active = False
         self.labelstr = None
+        self.label_from = ("<input>", 0)  # the jump command that is looking for labelstr
         self.jump_skip = False
         self.ifthenelse_depth = 0
         self.current_file = "<input>"
@@ -148,11 +149,8 @@ class Interpreter:
                 got = source.next_logical()
                 if got is None:
                     if self.label_active:
-                        raise DeckError(
-                            "Label wasn't found in input script",
-                            source.name,
-                            len(source.lines),
-                        )
+                        # reported at the jump that started the search
+                        raise DeckError("Label wasn't found in input script", *self.label_from)
                     self.files.pop()
                     continue
                 text, lineno = got

@@ -1,0 +1,166 @@
+"""The pyliggghts command line: liggghts' flags, exit status, error lines, packaging."""
+
+import os
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from pyliggghts import cli
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def main(capsys, *argv):
+    status = cli.main(list(argv))
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+@pytest.fixture
+def deck(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+
+    def write(text, name="in.deck"):
+        (tmp_path / name).write_text(text)
+        return name
+
+    return write
+
+
+def test_help(capsys):
+    status, out, _ = main(capsys, "-h")
+    assert status == 0 and "-in FILE" in out and "-var NAME VALUE" in out
+
+
+def test_list_styles_comes_from_the_registry(capsys):
+    from pyliggghts import registry
+
+    status, out, _ = main(capsys, "--list-styles")
+    assert status == 0
+    assert out.splitlines() == registry.listing()
+    assert "  variable" in out.splitlines() and "  jump" in out.splitlines()
+
+
+def test_var_with_several_values_and_default_log(capsys, deck, tmp_path):
+    name = deck("print ${a}\nnext a\nprint ${a}-${b}\n")
+    status, out, err = main(capsys, "-in", name, "-var", "a", "x", "y", "-var", "b", "-5")
+    assert status == 0, err
+    assert out.splitlines()[1:] == ["x", "y--5"]
+    log = (tmp_path / "log.liggghts").read_text().splitlines()
+    assert log[0].startswith("LIGGGHTS (Version") and log[1:3] == ["print ${a}", "print x"]
+
+
+def test_log_none_screen_file_and_echo(capsys, deck, tmp_path):
+    name = deck("print hi\n")
+    status, out, _ = main(capsys, "-in", name, "-log", "none", "-screen", "scr.txt", "-echo", "screen")
+    assert status == 0 and out == ""
+    assert not (tmp_path / "log.liggghts").exists()
+    assert (tmp_path / "scr.txt").read_text().splitlines()[1:] == ["print hi", "hi"]
+    status, out, _ = main(capsys, "-in", name, "-log", "custom.log", "-screen", "none")
+    assert status == 0 and out == ""
+    assert (tmp_path / "custom.log").read_text().splitlines()[1:] == ["print hi", "hi"]
+
+
+def test_short_flags(capsys, deck):
+    name = deck("print $v\n")
+    status, out, _ = main(capsys, "-i", name, "-v", "v", "short", "-l", "none", "-e", "none", "-sc", "none")
+    assert status == 0 and out == ""
+
+
+def test_ignored_flags_warn(capsys, deck):
+    name = deck("print ok\n")
+    status, out, _ = main(capsys, "-in", name, "-log", "none", "-sf", "omp", "-nocite", "-partition", "2x1")
+    lines = out.splitlines()
+    assert status == 0 and lines[-1] == "ok"
+    assert sum(line.startswith("WARNING: -") for line in lines) == 3
+
+
+@pytest.mark.parametrize("argv", [["-bogus"], ["-in"], ["-var", "a"], ["-log"]])
+def test_bad_arguments(capsys, argv):
+    status, _, err = main(capsys, *argv)
+    assert status == 1 and err.strip() == "ERROR: Invalid command-line argument"
+
+
+def test_missing_input_file(capsys, deck):
+    status, _, err = main(capsys, "-in", "no_such.in", "-log", "none")
+    assert status == 1 and err.strip() == "ERROR: Cannot open input script no_such.in"
+
+
+def run_cli(tmp_path, text, *args, stdin=None):
+    (tmp_path / "in.deck").write_text(text)
+    argv = [sys.executable, "-m", "pyliggghts", "-log", "none", *args]
+    if stdin is None:
+        argv += ["-in", "in.deck"]
+    return subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, input=stdin or "", timeout=120)
+
+
+def test_deck_on_stdin(tmp_path):
+    proc = run_cli(tmp_path, "", stdin="variable a loop 2\nprint $a\n")
+    assert proc.returncode == 0 and proc.stdout.splitlines()[1:] == ["1"]
+
+
+@pytest.mark.parametrize(
+    "text, message, line",
+    [
+        ('print "ok"\nprint "unterminated\n', "Unbalanced quotes in input line", 2),
+        ("print ${undefined}\n", "Substitution for illegal variable undefined", 1),
+        ("print ${}\n", "Substitution for illegal variable", 1),
+        ("jump SELF missing\nprint a\n", "Label wasn't found in input script", 1),
+        ("print a\nprint b &\n", "Unexpected end of input script after '&' continuation", 2),
+        ("include in.deck\n", "Too many nested input files", 1),
+        ("variable a equal 1/0\nprint $a\n", "Divide by 0 in variable formula", 2),
+        ("print $(1/(2-2))\n", "Divide by 0 in variable formula", 1),
+        ("not_a_command 1\n", "Unknown command: not_a_command 1", 1),
+    ],
+)
+def test_hostile_input_is_one_error_line_and_exit_1(tmp_path, text, message, line):
+    proc = run_cli(tmp_path, text)
+    assert proc.returncode == 1
+    assert "Traceback" not in proc.stderr + proc.stdout
+    (error,) = [x for x in proc.stderr.splitlines() if x.startswith("ERROR")]
+    assert error.startswith(f"ERROR: {message}") and error.endswith(f"(in.deck:{line})")
+
+
+def test_error_is_also_written_to_the_log(tmp_path):
+    (tmp_path / "in.deck").write_text("print a\nbogus_cmd\n")
+    proc = subprocess.run(
+        [sys.executable, "-m", "pyliggghts", "-in", "in.deck"], cwd=tmp_path, capture_output=True, text=True
+    )
+    assert proc.returncode == 1
+    assert (tmp_path / "log.liggghts").read_text().splitlines()[
+        -1
+    ] == "ERROR: Unknown command: bogus_cmd (in.deck:2)"
+
+
+def test_console_script_is_declared():
+    text = (REPO / "pyproject.toml").read_text()
+    assert 'pyliggghts = "pyliggghts.cli:main"' in text
+
+
+def test_wheel_ships_the_grammar_and_works_outside_the_checkout(tmp_path):
+    """Build the wheel, unpack it elsewhere, and parse a deck line with its grammar."""
+    wheels = tmp_path / "wheels"
+    build = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", str(REPO), "--no-deps", "-q", "-w", str(wheels)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert build.returncode == 0, build.stderr[-2000:]
+    (wheel,) = wheels.glob("pyliggghts-*.whl")
+    names = zipfile.ZipFile(wheel).namelist()
+    assert "pyliggghts/grammar/liggghts.lark" in names and "pyliggghts/grammar/expression.lark" in names
+    site = tmp_path / "site"
+    zipfile.ZipFile(wheel).extractall(site)
+    code = (
+        "import pyliggghts, pyliggghts.deck.lines as l, pyliggghts.deck.expression as e;"
+        "print(pyliggghts.__file__); print(l.split_words('a \"b c\"')); print(e.parse('1+2').data)"
+    )
+    env = {**os.environ, "PYTHONPATH": str(site)}
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    where, words, tree = proc.stdout.splitlines()
+    assert where.startswith(str(site)) and words == "['a', 'b c']" and tree == "add"
