@@ -31,6 +31,7 @@ class AtomState:
         for name, (ncomp, dtype) in FIELDS.items():
             shape = (capacity, ncomp) if ncomp > 1 else (capacity,)
             self._data[name] = np.zeros(shape, dtype=dtype)
+        self._refresh_views()
 
     def grow(self, needed):
         if needed <= self.capacity:
@@ -43,6 +44,7 @@ class AtomState:
             new[: self.n] = arr[: self.n]
             self._data[name] = new
         self.capacity = cap
+        self._refresh_views()
 
     def add(self, **fields):
         """Append atoms; every given field is an array of the same length."""
@@ -52,6 +54,7 @@ class AtomState:
         for name, values in fields.items():
             self._data[name][lo:hi] = values
         self.n = hi
+        self._refresh_views()
         return lo, hi
 
     def remove(self, keep):
@@ -60,15 +63,15 @@ class AtomState:
         for name, arr in self._data.items():
             arr[: len(idx)] = arr[idx]
         self.n = len(idx)
+        self._refresh_views()
 
     def field(self, name):
         return self._data[name][: self.n]
 
-    def __getattr__(self, name):
-        data = self.__dict__.get("_data")
-        if data is not None and name in data:
-            return data[name][: self.n]
-        raise AttributeError(name)
+    def _refresh_views(self):
+        # plain attributes (not __getattr__) so that the time loop reads them at no cost
+        for name, arr in self._data.items():
+            setattr(self, name, arr[: self.n])
 
     @property
     def natoms(self):

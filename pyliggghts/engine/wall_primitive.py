@@ -2,11 +2,22 @@
 
 import math
 
+import numpy as np
 from numba import njit
 
 from .models.granular_model import resolve_contact
 
 PLANE, CYLINDER = 0, 1
+
+
+@njit(cache=True)
+def _on_axis(axis, value, a0, a1, a2):
+    """The vector with ``value`` on ``axis`` and (a0, a1, a2) elsewhere (no allocation)."""
+    if axis == 0:
+        return value, a1, a2
+    if axis == 1:
+        return a0, value, a2
+    return a0, a1, value
 
 
 @njit(cache=True)
@@ -18,29 +29,27 @@ def resolve_primitive(kind, axis, param, x, i, r):
             gap = x[i, axis] - param[0] - r
         else:
             gap = param[0] - x[i, axis] - r
-        out = [0.0, 0.0, 0.0]
-        out[axis] = d
-        return gap, out[0], out[1], out[2]
+        dx, dy, dz = _on_axis(axis, d, 0.0, 0.0, 0.0)
+        return gap, dx, dy, dz
     # cylinder about `axis` with radius param[0] through (param[1], param[2])
     ay = (axis + 1) % 3
     az = (axis + 2) % 3
     dy = x[i, ay] - param[1]
     dz = x[i, az] - param[2]
     dist = math.sqrt(dy * dy + dz * dz)
-    out = [0.0, 0.0, 0.0]
     if dist == 0.0:
         return 0.0, 0.0, 0.0, 0.0
     if dist > param[0]:
         gap = dist - param[0] - r
         fact = (dist - param[0]) / dist
-        out[ay] = -dy * fact
-        out[az] = -dz * fact
+        cy, cz = -dy * fact, -dz * fact
     else:
         gap = param[0] - dist - r
         fact = (param[0] - dist) / dist
-        out[ay] = dy * fact
-        out[az] = dz * fact
-    return gap, out[0], out[1], out[2]
+        cy, cz = dy * fact, dz * fact
+    # components in (axis, axis+1, axis+2) order, rotated back to (x, y, z)
+    comp = (0.0, cy, cz)
+    return gap, comp[(3 - axis) % 3], comp[(4 - axis) % 3], comp[(5 - axis) % 3]
 
 
 @njit(cache=True)
@@ -70,7 +79,7 @@ def wall_primitive_compute(kind, axis, param, x, v, omega, radius, rmass, atype,
     """
     use_add = radius_add.shape[0] > 0
     store_fn = fn_out.shape[0] > 0
-    vwall = [0.0, 0.0, 0.0]
+    vwall = np.zeros(3)
     for i in range(x.shape[0]):
         if store_fn:
             fn_out[i] = 0.0
