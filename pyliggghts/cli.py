@@ -124,13 +124,21 @@ def _open_screen(opts):
     if opts.screen == "none":
         return False
     try:
-        return open(opts.screen, "w", encoding="utf-8")
-    except OSError:
+        return open(opts.screen, "w", encoding="utf-8", errors="surrogateescape")
+    except (OSError, ValueError):  # ValueError: a NUL in the name
         raise DeckError(f"Cannot open screen file {opts.screen}") from None
 
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
+    for stream in (sys.stdout, sys.stderr):
+        # deck bytes that are not UTF-8 pass through to the screen unchanged, as in LIGGGHTS
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None:
+            try:
+                reconfigure(errors="surrogateescape")
+            except (ValueError, OSError):
+                pass
     try:
         opts = parse_args(argv)
     except DeckError as err:
@@ -168,7 +176,10 @@ def run(opts):
         for name, values in opts.variables:
             interp.variables.set_index(name, values)
         if opts.infile is None:
-            interp.run_text(sys.stdin.read(), "<stdin>")
+            data = sys.stdin.buffer.read() if hasattr(sys.stdin, "buffer") else sys.stdin.read()
+            if isinstance(data, bytes):
+                data = data.decode("utf-8", errors="surrogateescape")
+            interp.run_text(data, "<stdin>")
         else:
             if not os.path.exists(opts.infile):
                 raise DeckError(f"Cannot open input script {opts.infile}")

@@ -198,8 +198,8 @@ def print_(ctx, cmd):
     handles = []
     for path, mode in files:
         try:
-            handles.append(open(path, mode, encoding="utf-8"))
-        except OSError:
+            handles.append(open(path, mode, encoding="utf-8", errors="surrogateescape"))
+        except (OSError, ValueError):  # ValueError: a NUL in the name
             raise cmd.error(f"Cannot open print file {path}") from None
     if screen:
         ctx.write(text + end)
@@ -226,7 +226,7 @@ def shell(ctx, cmd):
             raise cmd.error("Illegal shell cd command")
         try:
             os.chdir(args[1])
-        except OSError:
+        except (OSError, ValueError):  # ValueError: a NUL in the name
             ctx.warning(f"Shell command 'cd {args[1]}' failed")
     elif sub == "mkdir":
         if len(args) < 2:
@@ -234,14 +234,14 @@ def shell(ctx, cmd):
         for d in args[1:]:
             try:
                 os.mkdir(d, 0o750)
-            except OSError:
+            except (OSError, ValueError):  # ValueError: a NUL in the name
                 pass  # LIGGGHTS ignores mkdir's result (the directory may exist)
     elif sub == "mv":
         if len(args) != 3:
             raise cmd.error("Illegal shell mv command")
         try:
             os.rename(args[1], args[2])
-        except OSError:
+        except (OSError, ValueError):  # ValueError: a NUL in the name
             pass
     elif sub in ("rm", "rmdir"):
         if len(args) < 2:
@@ -249,14 +249,17 @@ def shell(ctx, cmd):
         for p in args[1:]:
             try:
                 (os.unlink if sub == "rm" else os.rmdir)(p)
-            except OSError:
+            except (OSError, ValueError):  # ValueError: a NUL in the name
                 pass
     elif sub == "putenv":
         if len(args) < 2:
             raise cmd.error("Illegal shell putenv command")
         for item in args[1:]:
             key, _, value = item.partition("=")
-            os.environ[key] = value
+            try:
+                os.environ[key] = value
+            except ValueError:  # an empty name or a NUL: putenv() would fail as well
+                pass
     else:
         ctx.flush()
         subprocess.run(" ".join(args), shell=True, check=False)

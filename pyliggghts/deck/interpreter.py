@@ -73,8 +73,8 @@ class Interpreter:
     @staticmethod
     def _open_log(path, mode):
         try:
-            return open(path, mode, encoding="utf-8")
-        except OSError:
+            return open(path, mode, encoding="utf-8", errors="surrogateescape")
+        except (OSError, ValueError):  # ValueError: a NUL in the name
             raise DeckError(f"Cannot open logfile {path}") from None
 
     def set_log(self, path, append=False):

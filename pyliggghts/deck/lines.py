@@ -27,7 +27,7 @@ class Source:
         try:
             with open(path, encoding="utf-8", errors="surrogateescape") as fh:
                 text = fh.read()
-        except OSError:
+        except (OSError, ValueError):  # ValueError: a NUL in the name
             raise DeckError(missing.format(path)) from None
         return cls(path, text)
 

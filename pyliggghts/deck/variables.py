@@ -33,7 +33,7 @@ class FileReader:
         try:
             with open(path, encoding="utf-8", errors="surrogateescape") as fh:
                 self.lines = fh.read().split("\n")
-        except OSError:
+        except (OSError, ValueError):  # ValueError: a NUL in the name
             raise DeckError(f"Cannot open file variable file {path}") from None
         self.pos = 0
 
