@@ -191,6 +191,10 @@ def run(opts):
     except KeyboardInterrupt:
         _close(interp, screen)
         return 130
+    except BaseException:
+        # an internal failure keeps its traceback, but the log and the outputs are flushed first
+        _close(interp, screen)
+        raise
     status = 0
     try:
         _close(interp, screen, raise_errors=True)

@@ -154,7 +154,9 @@ def partition(ctx, cmd):
     lo, hi = _bounds(args[1], 1, cmd)
     inside = lo <= 1 <= hi
     if inside == (args[0] == "yes"):
-        ctx.one(" ".join(args[2:]))
+        # LIGGGHTS runs the rest of the line as read (quotes, $ and comment still in it)
+        raw = ctx.current_text.split(None, 3)
+        ctx.one(raw[3] if len(raw) == 4 else " ".join(args[2:]))
 
 
 def _bounds(text, nmax, cmd):
