@@ -170,6 +170,9 @@ def main(argv: list[str] | None = None) -> int:
                 ref, test = list(pool.map(run, jobs))
     except CrosscheckError as exc:
         return _error(str(exc))
+    except KeyboardInterrupt:
+        print("interrupted: both engines stopped", file=sys.stderr)
+        return 130
     except OSError as exc:
         return _error(f"{exc.filename}: {exc.strerror}" if exc.filename else str(exc))
 

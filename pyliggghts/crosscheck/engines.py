@@ -190,6 +190,13 @@ def _snapshot(root: Path) -> dict[str, tuple[int, int]]:
     return state
 
 
+def _kill_group(proc: subprocess.Popen) -> None:
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
 def _python_path_env() -> dict[str, str]:
     # the pyliggghts subprocess must import this very checkout, installed or not
     env = dict(os.environ)
@@ -249,11 +256,13 @@ def run_engine(
         out, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
         timed_out = True
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
+        _kill_group(proc)
         out, err = proc.communicate()
+    except BaseException:
+        # Ctrl-C reaches only our process: the engine runs in its own session, so stop it here
+        _kill_group(proc)
+        proc.wait()
+        raise
     wall = time.perf_counter() - start
     after = _snapshot(workdir)
     outputs = {

@@ -210,7 +210,11 @@ def _read_legacy_ascii(path: Path) -> VtkData:
         nonlocal pos
         if pos + k > len(tokens):
             raise ReadError(f"{path}: file ends inside an array")
-        values = np.array([_float_or_nan(t) for t in tokens[pos : pos + k]], dtype=float)
+        chunk = tokens[pos : pos + k]
+        try:
+            values = np.array(chunk, dtype=float)
+        except ValueError:  # e.g. LIGGGHTS' "-nan"
+            values = np.array([_float_or_nan(t) for t in chunk], dtype=float)
         pos += k
         return values
 
