@@ -8,7 +8,11 @@ import time
 from pathlib import Path
 
 import pytest
-from test_crosscheck_compare import LOG, atoms, write_dump
+
+try:  # tests/ as a package, or (pytest's default) as a folder on sys.path
+    from .test_crosscheck_compare import LOG, atoms, write_dump
+except ImportError:
+    from test_crosscheck_compare import LOG, atoms, write_dump
 
 from pyliggghts.crosscheck.cli import main
 from pyliggghts.crosscheck.engines import Engine, RunResult, run_engine
