@@ -57,6 +57,7 @@ class Interpreter:
         self.variables = Variables()
         self.evaluator = Evaluator(self.variables, lambda: self.sim)
         self.variables.evaluator = self.evaluator
+        self.variables.notify = self.message
         self.files = []  # stack of open Sources; the last one is being read
         self.label_active = False
         self.labelstr = None

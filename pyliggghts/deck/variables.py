@@ -62,6 +62,8 @@ class Variables:
         self.table = {}
         self.evaluator = None  # set by the interpreter: evaluates equal-style formulas
         self._evaluating = []  # names of equal-style variables being evaluated (cycle check)
+        self.notify = None  # message(text) of the interpreter, for what next prints
+        self._universe_next = 1  # LIGGGHTS' shared counter file for universe/uloop variables
 
     # ---- the variable command -----------------------------------------------------------
     def set(self, args):
@@ -93,6 +95,8 @@ class Variables:
         if not _NAME.match(name):
             raise DeckError("Variable name must be alphanumeric or underscore characters")
 
+        if style in ("universe", "uloop"):
+            self._universe_next = 1  # LIGGGHTS rewrites its counter file with the partition count
         if style in ("index", "universe"):
             var = Variable(name, style, rest)
         elif style == "world":
@@ -107,7 +111,7 @@ class Variables:
             n = _inumeric(rest[0])
             if n < 1:
                 raise DeckError("Universe/uloop variable count < # of partitions")
-            var = Variable(name, "loop", [], num=n, pad=len(str(n)) if len(rest) == 2 else 0)
+            var = Variable(name, "uloop", [], num=n, pad=len(str(n)) if len(rest) == 2 else 0)
         elif style == "file":
             if len(rest) != 1:
                 raise DeckError(ILLEGAL)
@@ -150,12 +154,27 @@ class Variables:
             if n not in self.table:
                 raise DeckError("Invalid variable in next command")
         style0 = self.table[names[0]].style
+        partitioned = {"universe", "uloop"}  # these two may be mixed in one next command
         for n in names:
-            if self.table[n].style != style0:
+            style = self.table[n].style
+            if style != style0 and not (style in partitioned and style0 in partitioned):
                 raise DeckError("All variables in next command must be same style")
         if style0 in ("string", "equal", "world", "getenv", "atom", "format"):
             raise DeckError("Invalid variable style with next command")
         exhausted = False
+        if style0 in ("universe", "uloop"):
+            # one partition takes the next free index from the shared counter, and says so
+            index = self._universe_next
+            self._universe_next += 1
+            if self.notify is not None:
+                self.notify(f"Increment via next: value {index + 1} on partition 0")
+            for n in names:
+                var = self.table[n]
+                var.which = index
+                if var.which >= var.num:
+                    exhausted = True
+                    del self.table[n]
+            return exhausted
         for n in names:
             var = self.table[n]
             if var.style == "file":
@@ -181,7 +200,7 @@ class Variables:
         style = var.style
         if style in ("index", "world", "universe", "string", "file"):
             return var.values[var.which]
-        if style == "loop":
+        if style in ("loop", "uloop"):
             return f"{var.which + 1:0{var.pad}d}" if var.pad else str(var.which + 1)
         if style == "equal":
             return "%.15g" % self.compute_equal(name)  # noqa: UP031 -- C printf semantics
