@@ -129,8 +129,16 @@ def _open_screen(opts):
         raise DeckError(f"Cannot open screen file {opts.screen}") from None
 
 
+SUBCOMMANDS = {"crosscheck": "pyliggghts.crosscheck.cli", "chart": "pyliggghts.chart.cli"}
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
+    # tools built on the engine: `pyliggghts crosscheck DECK …`, `pyliggghts chart DECK …`
+    if argv and argv[0] in SUBCOMMANDS:
+        import importlib
+
+        return importlib.import_module(SUBCOMMANDS[argv[0]]).main(argv[1:])
     for stream in (sys.stdout, sys.stderr):
         # deck bytes that are not UTF-8 pass through to the screen unchanged, as in LIGGGHTS
         reconfigure = getattr(stream, "reconfigure", None)
