@@ -1,0 +1,155 @@
+"""Output commands: thermo, thermo_style, thermo_modify, dump, dump_modify, undump, compute,
+uncompute, compute_modify (LIGGGHTS' output.cpp, modify.cpp and compute.cpp).
+
+The thermo period lives on the Thermo object (``sim.thermo.every``) and survives a new
+``thermo_style``, as LIGGGHTS' Output keeps it apart from the style.
+"""
+
+from ..io.cformat import inumeric
+from ..io.thermo import Thermo, get_thermo
+from ..registry import command, lookup_style
+from ..styles.base import Compute
+from ..styles.dump_base import check_dump_args
+
+# computes LIGGGHTS creates by itself (Output's constructor): compute_modify may name them
+DEFAULT_COMPUTES = ("thermo_temp", "thermo_kin_eng")
+
+
+@command("thermo")
+def thermo(ctx, cmd):
+    if len(cmd.args) != 1:
+        raise cmd.error("Illegal thermo command")
+    th = get_thermo(ctx.sim, cmd)
+    word = cmd.args[0]
+    if word.startswith("v_"):
+        th.every_variable = word[2:]
+        return
+    every = inumeric(cmd, word)
+    if every < 0:
+        raise cmd.error("Illegal thermo command")
+    th.every = every
+    th.every_variable = None
+
+
+@command("thermo_style")
+def thermo_style(ctx, cmd):
+    sim = ctx.sim
+    if not cmd.args:
+        raise cmd.error("Illegal thermo_style command")
+    if sim.box is None:
+        raise cmd.error("Thermo_style command before simulation box is defined")
+    old = sim.thermo
+    if old is not None and old.modified:
+        sim.warning("New thermo_style command, previous thermo_modify settings will be lost")
+    sim.thermo = None  # as LIGGGHTS: no thermo while the new style is being built
+    new = Thermo(sim, cmd.args, cmd)
+    if old is not None:
+        new.every, new.every_variable = old.every, old.every_variable
+    sim.thermo = new
+
+
+@command("thermo_modify")
+def thermo_modify(ctx, cmd):
+    sim = ctx.sim
+    th = get_thermo(sim, cmd)
+    th.modify(cmd, cmd.args)
+    # the engine drops atoms that leave the box; whether that is an error is thermo's lost flag
+    sim.lost_ignore = th.lostflag == "ignore"
+
+
+@command("dump")
+def dump(ctx, cmd):
+    sim = ctx.sim
+    check_dump_args(sim, cmd)
+    cls = lookup_style("dump", cmd.args[2], cmd)
+    sim.dumps.append(cls(sim, cmd))
+
+
+def find_dump(sim, ident):
+    for d in sim.dumps:
+        if d.id == ident:
+            return d
+    return None
+
+
+@command("dump_modify")
+def dump_modify(ctx, cmd):
+    if not cmd.args:
+        raise cmd.error("Illegal dump_modify command")
+    d = find_dump(ctx.sim, cmd.args[0])
+    if d is None:
+        raise cmd.error("Cound not find dump_modify ID")  # sic, LIGGGHTS' wording
+    d.modify(cmd, cmd.args[1:])
+
+
+@command("undump")
+def undump(ctx, cmd):
+    if len(cmd.args) != 1:
+        raise cmd.error("Illegal undump command")
+    sim = ctx.sim
+    d = find_dump(sim, cmd.args[0])
+    if d is None:
+        raise cmd.error("Could not find undump ID")
+    d.close()
+    sim.dumps.remove(d)
+
+
+@command("compute")
+def compute(ctx, cmd):
+    sim = ctx.sim
+    if len(cmd.args) < 3:
+        raise cmd.error("Illegal compute command")
+    if cmd.args[0] in sim.computes:
+        raise cmd.error("Reuse of compute ID")
+    cls = lookup_style("compute", cmd.args[2], cmd)
+    if cmd.args[1] not in sim.groups:
+        raise cmd.error("Could not find compute group ID")
+    sim.computes[cmd.args[0]] = cls(sim, cmd)
+
+
+@command("uncompute")
+def uncompute(ctx, cmd):
+    if len(cmd.args) != 1:
+        raise cmd.error("Illegal uncompute command")
+    sim = ctx.sim
+    comp = sim.computes.pop(cmd.args[0], None)
+    if comp is None:
+        raise cmd.error("Could not find compute ID to delete")
+    close = getattr(comp, "close", None)
+    if close is not None:
+        close()
+
+
+@command("compute_modify")
+def compute_modify(ctx, cmd):
+    sim = ctx.sim
+    if len(cmd.args) < 2:
+        raise cmd.error("Illegal compute_modify command")
+    ident = cmd.args[0]
+    comp = sim.computes.get(ident)
+    if comp is None and ident not in DEFAULT_COMPUTES:
+        raise cmd.error("Could not find compute_modify ID")
+    if ident == "thermo_temp":
+        sim.warning("Changing thermo_temp compute object. This object is deprecated and will be "
+                    "removed in the future.")
+    words = list(cmd.args[1:])
+    if comp is not None and type(comp).modify is not Compute.modify:
+        comp.modify(cmd, words)  # the style parses its own keywords (and LIGGGHTS' common ones)
+        return
+    # Compute::modify_params: the keywords every compute accepts
+    attrs = {"extra": "extra_dof", "dynamic": "dynamic", "thermo": "thermoflag"}
+    i = 0
+    while i < len(words):
+        key = words[i]
+        if key not in attrs or i + 2 > len(words):
+            raise cmd.error("Illegal compute_modify command")
+        value = words[i + 1]
+        if key == "extra":
+            setting = inumeric(cmd, value)
+        elif value in ("yes", "no"):
+            setting = value == "yes"
+        else:
+            raise cmd.error("Illegal compute_modify command")
+        if comp is not None:
+            setattr(comp, attrs[key], setting)
+        i += 2

@@ -1,0 +1,123 @@
+"""C printf formats applied the way LIGGGHTS applies them, without Python loops over atoms, and
+LIGGGHTS' checked number parsing (``force->inumeric``/``numeric``).
+
+LIGGGHTS writes every number with ``fprintf``.  Python's ``%`` operator implements the same
+conversions (``%d %g %e %f %s`` with flags, width and precision) and, for finite values, prints the
+same characters.  It rejects C's length modifiers except a single ``l``/``h``/``L``, so
+:func:`to_python` removes them (``%ld``, ``%lld``, ``%lg`` are all legal in a deck).
+
+Bulk output is formatted with one ``%`` operation per chunk of rows: the line format repeated for
+the rows of the chunk, applied to the flattened tuple of values.  The loop over values then runs in
+C inside ``str.__mod__``.
+"""
+
+import itertools
+import re
+
+# conversion specification: flags, width, precision, length modifier, conversion
+_SPEC = re.compile(r"%([-+ #0]*)(\*|\d+)?(\.(?:\*|\d*))?(hh|h|ll|l|L|q|j|z|t)?([diouxXeEfFgGcsaA%])")
+
+CHUNK_ROWS = 4096
+
+
+def to_python(fmt):
+    """The C format ``fmt`` as a Python %-format (length modifiers dropped)."""
+
+    def repl(m):
+        flags, width, prec, _length, conv = m.groups()
+        if conv == "%":
+            return "%%"
+        if conv in "aA":  # hexadecimal floats have no % equivalent; %g is the closest reading
+            conv = "g"
+        return "%" + flags + (width or "") + (prec or "") + conv
+
+    return _SPEC.sub(repl, fmt)
+
+
+def conversions(fmt):
+    """The conversion characters of the C format ``fmt`` (``%%`` excluded), in order."""
+    return [m.group(5) for m in _SPEC.finditer(fmt) if m.group(5) != "%"]
+
+
+def cformat(fmt, *values):
+    """``sprintf(fmt, values...)`` for one call."""
+    return to_python(fmt) % values
+
+
+def as_python_values(column, integer):
+    """A numpy column as Python ints (C's truncating cast, as ``static_cast<int>``) or floats."""
+    if integer:
+        return column.astype("int64").tolist()
+    return column.astype("float64").tolist()
+
+
+def format_rows(line_format, columns, nrows):
+    """Format ``nrows`` rows; ``columns`` are lists of Python values, one list per column.
+
+    ``line_format`` is the Python format of one whole row, newline included.
+    Returns an iterator of text chunks (join or write them in order).
+    """
+    if nrows == 0:
+        return
+    ncols = len(columns)
+    if ncols == 0:
+        yield line_format * nrows
+        return
+    full = None
+    for start in range(0, nrows, CHUNK_ROWS):
+        stop = min(start + CHUNK_ROWS, nrows)
+        count = stop - start
+        if count == CHUNK_ROWS:
+            if full is None:
+                full = line_format * CHUNK_ROWS
+            fmt = full
+        else:
+            fmt = line_format * count
+        values = tuple(itertools.chain.from_iterable(zip(*(col[start:stop] for col in columns), strict=True)))
+        yield fmt % values
+
+
+def format_wrapped(value_format, values, per_line=9):
+    """VTK legacy layout: ``values`` (a flat list) each formatted by ``value_format`` (trailing space
+    included), a newline after every ``per_line`` values, and one more newline at the end."""
+    n = len(values)
+    chunks = []
+    block = per_line * max(1, CHUNK_ROWS // per_line)
+    block_fmt = None
+    for start in range(0, n, block):
+        stop = min(start + block, n)
+        count = stop - start
+        if count == block:
+            if block_fmt is None:
+                block_fmt = (value_format * per_line + "\n") * (block // per_line)
+            fmt = block_fmt
+        else:
+            nfull, rest = divmod(count, per_line)
+            fmt = (value_format * per_line + "\n") * nfull + value_format * rest
+        chunks.append(fmt % tuple(values[start:stop]))
+    chunks.append("\n")
+    return "".join(chunks)
+
+
+_ATOI = re.compile(r"\s*([+-]?\d*)")
+_ATOF = re.compile(r"\s*([+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?)")
+
+
+def inumeric(cmd, text):
+    """``force->inumeric``: only digits and signs are allowed, then C's ``atoi``."""
+    if not re.fullmatch(r"[0-9+-]*\r?", text):
+        raise cmd.error("Expected integer parameter in input script or data file")
+    digits = _ATOI.match(text).group(1)
+    try:
+        return int(digits)
+    except ValueError:
+        return 0
+
+
+def numeric(cmd, text):
+    """``force->numeric``: digits, signs, '.', 'e', 'E' are allowed, then C's ``atof``."""
+    if not re.fullmatch(r"[0-9+\-.eE]*\r?", text):
+        raise cmd.error("Expected floating point parameter in input script or data file")
+    m = _ATOF.match(text)
+    return float(m.group(1)) if m else 0.0
+

@@ -1,0 +1,59 @@
+"""compute ke: translational kinetic energy of the group, 0.5 * mvv2e * sum m v^2 (compute_ke.cpp).
+
+``halfstep`` evaluates the velocities half a step ahead, v + dt/(2m) f.  The sum runs over the
+atoms in storage order, as LIGGGHTS' loop does (numpy's pairwise sum would round differently).
+"""
+
+import numpy as np
+
+from ..registry import style
+from .base import Compute
+
+# force->mvv2e of the unit systems LIGGGHTS' granular models run in
+MVV2E = {"si": 1.0, "cgs": 1.0, "lj": 1.0, "micro": 1.0, "nano": 1.0}
+
+
+def ordered_sum(values):
+    """Left-to-right sum (cumsum accumulates sequentially), like a C loop."""
+    return float(np.cumsum(values)[-1]) if len(values) else 0.0
+
+
+class EnergyCompute(Compute):
+    """Shared by compute ke and compute erotate/sphere: one optional keyword, ``halfstep``."""
+
+    has_scalar = True
+    extscalar = 1
+
+    def __init__(self, sim, cmd):
+        super().__init__(sim, cmd)
+        if len(self.args) > 1:
+            raise cmd.error(f"Illegal compute {self.style_name} command")
+        self.halfstep = False
+        if self.args:
+            if self.args[0] != "halfstep":
+                raise cmd.error(f"Illegal compute {self.style_name} option")
+            self.halfstep = True
+
+    def init(self):
+        self.mvv2e = MVV2E.get(self.sim.units, 1.0)
+
+    def selected(self):
+        a = self.sim.atoms
+        if self.group == "all":
+            return slice(None)
+        return (a.mask & self.groupbit) != 0
+
+
+@style("compute", "ke")
+class ComputeKE(EnergyCompute):
+    def scalar(self):
+        self.init()
+        a = self.sim.atoms
+        sel = self.selected()
+        v = a.v[sel]
+        m = a.rmass[sel]
+        if self.halfstep:
+            mult = (self.sim.dt or 0.0) * 0.5 / m
+            v = v + mult[:, None] * a.f[sel]
+        v2 = v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1] + v[:, 2] * v[:, 2]
+        return 0.5 * self.mvv2e * ordered_sum(m * v2)

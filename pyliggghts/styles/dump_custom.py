@@ -1,0 +1,148 @@
+"""dump custom: LIGGGHTS' text snapshots (dump_custom.cpp), byte for byte.
+
+    ITEM: TIMESTEP / <step> / [ITEM: LABEL / <label>] / ITEM: NUMBER OF ATOMS / <n> /
+    ITEM: BOX BOUNDS ff ff pp / "%g %g" x3 / ITEM: ATOMS <fields, each followed by a space>
+
+then one line per atom, each value printed with its format and a space (``%d`` for integer
+fields, ``%g`` for the others, ``%s`` for element).  ``dump_modify format`` replaces the line:
+LIGGGHTS 3.8 takes one string whose whitespace-separated words are the per-column formats.
+pyliggghts also reads the newer LAMMPS forms ``format line "..."``, ``format float F``,
+``format int F`` and ``format N F`` (with which LIGGGHTS 3.8 stops on "Illegal dump_modify command").
+A file name ending in ``.bin`` gives LIGGGHTS' binary layout, ``.gz`` a gzipped text file.
+"""
+
+import numpy as np
+
+from ..io.cformat import as_python_values, format_rows, inumeric, to_python
+from ..registry import style
+from .dump_base import AtomDump, boundary_string, box_bounds
+
+DEFAULT_FORMAT = {"int": "%d", "double": "%g", "string": "%s"}
+BOUNDARY_CODE = {"p": 0, "f": 1, "s": 2, "m": 3}
+
+
+@style("dump", "custom")
+class DumpCustom(AtomDump):
+    buffer_allow = True
+
+    def __init__(self, sim, cmd):
+        super().__init__(sim, cmd)
+        if not self.fields:
+            raise cmd.error("No dump custom arguments specified")
+        self.columns = []  # (kind, getter)
+        for name in self.fields:
+            found = self.atom_getter(name, cmd)
+            if found is None:
+                raise cmd.error("Invalid attribute in dump custom command")
+            self.columns.append(found)
+        self.label = None
+        self.format_float = None  # LAMMPS-style extensions, see the module docstring
+        self.format_int = None
+        self.format_column = {}
+        self.vformat = None
+
+    # ---- formats -------------------------------------------------------------------------------
+    def modify_format(self, cmd, words, i):
+        n = len(words) - i
+        if n < 2:
+            raise cmd.error("Illegal dump_modify command")
+        what = words[i + 1]
+        if what == "none":
+            self.format_user = None
+            self.format_float = self.format_int = None
+            self.format_column = {}
+            return 2
+        if what in ("line", "float", "int") or (what.isdigit() and n >= 3):
+            if n < 3:
+                raise cmd.error("Illegal dump_modify command")
+            if what == "line":
+                self.format_user = words[i + 2]
+            elif what == "float":
+                self.format_float = words[i + 2]
+            elif what == "int":
+                self.format_int = words[i + 2]
+            else:
+                col = inumeric(cmd, what)
+                if col < 1 or col > len(self.fields):
+                    raise cmd.error("Illegal dump_modify command")
+                self.format_column[col - 1] = words[i + 2]
+            return 3
+        self.format_user = what
+        return 2
+
+    def init_style(self):
+        """DumpCustom::init_style: split the line format into one format per column."""
+        if self.format_user is not None:
+            tokens = self.format_user.split(" ")
+            tokens = [t for t in tokens if t]
+            if len(tokens) < len(self.columns):
+                raise self.cmd.error("Dump_modify format string is too short")
+        else:
+            tokens = [DEFAULT_FORMAT[kind] for kind, _ in self.columns]
+        for j, (kind, _) in enumerate(self.columns):
+            if j in self.format_column:
+                tokens[j] = self.format_column[j]
+            elif self.format_user is None and kind == "double" and self.format_float:
+                tokens[j] = self.format_float
+            elif self.format_user is None and kind == "int" and self.format_int:
+                tokens[j] = self.format_int
+        self.vformat = tokens[: len(self.columns)]
+
+    def modify(self, cmd, words):
+        super().modify(cmd, words)
+        self.vformat = None  # formats are split again before the next snapshot (init_style)
+
+    def modify_param(self, cmd, words, i):
+        if words[i] == "label":
+            if len(words) - i < 2:
+                raise cmd.error("Illegal dump_modify command [label]")
+            self.label = words[i + 1]
+            return 2
+        return super().modify_param(cmd, words, i)
+
+    # ---- writing -------------------------------------------------------------------------------
+    def write_snapshot(self, fp):
+        if self.vformat is None:
+            self.init_style()
+        idx = self.selection()
+        if self.binary:
+            self._write_binary(fp, idx)
+            return
+        sim = self.sim
+        lo, hi = box_bounds(sim)
+        head = ["ITEM: TIMESTEP\n", f"{sim.ntimestep}\n"]
+        if self.label is not None:
+            head += ["ITEM: LABEL\n", f"{self.label}\n"]
+        head += ["ITEM: NUMBER OF ATOMS\n", f"{len(idx)}\n", f"ITEM: BOX BOUNDS {boundary_string(sim)}\n"]
+        head += [f"{lo[k]:g} {hi[k]:g}\n" for k in range(3)]
+        head.append("ITEM: ATOMS " + "".join(f"{name} " for name in self.fields) + "\n")
+        fp.write("".join(head).encode())
+        line = "".join(to_python(f) + " " for f in self.vformat) + "\n"
+        values = []
+        for kind, getter in self.columns:
+            col = np.asarray(getter())[idx]
+            if kind == "string":
+                values.append(self.element_names(col))
+            else:
+                values.append(as_python_values(col, kind == "int"))
+        for chunk in format_rows(line, values, len(idx)):
+            fp.write(chunk.encode())
+
+    def _write_binary(self, fp, idx):
+        """DumpCustom::header_binary + write_binary (native byte order, one process)."""
+        sim = self.sim
+        lo, hi = box_bounds(sim)
+        bounds = boundary_string(sim).replace(" ", "")
+        header = [
+            np.array([sim.ntimestep, len(idx)], dtype=np.int64).tobytes(),
+            np.array([0], dtype=np.int32).tobytes(),  # triclinic
+            np.array([BOUNDARY_CODE.get(c, 1) for c in bounds], dtype=np.int32).tobytes(),
+            np.array([lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]], dtype=np.float64).tobytes(),
+            np.array([len(self.columns), 1], dtype=np.int32).tobytes(),  # size_one, nprocs
+        ]
+        buf = np.empty((len(idx), len(self.columns)), dtype=np.float64)
+        for j, (_, getter) in enumerate(self.columns):
+            buf[:, j] = np.asarray(getter(), dtype=np.float64)[idx]
+        fp.write(b"".join(header))
+        fp.write(np.array([buf.size], dtype=np.int32).tobytes())
+        fp.write(buf.tobytes())

@@ -1,0 +1,393 @@
+"""fix ave/time: time averages of global scalars and vectors (LIGGGHTS' fix_ave_time.cpp).
+
+    fix ID group ave/time Nevery Nrepeat Nfreq value1 value2 ... [keyword args ...]
+
+values: ``c_ID``, ``c_ID[I]``, ``f_ID``, ``f_ID[I]``, ``v_name``; keywords ``mode scalar|vector``,
+``ave one|running|window M``, ``start step``, ``off column``, ``overwrite``, ``file path``,
+``title1/2/3 text``.
+
+Sampling: on the steps ``Nfreq*k - (Nrepeat-1)*Nevery``, then every ``Nevery`` steps up to
+``Nfreq*k``, the values are summed; at ``Nfreq*k`` their mean is combined (one/running/window) and
+written.  ``nvalid`` is the next step on which the fix does something; ``setup`` (start of a run)
+samples as well when the current step is such a step.  The file is opened and its comment lines
+written when the fix is created, each output line is flushed:
+
+    # Time-averaged data for fix ID
+    # TimeStep f_piston_m[1] ...          (mode vector: "# TimeStep Number-of-rows" + "# Row ...")
+    <step> %g %g ...
+
+``f_ID[i]`` of this fix gives the last averages (mode vector: the first column of row i, not
+divided by the number of averaged Nfreq blocks, as in LIGGGHTS).
+"""
+
+import numpy as np
+
+from ..io.cformat import inumeric
+from ..registry import style
+from .base import Fix
+
+ONE, RUNNING, WINDOW = "one", "running", "window"
+COMPUTE, FIX, VARIABLE = "c", "f", "v"
+
+
+@style("fix", "ave/time")
+class FixAveTime(Fix):
+    def __init__(self, sim, cmd):
+        args = list(cmd.args)
+        if len(args) < 7:
+            raise cmd.error("Illegal fix ave/time command")
+        super().__init__(sim, cmd)
+        self.nevery = inumeric(cmd, args[3])
+        self.nrepeat = inumeric(cmd, args[4])
+        self.nfreq = inumeric(cmd, args[5])
+        self.global_freq = self.nfreq
+
+        nvalues = 0
+        while 6 + nvalues < len(args) and args[6 + nvalues][:2] in ("c_", "f_", "v_"):
+            nvalues += 1
+        self.options(args, 6 + nvalues)
+
+        # values; in vector mode a global array without index stands for all its columns
+        self.which, self.ids, self.argindex = [], [], []
+        for word in args[6:6 + nvalues]:
+            which, ident, index = word[0], word[2:], 0
+            if "[" in ident:
+                if not ident.endswith("]"):
+                    raise cmd.error("Illegal fix ave/time command")
+                ident, _, rest = ident.partition("[")
+                index = _atoi(rest[:-1])
+            if self.mode == "vector" and which in (COMPUTE, FIX) and index == 0:
+                obj = self._source(which, ident)
+                cols = getattr(obj, "size_array_cols", 0) if getattr(obj, "size_array_rows", 0) else 0
+                if cols:
+                    for icol in range(1, cols + 1):
+                        self.which.append(which)
+                        self.ids.append(ident)
+                        self.argindex.append(icol)
+                    continue
+            self.which.append(which)
+            self.ids.append(ident)
+            self.argindex.append(index)
+        self.nvalues = len(self.which)
+
+        self.offcol = [False] * self.nvalues
+        for col in self.offlist:
+            if col < 1 or col > self.nvalues:
+                raise cmd.error("Invalid fix ave/time off column")
+            self.offcol[col - 1] = True
+
+        if self.nevery <= 0 or self.nrepeat <= 0 or self.nfreq <= 0:
+            raise cmd.error("Illegal fix ave/time command")
+        if self.nfreq % self.nevery or (self.nrepeat - 1) * self.nevery >= self.nfreq:
+            raise cmd.error("Illegal fix ave/time command")
+        if self.ave != RUNNING and self.overwrite:
+            raise cmd.error("Illegal fix ave/time command")
+        if self.nvalues == 0:
+            raise cmd.error("Illegal fix ave/time command")
+        for which, ident, index in zip(self.which, self.ids, self.argindex, strict=True):
+            self._check(which, ident, index)
+
+        self.nrows = 0
+        if self.mode == "vector":
+            for k, (which, ident, index) in enumerate(zip(self.which, self.ids, self.argindex, strict=True)):
+                obj = self._source(which, ident)
+                length = getattr(obj, "size_vector", 0) if index == 0 else getattr(obj, "size_array_rows", 0)
+                if k == 0:
+                    self.nrows = length
+                elif length != self.nrows:
+                    raise cmd.error("Fix ave/time columns are inconsistent lengths")
+
+        # this fix's own global values
+        if self.mode == "scalar":
+            self.has_scalar = self.nvalues == 1
+            self.size_vector = 0 if self.nvalues == 1 else self.nvalues
+        else:
+            self.size_vector = self.nrows if self.nvalues == 1 else 0
+            self.size_array_rows = self.nrows if self.nvalues > 1 else 0
+            self.size_array_cols = self.nvalues if self.nvalues > 1 else 0
+
+        self.fp = None
+        self.filepos = 0
+        if self.file is not None:
+            try:
+                self.fp = open(self.file, "w", encoding="utf-8", newline="\n")
+            except OSError:
+                raise cmd.error(f"Cannot open fix ave/time file {self.file}") from None
+            self._write_comments(args[6:6 + nvalues])
+
+        shape = (self.nvalues,) if self.mode == "scalar" else (self.nrows, self.nvalues)
+        self.values = np.zeros(shape)  # LIGGGHTS' vector / array: the current Nfreq block
+        self.total = np.zeros(shape)  # vector_total / array_total
+        self.window = np.zeros((self.nwindow,) + shape) if self.ave == WINDOW else None
+        self.irepeat = 0
+        self.iwindow = 0
+        self.window_limit = False
+        self.norm = 0
+        self.nvalid = self.nextvalid()
+
+    # ---- construction helpers ------------------------------------------------------------------
+    def options(self, args, iarg):
+        cmd = self.cmd
+        self.file = None
+        self.ave = ONE
+        self.nwindow = 0
+        self.startstep = 0
+        self.mode = "scalar"
+        self.offlist = []
+        self.overwrite = False
+        self.title1 = self.title2 = self.title3 = None
+        n = len(args)
+        while iarg < n:
+            key = args[iarg]
+            if key == "file":
+                if iarg + 2 > n:
+                    raise cmd.error("Illegal fix ave/time command")
+                self.file = args[iarg + 1]
+                iarg += 2
+            elif key == "ave":
+                if iarg + 2 > n or args[iarg + 1] not in (ONE, RUNNING, WINDOW):
+                    raise cmd.error("Illegal fix ave/time command")
+                self.ave = args[iarg + 1]
+                iarg += 2
+                if self.ave == WINDOW:
+                    if iarg + 1 > n:
+                        raise cmd.error("Illegal fix ave/time command")
+                    self.nwindow = inumeric(cmd, args[iarg])
+                    if self.nwindow <= 0:
+                        raise cmd.error("Illegal fix ave/time command")
+                    iarg += 1
+            elif key == "start":
+                if iarg + 2 > n:
+                    raise cmd.error("Illegal fix ave/time command")
+                self.startstep = inumeric(cmd, args[iarg + 1])
+                iarg += 2
+            elif key == "mode":
+                if iarg + 2 > n or args[iarg + 1] not in ("scalar", "vector"):
+                    raise cmd.error("Illegal fix ave/time command")
+                self.mode = args[iarg + 1]
+                iarg += 2
+            elif key == "off":
+                if iarg + 2 > n:
+                    raise cmd.error("Illegal fix ave/time command")
+                self.offlist.append(inumeric(cmd, args[iarg + 1]))
+                iarg += 2
+            elif key == "overwrite":
+                self.overwrite = True
+                iarg += 1
+            elif key in ("title1", "title2", "title3"):
+                if iarg + 2 > n:
+                    raise cmd.error("Illegal fix ave/spatial command")  # LIGGGHTS' wording
+                setattr(self, key, args[iarg + 1])
+                iarg += 2
+            else:
+                raise cmd.error("Illegal fix ave/time command")
+
+    def _source(self, which, ident):
+        if which == COMPUTE:
+            obj = self.sim.computes.get(ident)
+            if obj is None:
+                raise self.cmd.error("Compute ID for fix ave/time does not exist")
+        else:
+            obj = self.sim.find_fix(ident)
+            if obj is None:
+                raise self.cmd.error("Fix ID for fix ave/time does not exist")
+        return obj
+
+    def _check(self, which, ident, index):
+        cmd = self.cmd
+        if which == VARIABLE:
+            table = getattr(self.sim.ctx, "variables", None)
+            if table is not None:
+                if ident not in table:
+                    raise cmd.error("Variable name for fix ave/time does not exist")
+                if table[ident].style != "equal":
+                    raise cmd.error("Fix ave/time variable is not equal-style variable")
+            if self.mode == "vector":
+                raise cmd.error("Fix ave/time cannot use variable with vector mode")
+            return
+        obj = self._source(which, ident)
+        what = "compute" if which == COMPUTE else "fix"
+        has_vector = getattr(obj, "size_vector", 0) > 0
+        has_array = getattr(obj, "size_array_rows", 0) > 0
+        if self.mode == "scalar":
+            if index == 0 and not getattr(obj, "has_scalar", False):
+                raise cmd.error(f"Fix ave/time {what} does not calculate a scalar")
+            if index and not has_vector:
+                raise cmd.error(f"Fix ave/time {what} does not calculate a vector")
+            if index and index > obj.size_vector:
+                raise cmd.error(f"Fix ave/time {what} vector is accessed out-of-range")
+        else:
+            if index == 0 and not has_vector:
+                raise cmd.error(f"Fix ave/time {what} does not calculate a vector")
+            if index and not has_array:
+                raise cmd.error(f"Fix ave/time {what} does not calculate an array")
+            if index and index > getattr(obj, "size_array_cols", 0):
+                raise cmd.error(f"Fix ave/time {what} array is accessed out-of-range")
+        if which == FIX and self.nevery % (getattr(obj, "global_freq", 1) or 1):
+            raise cmd.error("Fix for fix ave/time not computed at compatible time")
+
+    def _write_comments(self, words):
+        fp = self.fp
+        lines = [self.title1 if self.title1 is not None else f"# Time-averaged data for fix {self.id}"]
+        if self.title2 is not None:
+            lines.append(self.title2)
+        elif self.mode == "scalar":
+            lines.append("# TimeStep" + "".join(f" {w}" for w in words))
+        else:
+            lines.append("# TimeStep Number-of-rows")
+        if self.mode == "vector":
+            if self.title3 is not None:
+                lines.append(self.title3)
+            else:
+                cols = "".join(f" {w}_{i}" + (f"[{k}]" if k else "")
+                               for w, i, k in zip(self.which, self.ids, self.argindex, strict=True))
+                lines.append("# Row" + cols)
+        fp.write("".join(line + "\n" for line in lines))
+        fp.flush()
+        self.filepos = fp.tell()
+
+    # ---- the schedule ----------------------------------------------------------------------------
+    def nextvalid(self):
+        """The next step on which end_of_step samples (can be this step)."""
+        step = self.sim.ntimestep
+        nvalid = (step // self.nfreq) * self.nfreq + self.nfreq
+        while nvalid < self.startstep:
+            nvalid += self.nfreq
+        if nvalid - self.nfreq == step and self.nrepeat == 1:
+            nvalid = step
+        else:
+            nvalid -= (self.nrepeat - 1) * self.nevery
+        if nvalid < step:
+            nvalid += self.nfreq
+        return nvalid
+
+    def init(self):
+        for which, ident in zip(self.which, self.ids, strict=True):
+            if which == VARIABLE:
+                table = getattr(self.sim.ctx, "variables", None)
+                if table is not None and ident not in table:
+                    raise self.cmd.error("Variable name for fix ave/time does not exist")
+            else:
+                self._source(which, ident)
+        if self.nvalid < self.sim.ntimestep:
+            self.irepeat = 0
+            self.nvalid = self.nextvalid()
+
+    def setup(self):
+        self.end_of_step()
+
+    def end_of_step(self):
+        step = self.sim.ntimestep
+        if step != self.nvalid:
+            return
+        if self.irepeat == 0:
+            self.values[...] = 0.0
+        if self.mode == "scalar":
+            for j in range(self.nvalues):
+                value = self._scalar_value(j)
+                if self.offcol[j]:
+                    self.values[j] = value
+                else:
+                    self.values[j] += value
+        else:
+            for j in range(self.nvalues):
+                column = self._column(j)
+                if self.offcol[j]:
+                    self.values[:, j] = column
+                else:
+                    self.values[:, j] += column
+
+        self.irepeat += 1
+        if self.irepeat < self.nrepeat:
+            self.nvalid += self.nevery
+            return
+        self.irepeat = 0
+        self.nvalid = step + self.nfreq - (self.nrepeat - 1) * self.nevery
+
+        on = np.logical_not(self.offcol)
+        self.values[..., on] /= float(self.nrepeat)
+        if self.ave == ONE:
+            self.total[...] = self.values
+            self.norm = 1
+        elif self.ave == RUNNING:
+            self.total += self.values
+            self.norm += 1
+        else:
+            self.total += self.values
+            if self.window_limit:
+                self.total -= self.window[self.iwindow]
+            self.window[self.iwindow] = self.values
+            self.iwindow += 1
+            if self.iwindow == self.nwindow:
+                self.iwindow = 0
+                self.window_limit = True
+            self.norm = self.nwindow if self.window_limit else self.iwindow
+        off = np.asarray(self.offcol)
+        self.total[..., off] = self.norm * self.values[..., off]
+
+        if self.fp is not None:
+            self._write(step)
+
+    def _scalar_value(self, j):
+        which, ident, index = self.which[j], self.ids[j], self.argindex[j]
+        if which == VARIABLE:
+            return float(self.sim.ctx.variable_value(ident))
+        return float(self.sim.reference(which, ident, index if index else None))
+
+    def _column(self, j):
+        which, ident, index = self.which[j], self.ids[j], self.argindex[j]
+        obj = self._source(which, ident)
+        if index == 0:
+            return np.array([obj.vector(i + 1) for i in range(self.nrows)], dtype=np.float64)
+        return np.array([obj.array(i + 1, index) for i in range(self.nrows)], dtype=np.float64)
+
+    def _write(self, step):
+        fp = self.fp
+        if self.overwrite:
+            fp.seek(self.filepos)
+        mean = (self.total / self.norm).tolist()
+        if self.mode == "scalar":
+            text = f"{step}" + "".join(f" {v:g}" for v in mean) + "\n"
+        else:
+            rows = [f"{i + 1}" + "".join(f" {v:g}" for v in row) + "\n" for i, row in enumerate(mean)]
+            text = f"{step} {self.nrows}\n" + "".join(rows)
+        fp.write(text)
+        fp.flush()
+        if self.overwrite:
+            fp.truncate()
+
+    # ---- values of this fix ----------------------------------------------------------------------
+    def scalar(self):
+        if self.mode != "scalar" or self.nvalues != 1:
+            return super().scalar()
+        return float(self.total[0] / self.norm) if self.norm else 0.0
+
+    def vector(self, i):
+        if not 1 <= i <= (self.size_vector or 0):
+            raise self.cmd.error(f"Fix {self.id} vector is accessed out-of-range")
+        if not self.norm:
+            return 0.0
+        if self.mode == "scalar":
+            return float(self.total[i - 1] / self.norm)
+        return float(self.total[i - 1, 0])  # LIGGGHTS returns the sum here, not the mean
+
+    def array(self, i, j):
+        if not self.norm:
+            return 0.0
+        return float(self.total[i - 1, j - 1] / self.norm)
+
+    def close(self):
+        if self.fp is not None:
+            try:
+                self.fp.close()
+            finally:
+                self.fp = None
+
+
+def _atoi(text):
+    digits = ""
+    for ch in text:
+        if not ch.isdigit():
+            break
+        digits += ch
+    return int(digits) if digits else 0
