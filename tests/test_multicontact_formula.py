@@ -280,3 +280,41 @@ def test_csr_from_owners_is_stable():
     offsets, order = mc.csr_from_owners(owner, 4)
     np.testing.assert_array_equal(offsets, [0, 2, 3, 5, 5])
     np.testing.assert_array_equal(order, [1, 4, 3, 0, 2])
+
+
+def test_shared_rows_kernel():
+    contacts = [on_sphere(R, 2e-5, 180.0, 0.0), on_sphere(R, 5e-5, 60.0, 0.0),
+                on_sphere(R, 1e-5, 110.0, 135.0)]
+    pts = np.array([c[0] for c in contacts])
+    n_out = -np.array([c[1] for c in contacts])
+    forces = np.array([3.0, 1.0, 2.0])
+    args = (np.array([R, R]), np.array([Y, Y]), np.array([0.3, 0.3]), GAMMA, np.zeros(0), 1.0)
+    # particle 0 has all three contacts, particle 1 one of its own (row 3)
+    offsets = np.array([0, 3, 4], dtype=np.int64)
+    cpos = np.vstack([pts, pts[:1]])
+    normal = np.vstack([n_out, n_out[:1]])
+    fn = np.concatenate([forces, [5.0]])
+    plain = mc.multicontact_delta(offsets, cpos, normal, fn.copy(), *args)
+    fn_rows = fn.copy()
+    rows = mc.multicontact_delta_rows(offsets, np.arange(4), cpos, normal, fn_rows, *args)
+    np.testing.assert_array_equal(rows, plain)
+    # the loads are replaced by the corrections, a lone contact's by 0
+    np.testing.assert_array_equal(fn_rows, np.concatenate([plain[:3], [0.0]]))
+    # now particle 1's contact shares row 0 (written by particle 0 before it): it reads particle
+    # 0's correction as its load and leaves its own 0 there
+    fn_rows = fn[:3].copy()
+    got = mc.multicontact_delta_rows(offsets, np.array([0, 1, 2, 0]), pts, n_out, fn_rows, *args)
+    np.testing.assert_array_equal(got[:3], plain[:3])
+    assert got[3] == 0.0 and fn_rows[0] == 0.0
+
+
+def test_primitive_wall_rows_and_last_writers():
+    capacity = np.array([False, True, False, False, True, False])
+    row, nrow = mc.primitive_wall_rows(capacity)
+    # atoms without a row of their own use the next one's; the last ones the extra row
+    np.testing.assert_array_equal(row, [0, 0, 1, 1, 1, 2])
+    assert nrow == 3
+    writes = np.array([True, True, True, False, False, True])
+    np.testing.assert_array_equal(mc.last_writers(row, writes, nrow), [1, 2, 5])
+    row, nrow = mc.primitive_wall_rows(np.zeros(0, dtype=bool))
+    assert row.shape == (0,) and nrow == 1

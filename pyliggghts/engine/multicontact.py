@@ -58,6 +58,68 @@ def correction_active(overlap_ratio, mpr):
 
 
 @njit(cache=True)
+def _particle_sums(start, end, row, cpos, normal, fn, radius_i, y, nu, gamma, out):
+    """Add into out[start:end] the sums of one particle whose contact m reads data row row[m]."""
+    c1 = -(1.0 + nu) / (2.0 * math.pi * y) * gamma
+    c2 = 3.0 - 4.0 * nu
+    c3 = 1.0 - 2.0 * nu
+    keep_c3 = abs(c3) > C3_EPS
+    f_eps = force_epsilon(y, radius_i)
+    # every unordered pair once, both directions, as LIGGGHTS does: each receiver then sums its
+    # sources in ascending list order
+    for p in range(start, end - 1):
+        rp = row[p]
+        fp = fn[rp]
+        for q in range(p + 1, end):
+            rq = row[q]
+            fq = fn[rq]
+            if not (fp > f_eps or fq > f_eps):
+                continue
+            # w points from contact q to contact p
+            wx = cpos[rp, 0] - cpos[rq, 0]
+            wy = cpos[rp, 1] - cpos[rq, 1]
+            wz = cpos[rp, 2] - cpos[rq, 2]
+            d2 = wx * wx + wy * wy + wz * wz
+            if d2 <= 0.0:
+                continue
+            inv_d = 1.0 / math.sqrt(d2)
+            if not inv_d < 1.0 / MIN_DISTANCE:
+                continue
+            nn = normal[rp, 0] * normal[rq, 0] + normal[rp, 1] * normal[rq, 1] + normal[rp, 2] * normal[rq, 2]
+            # a_x = u.(inward normal of x), u = w/|w| from q to p
+            a_p = -(wx * normal[rp, 0] + wy * normal[rp, 1] + wz * normal[rp, 2]) * inv_d
+            a_q = -(wx * normal[rq, 0] + wy * normal[rq, 1] + wz * normal[rq, 2]) * inv_d
+            common = c2 * nn + a_q * a_p
+            if fq > f_eps:
+                # load at q displaces the surface at p
+                t3 = 0.0
+                if keep_c3:
+                    divisor = 1.0 + a_q
+                    if divisor > DIVISOR_EPS:
+                        t3 = -c3 * (nn + a_p) / divisor
+                out[p] += c1 * fq * (common + t3) * inv_d
+            if fp > f_eps:
+                # load at p displaces the surface at q (u reversed)
+                t3 = 0.0
+                if keep_c3:
+                    divisor = 1.0 - a_p
+                    if divisor > DIVISOR_EPS:
+                        t3 = -c3 * (nn - a_q) / divisor
+                out[q] += c1 * fp * (common + t3) * inv_d
+
+
+@njit(cache=True)
+def _cutoff(start, end, overlap_ratio, mpr, out):
+    if 0.0 < mpr < 1.0:
+        for m in range(start, end):
+            if not overlap_ratio[m] < mpr:
+                out[m] = 0.0
+    elif mpr <= 0.0:
+        for m in range(start, end):
+            out[m] = 0.0
+
+
+@njit(cache=True)
 def multicontact_delta(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, overlap_ratio, mpr):
     """Radius corrections ``delta[m]`` for every contact of a CSR contact list.
 
@@ -71,70 +133,45 @@ def multicontact_delta(offsets, cpos, normal, fn, radius, youngs, poisson, gamma
                         0 < mpr < 1, so it may be empty otherwise
     mpr                 max_penetration_ratio (1 when the keyword is absent)
 
-    Returns delta[M] = H_m * sum over k != m of delta_{m<-k}.
+    Returns delta[M] = H_m * sum over k != m of delta_{m<-k}.  Nothing is modified.
     """
     n = offsets.shape[0] - 1
-    delta = np.zeros(cpos.shape[0])
-    use_ratio = 0.0 < mpr < 1.0
+    ncontact = cpos.shape[0]
+    delta = np.zeros(ncontact)
+    row = np.arange(ncontact)
     for i in range(n):
         start = offsets[i]
         end = offsets[i + 1]
         if end - start < 2:
             # a single contact has nothing to feel; none at all, nothing to do
             continue
-        y = youngs[i]
-        nu = poisson[i]
-        c1 = -(1.0 + nu) / (2.0 * math.pi * y) * gamma
-        c2 = 3.0 - 4.0 * nu
-        c3 = 1.0 - 2.0 * nu
-        keep_c3 = abs(c3) > C3_EPS
-        f_eps = force_epsilon(y, radius[i])
-        # every unordered pair once, both directions, as LIGGGHTS does: each receiver then sums its
-        # sources in ascending list order
-        for p in range(start, end - 1):
-            fp = fn[p]
-            for q in range(p + 1, end):
-                fq = fn[q]
-                if not (fp > f_eps or fq > f_eps):
-                    continue
-                # w points from contact q to contact p
-                wx = cpos[p, 0] - cpos[q, 0]
-                wy = cpos[p, 1] - cpos[q, 1]
-                wz = cpos[p, 2] - cpos[q, 2]
-                d2 = wx * wx + wy * wy + wz * wz
-                if d2 <= 0.0:
-                    continue
-                inv_d = 1.0 / math.sqrt(d2)
-                if not inv_d < 1.0 / MIN_DISTANCE:
-                    continue
-                nn = normal[p, 0] * normal[q, 0] + normal[p, 1] * normal[q, 1] + normal[p, 2] * normal[q, 2]
-                # a_x = u.(inward normal of x), u = w/|w| from q to p
-                a_p = -(wx * normal[p, 0] + wy * normal[p, 1] + wz * normal[p, 2]) * inv_d
-                a_q = -(wx * normal[q, 0] + wy * normal[q, 1] + wz * normal[q, 2]) * inv_d
-                common = c2 * nn + a_q * a_p
-                if fq > f_eps:
-                    # load at q displaces the surface at p
-                    t3 = 0.0
-                    if keep_c3:
-                        divisor = 1.0 + a_q
-                        if divisor > DIVISOR_EPS:
-                            t3 = -c3 * (nn + a_p) / divisor
-                    delta[p] += c1 * fq * (common + t3) * inv_d
-                if fp > f_eps:
-                    # load at p displaces the surface at q (u reversed)
-                    t3 = 0.0
-                    if keep_c3:
-                        divisor = 1.0 - a_p
-                        if divisor > DIVISOR_EPS:
-                            t3 = -c3 * (nn - a_q) / divisor
-                    delta[q] += c1 * fp * (common + t3) * inv_d
-        if use_ratio:
-            for m in range(start, end):
-                if not overlap_ratio[m] < mpr:
-                    delta[m] = 0.0
-        elif mpr <= 0.0:
-            for m in range(start, end):
-                delta[m] = 0.0
+        _particle_sums(start, end, row, cpos, normal, fn, radius[i], youngs[i], poisson[i], gamma, delta)
+        _cutoff(start, end, overlap_ratio, mpr, delta)
+    return delta
+
+
+@njit(cache=True)
+def multicontact_delta_rows(offsets, row, cpos, normal, fn, radius, youngs, poisson, gamma, overlap_ratio,
+                            mpr):
+    """The same sums where contact m reads its data from row ``row[m]`` of cpos/normal/fn, and rows
+    may be shared between particles, as LIGGGHTS 3.8's per-atom wall storage shares them.
+
+    Particles are processed in ascending order.  When particle i is done, the corrections of its
+    contacts replace their rows' loads in place (``fn[row[m]] = delta[m]``, 0 for a lone contact),
+    exactly as LIGGGHTS overwrites |F.n| with delta: a particle processed later that shares a row
+    reads that value as its load.  After the call ``fn[r]`` holds what a force routine looking up
+    row r reads as the correction.  Returns delta[M] per contact.
+    """
+    n = offsets.shape[0] - 1
+    delta = np.zeros(row.shape[0])
+    for i in range(n):
+        start = offsets[i]
+        end = offsets[i + 1]
+        if end - start >= 2:
+            _particle_sums(start, end, row, cpos, normal, fn, radius[i], youngs[i], poisson[i], gamma, delta)
+            _cutoff(start, end, overlap_ratio, mpr, delta)
+        for m in range(start, end):
+            fn[row[m]] = delta[m]
     return delta
 
 
@@ -205,3 +242,28 @@ def csr_from_owners(owner, n):
     offsets = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(counts, out=offsets[1:])
     return offsets, order
+
+
+def primitive_wall_rows(capacity):
+    """Rows of LIGGGHTS 3.8's per-atom store of one primitive wall's multicontact data.
+
+    ``capacity[i]`` (atom index order) says whether atom i was within r_i + skin/2 of the wall at
+    the last neighbour rebuild: only those atoms get a row.  An atom without one writes into, and
+    reads from, the row of the next atom (in index order) that has one, or the extra row at the end.
+    Returns (row per atom, number of rows).
+    """
+    cap = np.asarray(capacity, dtype=bool)
+    counted = np.cumsum(cap, dtype=np.int64)
+    return counted - cap, int(counted[-1] if cap.size else 0) + 1
+
+
+def last_writers(row, writes, nrow):
+    """For each row, the highest atom index among the atoms that write it this step (-1: none).
+
+    LIGGGHTS writes the rows in atom index order, so the last writer's record is what every atom
+    sharing the row reads.
+    """
+    idx = np.flatnonzero(np.asarray(writes, dtype=bool))
+    last = np.full(nrow, -1, dtype=np.int64)
+    np.maximum.at(last, np.asarray(row)[idx], idx)
+    return last
