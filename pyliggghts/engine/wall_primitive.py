@@ -10,28 +10,17 @@ from .models.granular_model import resolve_contact
 PLANE, CYLINDER = 0, 1
 
 
-@njit(cache=True)
-def _on_axis(axis, value, a0, a1, a2):
-    """The vector with ``value`` on ``axis`` and (a0, a1, a2) elsewhere (no allocation)."""
-    if axis == 0:
-        return value, a1, a2
-    if axis == 1:
-        return a0, value, a2
-    return a0, a1, value
+@njit(cache=True, inline="always")
+def resolve_plane(axis, position, xi, r):
+    """Gap and centre-to-wall vector of a plane ``x[axis] = position`` (xi is the atom's x[axis])."""
+    d = position - xi
+    gap = xi - position - r if xi > position else position - xi - r
+    return gap, d if axis == 0 else 0.0, d if axis == 1 else 0.0, d if axis == 2 else 0.0
 
 
 @njit(cache=True)
-def resolve_primitive(kind, axis, param, x, i, r):
-    """Signed gap (distance minus radius) and the vector from the atom centre to the wall."""
-    if kind == PLANE:
-        d = param[0] - x[i, axis]
-        if x[i, axis] > param[0]:
-            gap = x[i, axis] - param[0] - r
-        else:
-            gap = param[0] - x[i, axis] - r
-        dx, dy, dz = _on_axis(axis, d, 0.0, 0.0, 0.0)
-        return gap, dx, dy, dz
-    # cylinder about `axis` with radius param[0] through (param[1], param[2])
+def resolve_cylinder(axis, param, x, i, r):
+    """Cylinder about ``axis`` with radius param[0] through (param[1], param[2])."""
     ay = (axis + 1) % 3
     az = (axis + 2) % 3
     dy = x[i, ay] - param[1]
@@ -47,12 +36,15 @@ def resolve_primitive(kind, axis, param, x, i, r):
         gap = param[0] - dist - r
         fact = (param[0] - dist) / dist
         cy, cz = dy * fact, dz * fact
-    # components in (axis, axis+1, axis+2) order, rotated back to (x, y, z)
-    comp = (0.0, cy, cz)
-    return gap, comp[(3 - axis) % 3], comp[(4 - axis) % 3], comp[(5 - axis) % 3]
+    # (axis, axis+1, axis+2) components back in (x, y, z) order
+    if axis == 0:
+        return gap, 0.0, cy, cz
+    if axis == 1:
+        return gap, cz, 0.0, cy
+    return gap, cy, cz, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def wall_contact(flags, mat, char_vel, itype, wall_type, radi, overlap, dx, dy, dz,
                  vi, wi, vwall, mass, hist, row, dt, update_history):
     """One sphere-wall contact; (dx, dy, dz) points from the wall to the centre, ``overlap`` > 0.
@@ -88,7 +80,10 @@ def wall_primitive_compute(kind, axis, param, x, v, omega, radius, rmass, atype,
         radi = radius[i]
         if use_add:
             radi += radius_add[i]
-        gap, ddx, ddy, ddz = resolve_primitive(kind, axis, param, x, i, radi)
+        if kind == PLANE:
+            gap, ddx, ddy, ddz = resolve_plane(axis, param[0], x[i, axis], radi)
+        else:
+            gap, ddx, ddy, ddz = resolve_cylinder(axis, param, x, i, radi)
         if gap > 0.0:
             for d in range(hist.shape[1]):
                 hist[i, d] = 0.0

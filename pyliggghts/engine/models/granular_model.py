@@ -22,7 +22,7 @@ NORMAL, TANGENTIAL, TANGENTIAL_DAMPING, LIMIT_FORCE, KT_TO_KN = 0, 1, 2, 3, 4
 N_FLAGS = 5
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def resolve_contact(flags, mat, char_vel, itype, jtype, radi, radj, deltan, cr_deltan, r, rinv,
                     dx, dy, dz, vr1, vr2, vr3, wi1, wi2, wi3, wj1, wj2, wj3, meff,
                     shear, m, dt, update_history, is_wall):

@@ -7,7 +7,7 @@ from numba import njit
 SQRT_FIVE_OVER_SIX = 0.91287092917527685576161630466800355658790782499663875
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def hertz(Yeff, Geff, betaeff, reff, meff, deltan, vn, tangential_damping):
     """Return (Fn, kt, gammat) for one contact.
 

@@ -5,7 +5,7 @@ import math
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def hooke(Yeff, coeff_rest_log, char_vel, reff, meff, deltan, vn, tangential_damping, kt_to_kn):
     """Return (Fn, kt, gammat): the spring stiffness is the Hertz stiffness at the overlap that a
     collision at ``characteristicVelocity`` would reach, so both laws agree at that velocity."""

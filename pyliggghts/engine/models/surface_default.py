@@ -4,7 +4,7 @@ tangential slip velocity including rotation about the contact point)."""
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def surface_default(radi, radj, deltan, dx, dy, dz, enx, eny, enz, rinv, vr1, vr2, vr3,
                     wi1, wi2, wi3, wj1, wj2, wj3, is_wall):
     """Return (vn, vtr1, vtr2, vtr3, cri, crj).

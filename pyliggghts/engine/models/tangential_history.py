@@ -6,7 +6,7 @@ import math
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def tangential_history(shear, m, vtr1, vtr2, vtr3, enx, eny, enz, kt, gammat, xmu, Fn, dt, update_history):
     """Tangential force on i for history row ``shear[m]``; updates the row when ``update_history``.
 

@@ -5,7 +5,7 @@ import math
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def tangential_no_history(vtr1, vtr2, vtr3, gammat, xmu, Fn):
     vrel = math.sqrt(vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3)
     Ft_friction = xmu * abs(Fn)
