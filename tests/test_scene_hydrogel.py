@@ -4,7 +4,6 @@ import shutil
 
 import numpy as np
 import pytest
-
 from conftest import DATA, copy_example, read_text_dump
 
 from pyliggghts import run_deck
@@ -47,7 +46,7 @@ def test_full_cycle_piston_force_matches_liggghts(tmp_path, monkeypatch):
     np.testing.assert_array_equal(ours[:, 0], ref[:, 0])
     # RMS bars per 30 000-step phase: 3x LIGGGHTS' spread against itself with skin 0.0041
     for (lo, hi), bar in zip([(0, 30000), (30000, 60000), (60000, 90000), (90000, 120000)],
-                             [3e-6, 1e-5, 3e-3, 3e-3]):
+                             [3e-6, 1e-5, 3e-3, 3e-3], strict=True):
         m = (ref[:, 0] > lo) & (ref[:, 0] <= hi)
         rms = np.sqrt(np.mean((ours[m, 3] - ref[m, 3]) ** 2))
         assert rms <= bar, f"steps {lo}-{hi}: RMS {rms:.3g} N > {bar:g} N"

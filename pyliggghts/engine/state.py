@@ -60,7 +60,7 @@ class AtomState:
     def remove(self, keep):
         """Keep only atoms where the boolean array ``keep`` is true (order preserved)."""
         idx = np.flatnonzero(keep)
-        for name, arr in self._data.items():
+        for arr in self._data.values():
             arr[: len(idx)] = arr[idx]
         self.n = len(idx)
         self._refresh_views()

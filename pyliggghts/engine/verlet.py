@@ -5,6 +5,7 @@ force clear → pre_force → pair force → post_force (fixes in deck order) �
 end_of_step → output.  Every stage calls only the fixes that take part in it.
 """
 
+import os
 import time
 from datetime import datetime
 
@@ -12,6 +13,7 @@ import numpy as np
 
 from ..errors import DeckError, SimulationError
 from ..styles.base import HOOKS
+from .fastloop import FastPlan, FastRunner
 from .neighbor import max_displacement_exceeds
 
 
@@ -120,7 +122,7 @@ def run(sim, nsteps, upto=False, pre=True, post=True, every=None, commands=(), c
         if nsteps < 0:
             raise DeckError("Invalid run command upto value")
     chunks = [nsteps] if not every else [every] * (nsteps // every) + ([nsteps % every] if nsteps % every else [])
-    for k, chunk in enumerate(chunks):
+    for chunk in chunks:
         run_chunk(sim, chunk)
         if every and ctx is not None:
             for text in commands:
@@ -139,10 +141,15 @@ def run_chunk(sim, nsteps):
     out = OutputSchedule(sim)
     out.setup()
     t0 = time.perf_counter()
-    check = sim.stability_check
-    for _ in range(nsteps):
-        integrator.step()
-        check(integrator)
-        out.maybe_write()
+    plan = FastPlan(sim) if os.environ.get("PYLIGGGHTS_PYTHON_LOOP") != "1" else None
+    if plan is not None and plan.ok:
+        for _ in FastRunner(sim, integrator, plan).run(nsteps, out.next_output_step):
+            out.maybe_write()
+    else:
+        check = sim.stability_check
+        for _ in range(nsteps):
+            integrator.step()
+            check(integrator)
+            out.maybe_write()
     loop = time.perf_counter() - t0
     out.finish(loop, nsteps, integrator)

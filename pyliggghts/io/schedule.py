@@ -52,6 +52,13 @@ class OutputSchedule:
             if self.next_thermo == step:
                 self.next_thermo = -1
 
+    def next_output_step(self):
+        """The next step at which a dump or a thermo line is due."""
+        steps = [d.next_step for d in self.sim.dumps]
+        if self.next_thermo > self.sim.ntimestep:
+            steps.append(self.next_thermo)
+        return min(steps) if steps else self.sim.laststep
+
     def finish(self, loop_seconds, nsteps, integrator):
         sim = self.sim
         for line in self.thermo.summary(loop_seconds, nsteps, integrator):

@@ -9,7 +9,7 @@ parsed once here so the pair style and every wall style accept the same words.
 import numpy as np
 
 from . import NORMAL, SURFACE, TANGENTIAL
-from .granular_model import (KT_TO_KN, LIMIT_FORCE, N_FLAGS, TANGENTIAL_DAMPING)
+from .granular_model import KT_TO_KN, LIMIT_FORCE, N_FLAGS, TANGENTIAL_DAMPING
 from .granular_model import NORMAL as NORMAL_SLOT
 from .granular_model import TANGENTIAL as TANGENTIAL_SLOT
 

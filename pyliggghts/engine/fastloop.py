@@ -1,0 +1,369 @@
+"""The time loop in compiled code, between outputs.
+
+A deck whose fixes are all of the kinds below runs its steps inside one compiled function instead
+of one Python call per fix per step (at 514 spheres a Python step costs as much as its physics):
+
+    nve/sphere, gravity (constant), wall/gran primitive and mesh (one mesh), mesh/surface(/stress),
+    move/mesh linear, property/global, ave/time of f_ values of a mesh/surface/stress
+
+Every other deck uses the Python step (``Verlet.step``); both call the same kernels in the same
+order, so they give the same numbers to the last bit (tests/test_fastloop.py).
+
+The compiled ``advance`` returns early when a step needs a neighbour rebuild (which reallocates
+the list) or an atom went non-finite; Python rebuilds, completes that step with ``second_half``,
+and calls ``advance`` again.  Each step records the mesh's total force and torque, so that
+``fix ave/time`` can sample them afterwards as if it had run at every step.
+"""
+
+import numpy as np
+from numba import njit
+
+from .integrate import add_gravity, nve_sphere_final, nve_sphere_initial
+from .neighbor import max_displacement_exceeds
+from .pair_contact import pair_gran_compute
+from .stability import first_non_finite
+from .wall_mesh import wall_mesh_compute
+from .wall_primitive import wall_primitive_compute
+
+OP_GRAVITY, OP_PRIMITIVE, OP_MESH = 0, 1, 2
+DONE, NEED_REBUILD, NON_FINITE = 0, 1, 2
+
+
+
+@njit(cache=True)
+def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
+               has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel):
+    """initial_integrate of every integrator and of the mesh motion."""
+    for b in nve_bits:
+        nve_sphere_initial(x, v, omega, f, torque, radius, rmass, mask, b, dt, 0.5 * dt)
+    if has_mesh and mesh_first_mover >= 0:
+        if mesh_first_mover == 1:
+            node_vel[:, :, :] = 0.0
+        for t in range(nodes.shape[0]):
+            for k in range(3):
+                for d in range(3):
+                    nodes[t, k, d] += mesh_vel[d] * dt
+                    node_vel[t, k, d] += mesh_vel[d]
+
+
+@njit(cache=True)
+def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
+                has_pair, pi, pj, hist, pair_flags, pair_mat, char_vel,
+                ops, grav,
+                pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
+                has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
+                cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
+                f_tri, f_total, torque_total, p_ref, mesh_stress):
+    """Forces, walls in deck order, final_integrate."""
+    no_add = np.zeros((0, 2))  # the multicontact hooks stay unused on this path
+    no_1 = np.zeros(0)
+    no_2 = np.zeros((0, 0))
+    f[:, :] = 0.0
+    torque[:, :] = 0.0
+    if has_mesh and mesh_stress:
+        f_tri[:, :] = 0.0
+        f_total[:] = 0.0
+        torque_total[:] = 0.0
+    if has_pair:
+        pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
+                          pair_flags, pair_mat, char_vel, dt, True, no_add, no_1)
+    for k in range(ops.shape[0]):
+        kind = ops[k, 0]
+        w = ops[k, 1]
+        if kind == OP_GRAVITY:
+            add_gravity(f, rmass, mask, np.int64(grav[w, 0]), grav[w, 1], grav[w, 2], grav[w, 3])
+        elif kind == OP_PRIMITIVE:
+            wall_primitive_compute(pw_kind[w], pw_axis[w], pw_param[w], x, v, omega, radius, rmass, atype,
+                                   mask, pw_bit[w], f, torque, pw_hist[w], pw_flags[w], pw_mat[w],
+                                   char_vel, pw_type[w], dt, True, no_1, no_1)
+        else:
+            bad = wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
+                                    cand_ptr, cand_idx, x, v, omega, radius, rmass, atype, mask, m_bit,
+                                    f, torque, partner, keep, m_hist, m_flags, m_mat, char_vel, m_type, dt,
+                                    True, f_tri, f_total, torque_total, p_ref, no_2, no_2)
+            if bad >= 0:
+                raise RuntimeError("mesh contact slots overflowed")
+    for b in nve_bits:
+        nve_sphere_final(v, omega, f, torque, radius, rmass, mask, b, 0.5 * dt)
+
+
+@njit(cache=True)
+def mesh_moved(nodes, last, dist):
+    d2 = dist * dist
+    for t in range(nodes.shape[0]):
+        for k in range(3):
+            dx = nodes[t, k, 0] - last[t, k, 0]
+            dy = nodes[t, k, 1] - last[t, k, 1]
+            dz = nodes[t, k, 2] - last[t, k, 2]
+            if dx * dx + dy * dy + dz * dz > d2:
+                return True
+    return False
+
+
+@njit(cache=True)
+def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check,
+            x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
+            has_pair, pi, pj, hist, pair_flags, pair_mat, char_vel, ops, grav,
+            pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
+            has_mesh, mesh_first_mover, mesh_vel, mesh_moving, nodes, nodes_last, node_vel, ev, el, normal,
+            rbound, obtuse, ea, ca, cp_ptr, cp_idx, cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat,
+            partner, keep, m_hist, f_tri, f_total, torque_total, p_ref, mesh_stress, rec, rec0):
+    """Up to ``nsteps`` whole steps.  Returns (status, steps done, step, next_reneighbor, ago).
+
+    With NEED_REBUILD the last step stopped after its first half; Python rebuilds and finishes it.
+    """
+    triggersq = 0.25 * skin * skin
+    for k in range(nsteps):
+        step += 1
+        first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
+                   has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel)
+        rebuild = False
+        if step == next_reneighbor:
+            rebuild = True
+        else:
+            ago += 1
+            if ago >= delay and ago % every == 0:
+                if not check:
+                    rebuild = True
+                else:
+                    rebuild = max_displacement_exceeds(x, xhold, x.shape[0], triggersq)
+        if rebuild:
+            return NEED_REBUILD, k, step, next_reneighbor, ago
+        # pre_force: a mesh that moved half the skin asks for a rebuild on the next step
+        if has_mesh and mesh_moving and mesh_moved(nodes, nodes_last, 0.5 * skin):
+            if next_reneighbor < step or step + 1 < next_reneighbor:
+                next_reneighbor = step + 1
+        second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
+                    has_pair, pi, pj, hist, pair_flags, pair_mat, char_vel, ops, grav,
+                    pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
+                    has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
+                    cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
+                    f_tri, f_total, torque_total, p_ref, mesh_stress)
+        if rec.shape[1] > 0:
+            for d in range(3):
+                rec[rec0 + k, d] = f_total[d]
+                rec[rec0 + k, 3 + d] = torque_total[d]
+        if first_non_finite(x, v, f) >= 0:
+            return NON_FINITE, k + 1, step, next_reneighbor, ago
+    return DONE, nsteps, step, next_reneighbor, ago
+
+
+# ---- the Python side: which decks qualify, and the chunked run ------------------------------------
+
+def _stack(arrays, shape_tail, dtype=np.float64):
+    if not arrays:
+        return np.zeros((0,) + shape_tail, dtype=dtype)
+    return np.ascontiguousarray(np.stack(arrays)).astype(dtype, copy=False)
+
+
+class FastPlan:
+    """What the compiled loop needs to know of the deck's fixes, or why it cannot run it."""
+
+    def __init__(self, sim):
+        self.sim = sim
+        self.reason = None
+        self.nve_bits = []
+        self.ops = []
+        self.grav = []
+        self.walls = []  # primitive wall fixes, in op order
+        self.mesh_wall = None  # (fix wall/gran, MeshContacts)
+        self.mover = None
+        self.stress_fixes = []
+        self.ave_fixes = []
+        pair = sim.pair
+        if pair is not None and (pair.model.surface != "default" or pair.radius_add.shape[0]):
+            self.reason = "pair surface model"
+            return
+        for fix in sim.fixes:
+            name = fix.style_name
+            if name == "property/global":
+                continue
+            if name == "nve/sphere":
+                self.nve_bits.append(fix.groupbit)
+            elif name == "gravity":
+                self.ops.append((OP_GRAVITY, len(self.grav)))
+                self.grav.append((float(fix.groupbit), *fix.acc))
+            elif name == "wall/gran":
+                if fix.model.surface != "default":
+                    self.reason = "wall surface model"
+                    return
+                if fix.primitive is not None:
+                    self.ops.append((OP_PRIMITIVE, len(self.walls)))
+                    self.walls.append(fix)
+                if fix.contacts:
+                    if self.mesh_wall is not None or len(fix.contacts) > 1:
+                        self.reason = "more than one mesh wall"
+                        return
+                    self.ops.append((OP_MESH, 0))
+                    self.mesh_wall = (fix, fix.contacts[0])
+            elif name in ("mesh/surface", "mesh/surface/stress"):
+                if name == "mesh/surface/stress":
+                    self.stress_fixes.append(fix)
+            elif name == "move/mesh":
+                if fix.kind != "linear" or self.mover is not None:
+                    self.reason = "mesh motion other than one linear move/mesh"
+                    return
+                self.mover = fix
+            elif name == "ave/time":
+                self.ave_fixes.append(fix)
+            else:
+                self.reason = f"fix {name}"
+                return
+        mesh = self.mesh_wall[1].mesh if self.mesh_wall else None
+        if self.mover is not None and self.mover.mesh is not mesh:
+            self.reason = "moving mesh without a wall"
+            return
+        self.stress = None
+        for sf in self.stress_fixes:
+            if sf.mesh is mesh:
+                self.stress = sf
+            # a stress mesh no wall touches keeps zero force: nothing to compute for it
+        for av in self.ave_fixes:
+            for which, ident, index in zip(av.which, av.ids, av.argindex, strict=True):
+                if which != "f" or self.stress is None or ident != self.stress.id or not 1 <= index <= 6:
+                    self.reason = "fix ave/time of values other than the mesh force"
+                    return
+
+    @property
+    def ok(self):
+        return self.reason is None
+
+
+class FastRunner:
+    def __init__(self, sim, integrator, plan):
+        self.sim = sim
+        self.integ = integrator
+        self.plan = plan
+        p = plan
+        self.nve_bits = np.array(p.nve_bits, dtype=np.int64)
+        self.ops = np.array(p.ops, dtype=np.int64).reshape(-1, 2)
+        self.grav = np.array(p.grav, dtype=np.float64).reshape(-1, 4)
+        w = p.walls
+        self.pw_kind = np.array([f.primitive[0] for f in w], dtype=np.int64)
+        self.pw_axis = np.array([f.primitive[1] for f in w], dtype=np.int64)
+        self.pw_param = np.array([np.pad(f.primitive[2], (0, 3 - len(f.primitive[2]))) for f in w]).reshape(-1, 3)
+        self.pw_type = np.array([f.wall_type for f in w], dtype=np.int64)
+        self.pw_bit = np.array([f.groupbit for f in w], dtype=np.int64)
+        nt = sim.ntypes + 1
+        self.pw_flags = _stack([f.flags for f in w], (5,), np.int64)
+        self.pw_mat = _stack([f.mat for f in w], (5, nt, nt))
+        pair = sim.pair
+        self.has_pair = pair is not None
+        self.pair_flags = pair.flags if pair is not None else np.zeros(5, np.int64)
+        self.pair_mat = pair.mat if pair is not None else np.zeros((5, nt, nt))
+        self.char_vel = pair.char_vel if pair is not None else (w[0].char_vel if w else 0.0)
+        self.rec_width = 6 if p.ave_fixes else 0
+
+    def _mesh_args(self):
+        p = self.plan
+        if p.mesh_wall is None:
+            z3 = np.zeros((0, 3, 3))
+            zi = np.zeros((0, 3), dtype=np.bool_)
+            return (False, -1, np.zeros(3), False, z3, z3, z3, z3, np.zeros((0, 3)), np.zeros((0, 3)),
+                    np.zeros(0), np.zeros(0, np.int64), zi, zi, np.zeros(1, np.int64), np.zeros(0, np.int64),
+                    np.zeros(1, np.int64), np.zeros(0, np.int64), 0, 1, np.zeros(5, np.int64),
+                    np.zeros((5, 1, 1)), np.zeros((0, 1), np.int64), np.zeros((0, 1), np.bool_),
+                    np.zeros((0, 1, 1)), np.zeros((0, 3)), np.zeros(3), np.zeros(3), np.zeros(3), False)
+        fix, c = p.mesh_wall
+        m = c.mesh
+        mover = p.mover
+        first = -1 if mover is None else (1 if mover.first else 0)
+        vel = mover.vel if mover is not None else np.zeros(3)
+        return (True, first, vel, m.moving, m.nodes, m.nodes_last_rebuild, m.node_velocity, m.edge_vec,
+                m.edge_len, m.normal, m.rbound, m.obtuse, m.edge_active, m.corner_active, m.coplanar_ptr,
+                m.coplanar_idx, c.cand_ptr, c.cand_idx, fix.groupbit, c.fix_mesh.atom_type_wall, fix.flags,
+                fix.mat, c.partner, c.keep, c.hist, m.f_tri, m.f_total, m.torque_total,
+                c.fix_mesh.reference_point, p.stress is not None and p.stress.mesh is m)
+
+    def _pw_hist(self):
+        w = self.plan.walls
+        n = self.sim.atoms.n
+        width = max((f.hist.shape[1] for f in w), default=1)
+        return _stack([np.pad(f.hist[:n], ((0, 0), (0, width - f.hist.shape[1]))) for f in w], (n, width))
+
+    def run(self, nsteps, next_output):
+        """Run ``nsteps`` steps, returning to Python at each step ``next_output()`` names."""
+        sim, integ = self.sim, self.integ
+        done = 0
+        while done < nsteps:
+            target = min(nsteps - done, max(next_output() - sim.ntimestep, 1))
+            rec = np.zeros((target, self.rec_width))
+            pw_hist = self._pw_hist()
+            k0 = 0
+            step0 = sim.ntimestep
+            while k0 < target:
+                a = sim.atoms
+                pair = sim.pair
+                lst = pair.list if pair is not None else None
+                mesh = self._mesh_args()
+                status, k, step, nre, ago = advance(
+                    target - k0, sim.ntimestep, sim.next_reneighbor, integ.ago, integ.xhold, sim.neighbor_skin,
+                    sim.neigh_delay, sim.neigh_every, sim.neigh_check, a.x, a.v, a.omega, a.f, a.torque,
+                    a.radius, a.rmass, a.type, a.mask, self.nve_bits, sim.dt, self.has_pair,
+                    lst.pi if lst else np.zeros(0, np.int64), lst.pj if lst else np.zeros(0, np.int64),
+                    lst.hist if lst else np.zeros((0, 1)), self.pair_flags, self.pair_mat, self.char_vel,
+                    self.ops, self.grav, self.pw_kind, self.pw_axis, self.pw_param, self.pw_type, self.pw_bit,
+                    self.pw_flags, self.pw_mat, pw_hist, *mesh, rec, k0)
+                sim.ntimestep, sim.next_reneighbor, integ.ago = step, nre, ago
+                if status == NON_FINITE:
+                    k0 += k
+                    self._store_wall_hist(pw_hist)
+                    self._replay(rec[:k0], step0)
+                    sim.stability_check(integ)
+                if status == DONE:
+                    k0 += k
+                    break
+                # the step stopped before its forces: rebuild, then finish it here
+                k0 += k
+                self._store_wall_hist(pw_hist)
+                integ.rebuild_neighbors()
+                pw_hist = self._pw_hist()
+                a = sim.atoms
+                lst = pair.list if pair is not None else None
+                mesh = self._mesh_args()
+                m = mesh
+                second_half(a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask, self.nve_bits,
+                            sim.dt, self.has_pair, lst.pi if lst else np.zeros(0, np.int64),
+                            lst.pj if lst else np.zeros(0, np.int64), lst.hist if lst else np.zeros((0, 1)),
+                            self.pair_flags, self.pair_mat, self.char_vel, self.ops, self.grav, self.pw_kind,
+                            self.pw_axis, self.pw_param, self.pw_type, self.pw_bit, self.pw_flags, self.pw_mat,
+                            pw_hist, m[0], m[4], m[6], *m[7:])
+                if self.rec_width:
+                    rec[k0, :3] = m[26]
+                    rec[k0, 3:] = m[27]
+                k0 += 1
+                sim.stability_check(integ)
+            self._store_wall_hist(pw_hist)
+            self._replay(rec[:k0], step0)
+            done += k0
+            if self.plan.stress is not None:
+                self.plan.stress.updated = True
+            yield sim.ntimestep
+
+    def _store_wall_hist(self, pw_hist):
+        for k, fix in enumerate(self.plan.walls):
+            fix.hist[: pw_hist.shape[1]] = pw_hist[k][:, : fix.hist.shape[1]]
+
+    def _replay(self, rec, step0):
+        """fix ave/time samples the recorded mesh totals as if it had run at every step."""
+        if not self.plan.ave_fixes or rec.shape[0] == 0:
+            return
+        sim = self.sim
+        mesh = self.plan.stress.mesh
+        final_step = sim.ntimestep
+        keep_f, keep_t = mesh.f_total.copy(), mesh.torque_total.copy()
+        stress = self.plan.stress
+        for k in range(rec.shape[0]):
+            step = step0 + 1 + k
+            due = [av for av in self.plan.ave_fixes if av.nvalid == step]
+            if not due:
+                continue
+            sim.ntimestep = step
+            mesh.f_total[:] = rec[k, :3]
+            mesh.torque_total[:] = rec[k, 3:]
+            stress.updated = True
+            for av in due:
+                av.end_of_step()
+        sim.ntimestep = final_step
+        mesh.f_total[:] = keep_f
+        mesh.torque_total[:] = keep_t
