@@ -8,9 +8,10 @@ import re
 from pathlib import Path
 
 import pytest
-from output_support import EDGE, OUT, Ctx, command, new_sim
+from output_support import AVETIME, EDGE, OUT, Ctx, command, exact_sim, new_sim, thermo_runs
 
 from pyliggghts.errors import DeckError, SimulationError
+from pyliggghts.io import thermo as thermo_module
 from pyliggghts.io.thermo import Thermo, get_thermo
 from pyliggghts.styles.base import Compute, Fix
 
@@ -56,7 +57,11 @@ def patch_keywords(sim, table):
     sim.thermo_keyword = keyword
 
 
-def test_custom_style_matches_liggghts_log():
+def patch_ke(monkeypatch, value):
+    monkeypatch.setattr(thermo_module, "kinetic_energy", lambda sim: value())
+
+
+def test_custom_style_matches_liggghts_log(monkeypatch):
     header, lines = log_block(OUT / "log.liggghts", "    Step    Atoms         KinEng            rke")
     ctx = Ctx({"zz": lambda: row[6]})
     sim = new_sim(ctx)
@@ -65,7 +70,7 @@ def test_custom_style_matches_liggghts_log():
     sim.computes.update(rke=rke, kec=kec)
     fav = Value("fav", size_vector=3, has_scalar=False)
     sim.fixes.append(fav)
-    patch_keywords(sim, {"ke": lambda: row[2]})
+    patch_ke(monkeypatch, lambda: row[2])
     words = "custom step atoms ke c_rke c_kec f_fav[3] v_zz vol time dt".split()
     th = Thermo(sim, words, command("thermo_style", *words))
     th.every = 40
@@ -77,13 +82,14 @@ def test_custom_style_matches_liggghts_log():
         assert th.line() == line
 
 
-def test_style_one_norm_and_formats_match_liggghts_log():
+def test_style_one_norm_and_formats_match_liggghts_log(monkeypatch):
     lines = Path(EDGE / "log.liggghts").read_text().split("\n")
     heads = [i for i, line in enumerate(lines) if line.startswith("    Step    Atoms")]
     sim = new_sim()
     sim.atoms.add(tag=[1, 2], type=[1, 2], radius=[0.005] * 2, rmass=[1.0] * 2, mask=[1] * 2)
     state = {}
-    patch_keywords(sim, {"ke": lambda: state["ke"], "cpu": lambda: state["cpu"]})
+    patch_ke(monkeypatch, lambda: state["ke"])
+    patch_keywords(sim, {"cpu": lambda: state["cpu"]})
 
     def check(th, k, ke_scale=1.0):
         assert th.header() == lines[k]
@@ -104,6 +110,16 @@ def test_style_one_norm_and_formats_match_liggghts_log():
     new = Thermo(sim, "custom step atoms ke vol cpu".split())
     new.modify(command("thermo_modify"), ["format", "3", "%10.4f", "lost", "warn", "flush", "yes"])
     assert check(new, heads[2]) == 3
+
+
+def test_ke_and_erotate_keywords_equal_liggghts_to_the_last_digit():
+    run = dict(thermo_runs(AVETIME / "log.liggghts", 13)[1])
+    for step in (50, 100, 200, 300):
+        sim = exact_sim(step)
+        th = Thermo(sim, ["custom", "ke", "erotate"])
+        th.modify(command("thermo_modify"), ["format", "float", "%.17g"])
+        th.header()
+        assert th.line() == f"{run[step][10]:.17g} {run[step][9]:.17g} "
 
 
 def test_multi_line_layout():

@@ -23,6 +23,8 @@ import numpy as np
 
 from ..deck.command import Command
 from ..errors import SimulationError
+from ..styles.compute_erotate_sphere import rotational_energy
+from ..styles.compute_ke import kinetic_energy
 from .cformat import inumeric, to_python
 
 ONE = "step atoms ke cpu"
@@ -75,7 +77,6 @@ KEYWORDS = {
 FORMAT_ONE = {FLOAT: "%14.8g", INT: "%8d", BIGINT: "%8ld"}
 FORMAT_MULTI = {FLOAT: "%14.4f", INT: "%14d", BIGINT: "%14ld"}
 MULTI_HEAD = "---------------- Step %8d ----- CPU = %11.4f (sec) ----------------"
-INERTIA = 0.4  # moment of inertia prefactor of a sphere
 
 
 def _brackets(cmd, text):
@@ -402,12 +403,10 @@ class Thermo:
                 return 0.0
             return self._cpu() * (sim.laststep - step) / (step - sim.firststep)
         if word == "ke":
-            return self._norm(float(sim.thermo_keyword("ke")), True)
+            # LIGGGHTS' thermo_kin_eng is a compute ke of group all: the same sum, to the last digit
+            return self._norm(kinetic_energy(sim), True)
         if word == "erotate":
-            a = sim.atoms
-            w2 = np.einsum("ij,ij->i", a.omega, a.omega)
-            erot = 0.5 * INERTIA * float(np.sum(w2 * a.radius * a.radius * a.rmass))
-            return self._norm(erot, True)
+            return self._norm(rotational_energy(sim), True)
         if word == "density":
             return float(np.sum(sim.atoms.rmass)) / float(sim.thermo_keyword("vol"))
         if word in ("xy", "xz", "yz"):

@@ -3,7 +3,7 @@ I = 0.4 m r^2 (compute_erotate_sphere.cpp).  ``halfstep`` uses w + dt/(2I) torqu
 """
 
 from ..registry import style
-from .compute_ke import EnergyCompute, ordered_sum
+from .compute_ke import MVV2E, EnergyCompute, ordered_sum
 
 INERTIA = 0.4  # moment of inertia prefactor of a solid sphere
 SPHERE_STYLES = ("sphere", "granular")
@@ -17,15 +17,18 @@ class ComputeERotateSphere(EnergyCompute):
             raise cmd.error("Compute erotate/sphere requires atom style sphere")
 
     def scalar(self):
-        self.init()
-        a = self.sim.atoms
-        sel = self.selected()
-        w = a.omega[sel]
-        r = a.radius[sel]
-        m = a.rmass[sel]
-        if self.halfstep:
-            mult = (self.sim.dt or 0.0) * 0.5 / (INERTIA * r * r * m)
-            w = w + mult[:, None] * a.torque[sel]
-        w2 = w[:, 0] * w[:, 0] + w[:, 1] * w[:, 1] + w[:, 2] * w[:, 2]
-        # LIGGGHTS: (w.w) * r * r * m summed, then times 0.5 * mvv2e * 0.4
-        return ordered_sum(w2 * r * r * m) * (0.5 * self.mvv2e * INERTIA)
+        return rotational_energy(self.sim, self.selected(), self.halfstep)
+
+
+def rotational_energy(sim, sel=slice(None), halfstep=False):
+    """0.5 * mvv2e * 0.4 * sum m r^2 w.w over the atoms ``sel``, summed as LIGGGHTS does."""
+    a = sim.atoms
+    w = a.omega[sel]
+    r = a.radius[sel]
+    m = a.rmass[sel]
+    if halfstep:
+        mult = (sim.dt or 0.0) * 0.5 / (INERTIA * r * r * m)
+        w = w + mult[:, None] * a.torque[sel]
+    w2 = w[:, 0] * w[:, 0] + w[:, 1] * w[:, 1] + w[:, 2] * w[:, 2]
+    # LIGGGHTS: (w.w) * r * r * m summed, then times 0.5 * mvv2e * 0.4
+    return ordered_sum(w2 * r * r * m) * (0.5 * MVV2E.get(sim.units, 1.0) * INERTIA)

@@ -18,6 +18,18 @@ def ordered_sum(values):
     return float(np.cumsum(values)[-1]) if len(values) else 0.0
 
 
+def kinetic_energy(sim, sel=slice(None), halfstep=False):
+    """0.5 * mvv2e * sum m v.v over the atoms ``sel``, summed as LIGGGHTS does."""
+    a = sim.atoms
+    v = a.v[sel]
+    m = a.rmass[sel]
+    if halfstep:
+        mult = (sim.dt or 0.0) * 0.5 / m
+        v = v + mult[:, None] * a.f[sel]
+    v2 = v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1] + v[:, 2] * v[:, 2]
+    return 0.5 * MVV2E.get(sim.units, 1.0) * ordered_sum(m * v2)
+
+
 class EnergyCompute(Compute):
     """Shared by compute ke and compute erotate/sphere: one optional keyword, ``halfstep``."""
 
@@ -34,9 +46,6 @@ class EnergyCompute(Compute):
                 raise cmd.error(f"Illegal compute {self.style_name} option")
             self.halfstep = True
 
-    def init(self):
-        self.mvv2e = MVV2E.get(self.sim.units, 1.0)
-
     def selected(self):
         a = self.sim.atoms
         if self.group == "all":
@@ -47,13 +56,4 @@ class EnergyCompute(Compute):
 @style("compute", "ke")
 class ComputeKE(EnergyCompute):
     def scalar(self):
-        self.init()
-        a = self.sim.atoms
-        sel = self.selected()
-        v = a.v[sel]
-        m = a.rmass[sel]
-        if self.halfstep:
-            mult = (self.sim.dt or 0.0) * 0.5 / m
-            v = v + mult[:, None] * a.f[sel]
-        v2 = v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1] + v[:, 2] * v[:, 2]
-        return 0.5 * self.mvv2e * ordered_sum(m * v2)
+        return kinetic_energy(self.sim, self.selected(), self.halfstep)
