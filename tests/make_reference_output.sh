@@ -34,7 +34,7 @@ run() {  # run DECK NAME
     (cd "$work" && "$LIGGGHTS" -in "$1" -log log.liggghts -echo none > /dev/null)
     mkdir -p "$data/$2"
     rm -rf "${data:?}/$2"/*
-    cp "$work/log.liggghts" "$data/$2/"
+    cp "$work/log.liggghts" "$data/$2/log.txt"
     cp "$work"/post/* "$data/$2/"
 }
 
@@ -48,6 +48,7 @@ cd "$data/output"
 rm -f dump150.liggghts dump250.liggghts exact150.txt exact250.txt
 cd "$data/edge"
 rm -f bin0.vtk bin20.vtk bin30.vtk bin40.vtk binboundingBox_[0234]*.vtk \
-      empty20.vtk empty30.vtk empty40.vtk emptyboundingBox_[1234]*.vtk m0.vtk m20.vtk m30.vtk m40.vtk
+      empty20.vtk empty30.vtk empty40.vtk emptyboundingBox_[1234]*.vtk m0.vtk m20.vtk m30.vtk m40.vtk \
+      atoms1*.bin atoms2*.bin atoms3*.bin atoms4*.bin
 cd "$data/mesh"
 rm -f face0.vtk interp0.vtk orig0.vtk plateonly0.vtk

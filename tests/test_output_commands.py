@@ -155,7 +155,7 @@ def test_deck_outputs_have_liggghts_layout(deck_run, name):
 
 def test_deck_thermo_lines_have_liggghts_layout(deck_run):
     _, screen = deck_run
-    ref = (OUT / "log.liggghts").read_text()
+    ref = (OUT / "log.txt").read_text()
     pattern = re.compile(r"^( +Step .*|\s+\d+ +4 .*)$", re.M)
     same_layout("\n".join(pattern.findall(screen)), "\n".join(pattern.findall(ref)))
 

@@ -10,7 +10,7 @@ from pyliggghts.errors import DeckError
 
 def printed(step):
     """(c_rke, c_kec) printed by LIGGGHTS at ``step`` of the second run."""
-    run = dict(thermo_runs(AVETIME / "log.liggghts", 13)[1])
+    run = dict(thermo_runs(AVETIME / "log.txt", 13)[1])
     return run[step][9], run[step][10]
 
 

@@ -70,6 +70,15 @@ def test_empty_group_and_periodic_bounds(tmp_path):
     assert (tmp_path / "emptytxt.txt").read_bytes() == (EDGE / "emptytxt.txt").read_bytes()
 
 
+def test_binary_layout_matches_liggghts(tmp_path):
+    sim = new_sim(boundary=("f", "f", "p"))
+    sim.atoms.add(tag=[1, 2], type=[1, 2], x=[[0.03, 0.03, 0.006], [0.07, 0.03, 0.0052]],
+                  v=[[0.1, -0.2, -0.5]] * 2, radius=[0.005] * 2, rmass=[1.0] * 2, mask=[1, 1])
+    d = make_dump(sim, "e7", "all", "custom", 10, tmp_path / "atoms*.bin", "id", "type", "x", "vx")
+    d.write()
+    assert (tmp_path / "atoms0.bin").read_bytes() == (EDGE / "atoms0.bin").read_bytes()
+
+
 def test_every_and_first_are_exposed_for_the_schedule():
     sim = exact_sim(50)
     d = make_dump(sim, "e6", "all", "custom", 20, "unused.txt", "id")

@@ -121,7 +121,7 @@ def test_vtk_dump_errors(tmp_path, monkeypatch, args, message):
 def plate_force(step):
     """f_plate[1..3] of in.output at ``step`` (17 digits): at steps 100, 200 and 300 one particle
     touches the first triangle only, so that is the force on that triangle."""
-    (run,) = [r for r in thermo_runs(AVETIME / "log.liggghts", 13) if any(s == step for s, _ in r)]
+    (run,) = [r for r in thermo_runs(AVETIME / "log.txt", 13) if any(s == step for s, _ in r)]
     return dict(run)[step][0:3]
 
 

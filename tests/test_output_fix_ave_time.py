@@ -51,7 +51,7 @@ def replay(tmp_path, monkeypatch):
     sim.computes["rke"] = Sampled("rke", row, slot=9)
     sim.computes["kec"] = Sampled("kec", row, slot=10)
     fixes = [make_fix(sim, *args) for args in FIXES]
-    for run in thermo_runs(AVETIME / "log.liggghts", 13):
+    for run in thermo_runs(AVETIME / "log.txt", 13):
         sim.ntimestep, row[0] = run[0]
         for fix in fixes:
             fix.init()

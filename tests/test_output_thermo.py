@@ -62,7 +62,7 @@ def patch_ke(monkeypatch, value):
 
 
 def test_custom_style_matches_liggghts_log(monkeypatch):
-    header, lines = log_block(OUT / "log.liggghts", "    Step    Atoms         KinEng            rke")
+    header, lines = log_block(OUT / "log.txt", "    Step    Atoms         KinEng            rke")
     ctx = Ctx({"zz": lambda: row[6]})
     sim = new_sim(ctx)
     sim.atoms.add(tag=[1, 2, 3, 4], type=[1, 1, 2, 1], radius=[0.005] * 4, rmass=[1.0] * 4, mask=[1] * 4)
@@ -83,7 +83,7 @@ def test_custom_style_matches_liggghts_log(monkeypatch):
 
 
 def test_style_one_norm_and_formats_match_liggghts_log(monkeypatch):
-    lines = Path(EDGE / "log.liggghts").read_text().split("\n")
+    lines = Path(EDGE / "log.txt").read_text().split("\n")
     heads = [i for i, line in enumerate(lines) if line.startswith("    Step    Atoms")]
     sim = new_sim()
     sim.atoms.add(tag=[1, 2], type=[1, 2], radius=[0.005] * 2, rmass=[1.0] * 2, mask=[1] * 2)
@@ -113,7 +113,7 @@ def test_style_one_norm_and_formats_match_liggghts_log(monkeypatch):
 
 
 def test_ke_and_erotate_keywords_equal_liggghts_to_the_last_digit():
-    run = dict(thermo_runs(AVETIME / "log.liggghts", 13)[1])
+    run = dict(thermo_runs(AVETIME / "log.txt", 13)[1])
     for step in (50, 100, 200, 300):
         sim = exact_sim(step)
         th = Thermo(sim, ["custom", "ke", "erotate"])
@@ -159,7 +159,7 @@ def test_summary_lines():
     assert re.fullmatch(r"Loop time of 1\.5429e-05 on 1 procs for 1 steps with 4 atoms, finish time "
                         r"\w{3} \w{3} [ \d]\d \d\d:\d\d:\d\d \d{4}", lines[0])
     assert lines[1:] == [""]
-    ref = Path(OUT / "log.liggghts").read_text().split("\n")
+    ref = Path(OUT / "log.txt").read_text().split("\n")
     start = next(i for i, line in enumerate(ref) if line.startswith("Loop time"))
     loop = float(ref[start].split()[3])
     seconds = [float(ref[start + k].split()[4]) for k in range(3, 7)]
