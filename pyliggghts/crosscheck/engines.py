@@ -16,7 +16,7 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -96,6 +96,7 @@ class RunResult:
     deck: str = ""  # deck path relative to workdir
     log: Path | None = None
     until_note: str | None = None
+    edit_note: str | None = None  # what the ``edit`` hook of run_engine changed in the copy
     timed_out: bool = False
     excluded: list[str] = field(default_factory=list)  # earlier outputs left out of the copy
 
@@ -213,11 +214,14 @@ def run_engine(
     until: int | None = None,
     timeout: float | None = None,
     exclude: Iterable[Path] = (),
+    edit: Callable[[Path], str | None] | None = None,
 ) -> RunResult:
     """Run ``deck`` through ``engine`` in ``workdir`` (a fresh copy of the deck's folder).
 
     ``vars`` are ``-var NAME VALUE`` pairs; ``until`` truncates the runs of the copy so that the
-    engine stops at that step; ``timeout`` (seconds) kills the engine's process group.
+    engine stops at that step; ``timeout`` (seconds) kills the engine's process group.  ``edit``
+    (used by ``chart``) is called with the copy of the deck before ``until`` is applied; it may
+    rewrite that file and returns a note of what it changed.
     """
     engine = _engine_of(engine)
     deck = Path(deck)
@@ -228,6 +232,7 @@ def run_engine(
     excluded = prepare_scratch(deck, workdir, vars_, exclude)
     local_deck = workdir / deck.name
     until_note = None
+    edit_note = edit(local_deck) if edit is not None else None
     if until is not None:
         try:
             truncated = apply_until(local_deck, until, vars_, cwd=workdir)
@@ -283,6 +288,7 @@ def run_engine(
         deck=deck.name,
         log=log if log.exists() else None,
         until_note=until_note,
+        edit_note=edit_note,
         timed_out=timed_out,
         excluded=excluded,
     )

@@ -1,0 +1,138 @@
+"""The speed-accuracy chart: error against time per run, log-log, one panel per quantity.
+
+One marker per run, one line per engine through its runs in the order of the varied value, each
+marker labelled with its value.  The reference run itself (error 0) sits on the bottom edge with
+an open marker; a failed run is a cross in the band at the top, labelled with the step and why it
+failed.  matplotlib is imported here only, with the Agg backend.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+__all__ = ["value_label", "write_plot"]
+
+STYLE = {
+    "liggghts": {"color": "#1f77b4", "marker": "o"},
+    "pyliggghts": {"color": "#d62728", "marker": "s"},
+}
+OTHER = [{"color": "#2ca02c", "marker": "^"}, {"color": "#9467bd", "marker": "D"}]
+
+
+def value_label(value: str) -> str:
+    """A varied value as the user wrote it, exponents without leading zeros (1e-05 -> 1e-5)."""
+    return value.strip().replace("e-0", "e-").replace("e+0", "e+")
+
+
+def _rayleigh(run: dict, show: bool) -> str:
+    """`` (44% t_R)`` when fix check/timestep/gran reported the run's Rayleigh fraction."""
+    pct = (run.get("check") or {}).get("rayleigh_percent_max")
+    if not show or pct is None:
+        return ""
+    return f" ({pct:.2g}% t_R)" if pct < 10 else f" ({pct:.0f}% t_R)"
+
+
+def _numeric_key(value: str):
+    try:
+        return (0, float(value), "")
+    except ValueError:
+        return (1, 0.0, value)
+
+
+def write_plot(data: dict, path: Path) -> Path | None:
+    """Write the chart as PNG; None (and nothing written) when matplotlib is missing."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from matplotlib.ticker import FuncFormatter
+    except ImportError:
+        return None
+    quantities = data["quantities"]
+    runs = data["runs"]
+    time_key = data.get("options", {}).get("time", "wall")
+    engines = []
+    for r in runs:
+        if r["engine"] not in engines:
+            engines.append(r["engine"])
+    styles = {}
+    for k, e in enumerate(engines):
+        styles[e] = STYLE.get(e, OTHER[k % len(OTHER)])
+    n = len(quantities)
+    fig, axes = plt.subplots(1, n, figsize=(6.6 * n, 5.4), squeeze=False)
+    vary = data["vary"]["name"]
+    for ax, q in zip(axes[0], quantities, strict=True):
+        name = q["name"]
+        percent = q.get("normalize") == "peak"
+        factor = 100.0 if percent else 1.0
+        errs = [r["errors"].get(name) for r in runs]
+        positive = [e * factor for e in errs if e is not None and e > 0 and math.isfinite(e)]
+        lo = min(positive) / 4 if positive else 1e-6
+        hi = max(positive) * 4 if positive else 1.0
+        y_fail = hi * 2.5
+        floor = lo
+        times = [r[time_key] for r in runs if r.get(time_key)]
+        for engine in engines:
+            st = styles[engine]
+            mine = sorted((r for r in runs if r["engine"] == engine), key=lambda r: _numeric_key(r["value"]))
+            ok = [r for r in mine if r["failure"] is None and r["errors"].get(name) is not None]
+            xs = [r[time_key] for r in ok]
+            ys = [max(r["errors"][name] * factor, floor) for r in ok]
+            ax.plot(xs, ys, "-", color=st["color"], marker=st["marker"], ms=6, lw=1.4, label=engine)
+            for r, x, y in zip(ok, xs, ys, strict=True):
+                zero = r["errors"][name] == 0
+                if zero:
+                    ax.plot([x], [y], marker=st["marker"], ms=9, mfc="white", mec=st["color"], ls="none")
+                tag = ""
+                if zero:
+                    tag = " (reference)" if r.get("reference") else " (identical)"
+                text = value_label(r["value"]) + _rayleigh(r, engine == engines[0]) + tag
+                ax.annotate(text, (x, y), textcoords="offset points", xytext=(5, 4 if engine == engines[0] else -10),
+                            fontsize=7, color=st["color"])
+            failed = [r for r in mine if r["failure"] is not None]
+            for j, r in enumerate(failed):
+                x = r[time_key] or (min(times) if times else 1.0)
+                ax.plot([x], [y_fail], marker="x", ms=10, mew=2.2, color=st["color"], ls="none")
+                f = r["failure"]
+                where = ""
+                if f.get("step") is not None:
+                    where = f" {'after' if f.get('after') else 'at'} step {f['step']}"
+                text = f"{value_label(r['value'])}{_rayleigh(r, engine == engines[0])}: {f['reason']}{where}"
+                dy = 6 + 9 * j if engine == engines[0] else -12 - 9 * j
+                ax.annotate(text, (x, y_fail), textcoords="offset points", xytext=(6, dy), fontsize=7,
+                            color=st["color"])
+        if any(r["failure"] is not None for r in runs):
+            ax.axhspan(hi * 1.4, hi * 5, color="0.92", zorder=0)
+            ax.text(0.01, 0.985, "failed runs (x)", transform=ax.transAxes, fontsize=7, va="top", color="0.35")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        plain = FuncFormatter(lambda x, _pos: f"{x:g}")
+        ax.xaxis.set_major_formatter(plain)
+        ax.xaxis.set_minor_formatter(FuncFormatter(lambda x, _pos: f"{x:g}" if f"{x:g}"[0] in "25" else ""))
+        ax.set_ylim(lo / 1.5, hi * 5)
+        if times:
+            ax.set_xlim(min(times) / 1.6, max(times) * 2.2)
+        what = "RMS error" if q["kind"] == "series" else "error"
+        unit = " (% of the reference's peak)" if percent else ""
+        ax.set_ylabel(f"{what} of {name}{unit}")
+        ax.set_xlabel(f"{'wall' if time_key == 'wall' else 'loop'} time per run (s)")
+        ax.set_title(f"{name}: against {q['reference']}", fontsize=9)
+        ax.grid(True, which="both", alpha=0.25)
+        ax.legend(fontsize=8, loc="lower left")
+    m = data.get("machine", {})
+    title = data.get("title") or f"{Path(data['deck']).name}: varying {vary}"
+    fig.suptitle(title, fontsize=11)
+    foot = (f"{m.get('cpu', m.get('machine', ''))}, {m.get('cpus', '?')} cores, {m.get('date', '')[:10]}, "
+            f"load average {(m.get('load_average') or ['?'])[0]}; median of {data['options']['repeats']} "
+            f"run(s); labels: {vary}")
+    if any((r.get("check") or {}).get("rayleigh_percent_max") is not None for r in runs):
+        foot += "\n(t_R: the time step in % of the Rayleigh time, from fix check/timestep/gran)"
+    fig.text(0.01, 0.01, foot, fontsize=7, color="0.4", va="bottom")
+    fig.tight_layout(rect=(0, 0.05, 1, 0.95))
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
