@@ -160,8 +160,6 @@ def test_deck_thermo_lines_have_liggghts_layout(deck_run):
     same_layout("\n".join(pattern.findall(screen)), "\n".join(pattern.findall(ref)))
 
 
-@pytest.mark.xfail(strict=True, reason="the engine's fix mesh/surface/stress has 6 vector values; "
-                   "LIGGGHTS' has 9 (force, torque, reference point), which mode vector writes as rows")
 def test_deck_vector_mode_rows(deck_run):
     work, _ = deck_run
     same_layout((work / "post" / "vec.txt").read_text(), (OUT / "vec.txt").read_text())

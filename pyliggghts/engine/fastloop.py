@@ -32,7 +32,7 @@ DONE, NEED_REBUILD, NON_FINITE = 0, 1, 2
 
 @njit(cache=True)
 def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
-               has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel):
+               has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref):
     """initial_integrate of every integrator and of the mesh motion."""
     for b in nve_bits:
         nve_sphere_initial(x, v, omega, f, torque, radius, rmass, mask, b, dt, 0.5 * dt)
@@ -44,6 +44,8 @@ def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
                 for d in range(3):
                     nodes[t, k, d] += mesh_vel[d] * dt
                     node_vel[t, k, d] += mesh_vel[d]
+        for d in range(3):
+            p_ref[d] += mesh_vel[d] * dt
 
 
 @njit(cache=True)
@@ -53,7 +55,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
                 pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
                 has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
                 cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
-                f_tri, f_total, torque_total, p_ref, mesh_stress):
+                f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close):
     """Forces, walls in deck order, final_integrate."""
     no_add = np.zeros((0, 2))  # the multicontact hooks stay unused on this path
     no_1 = np.zeros(0)
@@ -66,7 +68,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         torque_total[:] = 0.0
     if has_pair:
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                          pair_flags, pair_mat, char_vel, dt, True, no_add, no_1)
+                          pair_flags, pair_mat, char_vel, dt, True, no_add, pair_close)
     for k in range(ops.shape[0]):
         kind = ops[k, 0]
         w = ops[k, 1]
@@ -75,12 +77,12 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         elif kind == OP_PRIMITIVE:
             wall_primitive_compute(pw_kind[w], pw_axis[w], pw_param[w], x, v, omega, radius, rmass, atype,
                                    mask, pw_bit[w], f, torque, pw_hist[w], pw_flags[w], pw_mat[w],
-                                   char_vel, pw_type[w], dt, True, no_1, no_1)
+                                   char_vel, pw_type[w], dt, True, no_1, wall_close)
         else:
             bad = wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
                                     cand_ptr, cand_idx, x, v, omega, radius, rmass, atype, mask, m_bit,
                                     f, torque, partner, keep, m_hist, m_flags, m_mat, char_vel, m_type, dt,
-                                    True, f_tri, f_total, torque_total, p_ref, no_2, no_2)
+                                    True, f_tri, f_total, torque_total, p_ref, no_2, wall_close)
             if bad >= 0:
                 raise RuntimeError("mesh contact slots overflowed")
     for b in nve_bits:
@@ -107,7 +109,8 @@ def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check
             pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
             has_mesh, mesh_first_mover, mesh_vel, mesh_moving, nodes, nodes_last, node_vel, ev, el, normal,
             rbound, obtuse, ea, ca, cp_ptr, cp_idx, cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat,
-            partner, keep, m_hist, f_tri, f_total, torque_total, p_ref, mesh_stress, rec, rec0):
+            partner, keep, m_hist, f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
+            rec, rec0):
     """Up to ``nsteps`` whole steps.  Returns (status, steps done, step, next_reneighbor, ago).
 
     With NEED_REBUILD the last step stopped after its first half; Python rebuilds and finishes it.
@@ -116,7 +119,7 @@ def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check
     for k in range(nsteps):
         step += 1
         first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
-                   has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel)
+                   has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref)
         rebuild = False
         if step == next_reneighbor:
             rebuild = True
@@ -138,7 +141,7 @@ def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check
                     pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
                     has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
                     cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
-                    f_tri, f_total, torque_total, p_ref, mesh_stress)
+                    f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close)
         if rec.shape[1] > 0:
             for d in range(3):
                 rec[rec0 + k, d] = f_total[d]
@@ -253,6 +256,9 @@ class FastRunner:
         self.pair_mat = pair.mat if pair is not None else np.zeros((5, nt, nt))
         self.char_vel = pair.char_vel if pair is not None else (w[0].char_vel if w else 0.0)
         self.rec_width = 6 if p.ave_fixes else 0
+        reach = sim.contact_reach()
+        self.pair_close = np.array(reach[:2])
+        self.wall_close = np.array(reach[2:])
 
     def _mesh_args(self):
         p = self.plan
@@ -303,7 +309,7 @@ class FastRunner:
                     lst.pi if lst else np.zeros(0, np.int64), lst.pj if lst else np.zeros(0, np.int64),
                     lst.hist if lst else np.zeros((0, 1)), self.pair_flags, self.pair_mat, self.char_vel,
                     self.ops, self.grav, self.pw_kind, self.pw_axis, self.pw_param, self.pw_type, self.pw_bit,
-                    self.pw_flags, self.pw_mat, pw_hist, *mesh, rec, k0)
+                    self.pw_flags, self.pw_mat, pw_hist, *mesh, self.pair_close, self.wall_close, rec, k0)
                 sim.ntimestep, sim.next_reneighbor, integ.ago = step, nre, ago
                 if status == NON_FINITE:
                     k0 += k
@@ -327,7 +333,7 @@ class FastRunner:
                             lst.pj if lst else np.zeros(0, np.int64), lst.hist if lst else np.zeros((0, 1)),
                             self.pair_flags, self.pair_mat, self.char_vel, self.ops, self.grav, self.pw_kind,
                             self.pw_axis, self.pw_param, self.pw_type, self.pw_bit, self.pw_flags, self.pw_mat,
-                            pw_hist, m[0], m[4], m[6], *m[7:])
+                            pw_hist, m[0], m[4], m[6], *m[7:], self.pair_close, self.wall_close)
                 if self.rec_width:
                     rec[k0, :3] = m[26]
                     rec[k0, 3:] = m[27]

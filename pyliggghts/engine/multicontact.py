@@ -109,6 +109,79 @@ def _particle_sums(start, end, row, cpos, normal, fn, radius_i, y, nu, gamma, ou
 
 
 @njit(cache=True)
+def _particle_sums_sources(start, end, cpos, normal, fn, radius_i, y, nu, gamma, out, sources):
+    """The same sums as ``_particle_sums`` (same terms, same order per receiver), visiting only
+    pairs that hold a load: each receiver loops over the loaded contacts in ascending list order.
+    With a few touching contacts among many listed partners this is several times less work."""
+    c1 = -(1.0 + nu) / (2.0 * math.pi * y) * gamma
+    c2 = 3.0 - 4.0 * nu
+    c3 = 1.0 - 2.0 * nu
+    keep_c3 = abs(c3) > C3_EPS
+    f_eps = force_epsilon(y, radius_i)
+    ns = 0
+    for m in range(start, end):
+        if fn[m] > f_eps:
+            sources[ns] = m
+            ns += 1
+    if ns == 0:
+        return
+    for r in range(start, end):
+        for k in range(ns):
+            src = sources[k]
+            if src == r:
+                continue
+            p = min(src, r)
+            q = max(src, r)
+            wx = cpos[p, 0] - cpos[q, 0]
+            wy = cpos[p, 1] - cpos[q, 1]
+            wz = cpos[p, 2] - cpos[q, 2]
+            d2 = wx * wx + wy * wy + wz * wz
+            if d2 <= 0.0:
+                continue
+            inv_d = 1.0 / math.sqrt(d2)
+            if not inv_d < 1.0 / MIN_DISTANCE:
+                continue
+            nn = normal[p, 0] * normal[q, 0] + normal[p, 1] * normal[q, 1] + normal[p, 2] * normal[q, 2]
+            a_p = -(wx * normal[p, 0] + wy * normal[p, 1] + wz * normal[p, 2]) * inv_d
+            a_q = -(wx * normal[q, 0] + wy * normal[q, 1] + wz * normal[q, 2]) * inv_d
+            common = c2 * nn + a_q * a_p
+            t3 = 0.0
+            if src == q:
+                # load at q displaces the surface at p
+                if keep_c3:
+                    divisor = 1.0 + a_q
+                    if divisor > DIVISOR_EPS:
+                        t3 = -c3 * (nn + a_p) / divisor
+                out[p] += c1 * fn[q] * (common + t3) * inv_d
+            else:
+                if keep_c3:
+                    divisor = 1.0 - a_p
+                    if divisor > DIVISOR_EPS:
+                        t3 = -c3 * (nn - a_q) / divisor
+                out[q] += c1 * fn[p] * (common + t3) * inv_d
+
+
+@njit(cache=True)
+def multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, overlap_ratio, mpr):
+    """``multicontact_delta`` computed by ``_particle_sums_sources``: the same numbers."""
+    n = offsets.shape[0] - 1
+    delta = np.zeros(cpos.shape[0])
+    most = 0
+    for i in range(n):
+        most = max(most, offsets[i + 1] - offsets[i])
+    sources = np.empty(most, dtype=np.int64)
+    for i in range(n):
+        start = offsets[i]
+        end = offsets[i + 1]
+        if end - start < 2:
+            continue
+        _particle_sums_sources(start, end, cpos, normal, fn, radius[i], youngs[i], poisson[i], gamma, delta,
+                               sources)
+        _cutoff(start, end, overlap_ratio, mpr, delta)
+    return delta
+
+
+@njit(cache=True)
 def _cutoff(start, end, overlap_ratio, mpr, out):
     if 0.0 < mpr < 1.0:
         for m in range(start, end):

@@ -35,15 +35,15 @@ def _bin_atoms(x, n, lo, cell, nbins):
 
 
 @njit(cache=True)
-def build_half_list(x, radius, n, skin, factor):
-    """Pairs (i<j) with |xi-xj| <= (ri+rj)*factor + skin, sorted by i then j."""
+def build_half_list(x, radius, n, skin, factor, extra):
+    """Pairs (i<j) with |xi-xj| <= (ri+rj)*factor + extra + skin, sorted by i then j."""
     if n == 0:
         return np.empty(0, np.int64), np.empty(0, np.int64)
     rmax = 0.0
     for i in range(n):
         if radius[i] > rmax:
             rmax = radius[i]
-    cell = 2.0 * rmax * factor + skin
+    cell = 2.0 * rmax * factor + extra + skin
     if cell <= 0.0:
         cell = 1.0
     # bins cover the atoms' extent (atoms may sit outside a fixed box until they are lost)
@@ -94,7 +94,7 @@ def build_half_list(x, radius, n, skin, factor):
                             ddz = x[i, 2] - x[j, 2]
                             rsq = ddx * ddx + ddy * ddy + ddz * ddz
                             radsum = (radius[i] + radius[j]) * factor
-                            cut = radsum + skin
+                            cut = radsum + extra + skin
                             if rsq <= cut * cut:
                                 if nrow == row.shape[0]:
                                     bigger = np.empty(2 * nrow, dtype=np.int64)
@@ -145,7 +145,8 @@ def pair_keys(tag, pi, pj):
 
 
 @njit(cache=True)
-def overlaps(x, radius, pi, pj):
+def overlaps(x, radius, pi, pj, factor, extra):
+    """Pairs closer than (ri+rj)*factor + extra: the ones whose history a rebuild keeps."""
     out = np.zeros(pi.shape[0], dtype=np.bool_)
     for m in range(pi.shape[0]):
         i = pi[m]
@@ -153,7 +154,7 @@ def overlaps(x, radius, pi, pj):
         dx = x[i, 0] - x[j, 0]
         dy = x[i, 1] - x[j, 1]
         dz = x[i, 2] - x[j, 2]
-        rs = radius[i] + radius[j]
+        rs = (radius[i] + radius[j]) * factor + extra
         out[m] = dx * dx + dy * dy + dz * dz < rs * rs
     return out
 
@@ -179,12 +180,12 @@ class PairList:
         self.keys = np.empty(0, np.int64)
         self.hist = np.zeros((0, max(dnum, 1)))
 
-    def rebuild(self, atoms, skin, factor):
+    def rebuild(self, atoms, skin, factor, extra=0.0):
         x, r, n = atoms.x, atoms.radius, atoms.n
-        pi, pj = build_half_list(x, r, n, skin, factor)
+        pi, pj = build_half_list(x, r, n, skin, factor, extra)
         keys = pair_keys(atoms.tag, pi, pj)
         hist = np.zeros((pi.shape[0], self.hist.shape[1]))
         if self.dnum > 0 and self.keys.shape[0] > 0:
             order = np.argsort(self.keys, kind="stable")
-            transfer_history(self.keys[order], self.hist[order], keys, overlaps(x, r, pi, pj), hist)
+            transfer_history(self.keys[order], self.hist[order], keys, overlaps(x, r, pi, pj, factor, extra), hist)
         self.pi, self.pj, self.keys, self.hist = pi, pj, keys, hist

@@ -6,18 +6,27 @@ from numba import njit
 
 from .models.granular_model import resolve_contact
 
+# history columns of a pair with ``surface multicontact``: the surface model's record comes first
+# (radius of i, corrected radius of j, |F.n|), then the tangential model's shear
+MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = 0, 1, 2, 3
+
 
 @njit(cache=True)
 def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                      flags, mat, char_vel, dt, update_history, radius_add, fn_out):
+                      flags, mat, char_vel, dt, update_history, radius_add, close):
     """Add contact forces and torques of all touching pairs to ``f`` and ``torque``.
 
-    ``radius_add[m]`` (two columns, i side and j side) enlarges the radii of pair m for this
-    contact only (the multicontact corrected radius); pass a (0, 2) array when unused.
-    ``fn_out[m]`` receives the normal force of pair m (0 when not touching) when it has rows.
+    ``close = (factor, extra)``: a pair whose centre distance is below ``radsum*factor + extra``
+    but that does not touch is "close": its shear spring is released (LIGGGHTS' surfacesClose);
+    with factor 1 and extra 0 no pair is close.
+
+    ``radius_add[m]`` (i side, j side), when it has rows, switches on ``surface multicontact``:
+    the overlap of pair m is taken with both radii enlarged, the contact law with i's own radius
+    and j's enlarged one (as LIGGGHTS 3.8 does), and each step leaves its record in
+    ``hist[m, 0:3]`` for the next step's multicontact sums.
     """
-    use_add = radius_add.shape[0] > 0
-    store_fn = fn_out.shape[0] > 0
+    mc = radius_add.shape[0] > 0
+    shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
     for m in range(pi.shape[0]):
         i = pi[m]
         j = pj[m]
@@ -27,13 +36,20 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
         rsq = delx * delx + dely * dely + delz * delz
         radi = radius[i]
         radj = radius[j]
-        if use_add:
-            radi += radius_add[m, 0]
-            radj += radius_add[m, 1]
-        radsum = radi + radj
-        if store_fn:
-            fn_out[m] = 0.0
+        if mc:
+            radsum = radi + radius_add[m, 0] + radj + radius_add[m, 1]
+            radj = radj + radius_add[m, 1]
+        else:
+            radsum = radi + radj
         if rsq >= radsum * radsum:
+            reach = radsum * close[0] + close[1]
+            if rsq < reach * reach:
+                for d in range(shear.shape[1]):
+                    shear[m, d] = 0.0
+                if mc and update_history:
+                    hist[m, MC_RAD_I] = radi
+                    hist[m, MC_RAD_J] = radj
+                    hist[m, MC_FN] = 0.0
             continue
         r = math.sqrt(rsq)
         rinv = 1.0 / r
@@ -45,7 +61,7 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
             flags, mat, char_vel, atype[i], atype[j], radi, radj, deltan, deltan, r, rinv,
             delx, dely, delz, v[i, 0] - v[j, 0], v[i, 1] - v[j, 1], v[i, 2] - v[j, 2],
             omega[i, 0], omega[i, 1], omega[i, 2], omega[j, 0], omega[j, 1], omega[j, 2],
-            meff, hist, m, dt, update_history, False)
+            meff, shear, m, dt, update_history, False)
         f[i, 0] += Fx
         f[i, 1] += Fy
         f[i, 2] += Fz
@@ -58,5 +74,7 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
         torque[j, 0] += tj1
         torque[j, 1] += tj2
         torque[j, 2] += tj3
-        if store_fn:
-            fn_out[m] = Fn
+        if mc and update_history:
+            hist[m, MC_RAD_I] = radi
+            hist[m, MC_RAD_J] = radj
+            hist[m, MC_FN] = abs(Fx * (delx * rinv) + Fy * (dely * rinv) + Fz * (delz * rinv))

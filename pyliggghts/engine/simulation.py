@@ -45,7 +45,7 @@ class Simulation:
         self.contact_distance_factor = 1.0
         self.ntypes = 0
         self.next_reneighbor = -1
-        self.lost_ignore = False  # thermo_modify lost ignore
+        self.lost_ignore = True  # LIGGGHTS' default: thermo_modify lost ignore
         self.natoms_original = 0
         self.groups = {"all": 1}
         self.fixes = []
@@ -128,6 +128,30 @@ class Simulation:
         fix.close()
         self.fixes.remove(fix)
 
+    def active_multicontact(self):
+        """The fix multicontact/halfspace in effect, or None (absent, or max_penetration_ratio 0,
+        which is the base contact law everywhere)."""
+        for fix in self.fixes_of_style("multicontact/halfspace"):
+            if fix.mpr > 0.0:
+                return fix
+        return None
+
+    def contact_reach(self):
+        """How far beyond touching a pair and a wall contact are tracked ("close" contacts):
+        (pair factor, pair extra, wall factor, wall extra): a pair is close while its centre
+        distance is below (ri+rj)*factor + extra, a wall while its gap is below r*factor + extra.
+
+        LIGGGHTS' contact_distance_factor sets it; multicontact needs partners up to twice the
+        contact distance, or up to its contact_property_cutOff.
+        """
+        cdf = self.contact_distance_factor
+        mc = self.active_multicontact()
+        if mc is not None:
+            if mc.cutoff is not None:
+                return 1.0, mc.cutoff, 0.0, mc.cutoff
+            cdf = max(cdf, 2.0)
+        return cdf, 0.0, cdf - 1.0, 0.0
+
     def property_global(self, name):
         """The ``fix property/global`` of that variable name, or None."""
         for fix in self.fixes:
@@ -149,9 +173,9 @@ class Simulation:
         if name == "cpu":
             return 0.0 if self.run_start is None else time.perf_counter() - self.run_start
         if name == "ke":
-            if a.n == 0:
-                return 0.0
-            return float(0.5 * np.sum(a.rmass * np.einsum("ij,ij->i", a.v, a.v)))
+            from ..styles.compute_ke import kinetic_energy
+
+            return float(kinetic_energy(self))
         if name == "vol":
             if self.box is None:
                 raise DeckError("Variable uses thermo keyword vol before simulation box is defined")

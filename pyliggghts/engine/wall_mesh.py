@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .wall_primitive import wall_contact
+from .wall_primitive import MC_SHEAR, record_close_wall, record_wall_contact, wall_contact
 
 SMALL = 1.0e-10
 LARGE = 1.0e6
@@ -180,20 +180,18 @@ def _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx):
 def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
                       cand_ptr, cand_idx, x, v, omega, radius, rmass, atype, mask, groupbit,
                       f, torque, partner, keep, hist, flags, mat, char_vel, wall_type, dt,
-                      update_history, f_tri, f_total, torque_total, p_ref, radius_add, fn_slot):
+                      update_history, f_tri, f_total, torque_total, p_ref, radius_add, close):
     """Forces of one mesh on the atoms listed per triangle in ``cand_ptr``/``cand_idx``.
 
     Returns -1 on success, or the index of an atom that needed more contact slots than
-    ``partner`` has (the caller grows the slot arrays and repeats the step's mesh force).
-    ``radius_add[i, s]`` enlarges atom i for the contact in slot s (multicontact; empty when
-    unused); ``fn_slot[i, s]`` receives that contact's normal force when it has rows.
+    ``partner`` has.  ``close = (factor, extra)``: a triangle within ``r*factor + extra`` of the
+    atom keeps its slot without a force (its shear released).  ``radius_add[i, s]``, when it has
+    rows, switches on ``surface multicontact``: atom i is enlarged by it for the contact in slot s,
+    and the step's record goes into ``hist[i, s, 0:4]``.
     """
     nslot = partner.shape[1]
-    use_add = radius_add.shape[0] > 0
-    store_fn = fn_slot.shape[0] > 0
+    mc = radius_add.shape[0] > 0
     keep[:, :] = False
-    if store_fn:
-        fn_slot[:, :] = 0.0
     p = np.empty(3)
     vw = np.empty(3)
     for t in range(nodes.shape[0]):
@@ -206,11 +204,12 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
             p[2] = x[i, 2]
             s = _find_slot(partner, i, t)
             radi = radius[i]
-            if use_add and s >= 0:
+            if mc and s >= 0:
                 radi += radius_add[i, s]
             gap, dx, dy, dz, b0, b1, b2, face = resolve_tri_sphere(
                 nodes, ev, el, normal, rbound, obtuse, ea, ca, t, p, radi)
-            if gap > 0.0:
+            touching = gap <= 0.0
+            if not touching and not gap < radius[i] * close[0] + close[1]:
                 continue
             if s < 0:
                 if face and _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx):
@@ -222,7 +221,7 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
                 for d in range(hist.shape[2]):
                     hist[i, s, d] = 0.0
                 if face:
-                    # take over the shear of a coplanar neighbour's contact (rolling over a seam)
+                    # take over the history of a coplanar neighbour's contact (rolling over a seam)
                     for s2 in range(nslot):
                         o = partner[i, s2]
                         if o >= 0 and o != t:
@@ -231,11 +230,19 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
                                     for d in range(hist.shape[2]):
                                         hist[i, s, d] = hist[i, s2, d]
             keep[i, s] = True
+            row = hist[i]
+            shear = row[:, MC_SHEAR:] if mc else row[:, 0:]
+            if not touching:
+                for d in range(shear.shape[1]):
+                    shear[s, d] = 0.0
+                if mc and update_history:
+                    record_close_wall(row, s, dx, dy, dz, radi)
+                continue
             for d in range(3):
                 vw[d] = b0 * node_vel[t, 0, d] + b1 * node_vel[t, 1, d] + b2 * node_vel[t, 2, d]
             Fx, Fy, Fz, t1, t2, t3, _a, _b, _c, Fn = wall_contact(
                 flags, mat, char_vel, atype[i], wall_type, radi, -gap, -dx, -dy, -dz,
-                v[i], omega[i], vw, rmass[i], hist[i], s, dt, update_history)
+                v[i], omega[i], vw, rmass[i], shear, s, dt, update_history)
             # the force on the mesh is what the atom's force changed by, as LIGGGHTS measures it
             f0 = f[i, 0]
             f1 = f[i, 1]
@@ -262,8 +269,10 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
             torque_total[0] += ry * fm2 - rz * fm1
             torque_total[1] += rz * fm0 - rx * fm2
             torque_total[2] += rx * fm1 - ry * fm0
-            if store_fn:
-                fn_slot[i, s] = Fn
+            if mc and update_history:
+                rinv = 1.0 / (radi + gap)
+                record_wall_contact(row, s, dx, dy, dz,
+                                    abs(Fx * (-dx * rinv) + Fy * (-dy * rinv) + Fz * (-dz * rinv)))
     for i in range(partner.shape[0]):
         for s in range(nslot):
             if not keep[i, s]:
@@ -272,8 +281,9 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
 
 
 @njit(cache=True)
-def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin):
-    """Per triangle, the atoms within radius + skin of it (all edges and corners counted)."""
+def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, close):
+    """Per triangle, the atoms within reach + skin of it (all edges and corners counted); the
+    reach is the radius plus the close range ``radius*close[0] + close[1]``."""
     ntri = nodes.shape[0]
     ea = np.ones((ntri, 3), dtype=np.bool_)
     counts = np.zeros(ntri + 1, dtype=np.int64)
@@ -286,7 +296,7 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin):
         cy = (nodes[t, 0, 1] + nodes[t, 1, 1] + nodes[t, 2, 1]) / 3.0
         cz = (nodes[t, 0, 2] + nodes[t, 1, 2] + nodes[t, 2, 2]) / 3.0
         for i in range(n):
-            reach = radius[i] + skin
+            reach = radius[i] * (1.0 + close[0]) + close[1] + skin
             ddx = x[i, 0] - cx
             ddy = x[i, 1] - cy
             ddz = x[i, 2] - cz
@@ -297,7 +307,7 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin):
             p[1] = x[i, 1]
             p[2] = x[i, 2]
             gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t, p, radius[i])[0]
-            if gap <= skin:
+            if gap <= skin + radius[i] * close[0] + close[1]:
                 if m == buf.shape[0]:
                     nb = np.empty(2 * m, dtype=np.int64)
                     nb[:m] = buf[:m]

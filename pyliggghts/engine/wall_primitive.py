@@ -60,42 +60,69 @@ def wall_contact(flags, mat, char_vel, itype, wall_type, radi, overlap, dx, dy, 
                            wi[0], wi[1], wi[2], 0.0, 0.0, 0.0, mass, hist, row, dt, update_history, True)
 
 
+# history columns of a wall contact with ``surface multicontact``: the vector from the centre to
+# the wall and |F.n| of the last step, then the shear
+MC_S, MC_FN, MC_SHEAR = 0, 3, 4
+
+
+@njit(cache=True, inline="always")
+def record_wall_contact(hist, row, ddx, ddy, ddz, fn):
+    hist[row, MC_S] = ddx
+    hist[row, MC_S + 1] = ddy
+    hist[row, MC_S + 2] = ddz
+    hist[row, MC_FN] = fn
+
+
+@njit(cache=True, inline="always")
+def record_close_wall(hist, row, ddx, ddy, ddz, radi):
+    """A wall within reach but not touching: the point of the (enlarged) sphere facing it."""
+    dist = math.sqrt(ddx * ddx + ddy * ddy + ddz * ddz)
+    scale = radi / dist if dist > 0.0 else 0.0
+    record_wall_contact(hist, row, ddx * scale, ddy * scale, ddz * scale, 0.0)
+
+
 @njit(cache=True)
 def wall_primitive_compute(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit,
                            f, torque, hist, flags, mat, char_vel, wall_type, dt, update_history,
-                           radius_add, fn_out):
+                           radius_add, close):
     """Forces of one primitive wall on every atom of the group; ``hist`` has a row per atom.
 
-    ``radius_add[i]`` enlarges atom i for this wall (multicontact; empty when unused) and
-    ``fn_out[i]`` receives the normal force (when it has rows).
+    ``close = (factor, extra)``: an atom whose gap to the wall is below ``r*factor + extra`` is
+    close (its shear is released but its record kept); farther atoms lose their history.
+    ``radius_add[i]``, when it has rows, switches on ``surface multicontact``: atom i is enlarged
+    by it for this wall, and the step's record goes into ``hist[i, 0:4]``.
     """
-    use_add = radius_add.shape[0] > 0
-    store_fn = fn_out.shape[0] > 0
+    mc = radius_add.shape[0] > 0
+    shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
     vwall = np.zeros(3)
     for i in range(x.shape[0]):
-        if store_fn:
-            fn_out[i] = 0.0
         if (mask[i] & groupbit) == 0:
             continue
-        radi = radius[i]
-        if use_add:
-            radi += radius_add[i]
+        radi = radius[i] + radius_add[i] if mc else radius[i]
         if kind == PLANE:
             gap, ddx, ddy, ddz = resolve_plane(axis, param[0], x[i, axis], radi)
         else:
             gap, ddx, ddy, ddz = resolve_cylinder(axis, param, x, i, radi)
         if gap > 0.0:
-            for d in range(hist.shape[1]):
-                hist[i, d] = 0.0
+            if gap < radius[i] * close[0] + close[1]:
+                for d in range(shear.shape[1]):
+                    shear[i, d] = 0.0
+                if mc and update_history:
+                    record_close_wall(hist, i, ddx, ddy, ddz, radi)
+            else:
+                for d in range(hist.shape[1]):
+                    hist[i, d] = 0.0
             continue
         Fx, Fy, Fz, t1, t2, t3, _a, _b, _c, Fn = wall_contact(
             flags, mat, char_vel, atype[i], wall_type, radi, -gap, -ddx, -ddy, -ddz,
-            v[i], omega[i], vwall, rmass[i], hist, i, dt, update_history)
+            v[i], omega[i], vwall, rmass[i], shear, i, dt, update_history)
         f[i, 0] += Fx
         f[i, 1] += Fy
         f[i, 2] += Fz
         torque[i, 0] += t1
         torque[i, 1] += t2
         torque[i, 2] += t3
-        if store_fn:
-            fn_out[i] = Fn
+        if mc and update_history:
+            rinv = 1.0 / (radi + gap)
+            record_wall_contact(hist, i, ddx, ddy, ddz,
+                                abs(Fx * (-ddx * rinv) + Fy * (-ddy * rinv) + Fz * (-ddz * rinv)))

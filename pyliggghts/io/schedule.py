@@ -4,11 +4,9 @@
 class OutputSchedule:
     def __init__(self, sim):
         self.sim = sim
-        if sim.thermo is None:
-            from .thermo import Thermo
+        from .thermo import get_thermo
 
-            sim.thermo = Thermo(sim)
-        self.thermo = sim.thermo
+        self.thermo = get_thermo(sim)
 
     def _next_multiple(self, every):
         step = self.sim.ntimestep
@@ -18,11 +16,15 @@ class OutputSchedule:
         sim = self.sim
         step = sim.ntimestep
         for dump in sim.dumps:
+            if not dump.every:
+                from ..errors import DeckError
+
+                raise DeckError(f"Dump {dump.id}: dump_modify every with a variable is not supported by pyliggghts")
             if self._due_at_setup(dump, step):
                 self._write_dump(dump)
             dump.next_step = self._next_multiple(dump.every)
-        sim.message(self.thermo.header())
-        sim.message(self.thermo.line())
+        self.thermo.emit_header()
+        self.thermo.emit_line()
         every = self.thermo.every
         self.next_thermo = self._next_multiple(every) if every else sim.laststep
         self.next_thermo = min(self.next_thermo, sim.laststep)
@@ -46,7 +48,7 @@ class OutputSchedule:
                 self._write_dump(dump)
                 dump.next_step += dump.every
         if step == self.next_thermo:
-            sim.message(self.thermo.line())
+            self.thermo.emit_line()
             every = self.thermo.every
             self.next_thermo = min(step + every, sim.laststep) if every else sim.laststep
             if self.next_thermo == step:

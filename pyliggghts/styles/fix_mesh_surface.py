@@ -171,7 +171,7 @@ class FixMeshSurface(Fix):
 @style("fix", "mesh/surface/stress")
 class FixMeshSurfaceStress(FixMeshSurface):
     track_stress = True
-    size_vector = 6
+    size_vector = 9  # force, torque, reference point
 
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
@@ -199,8 +199,10 @@ class FixMeshSurfaceStress(FixMeshSurface):
         self.updated = True
 
     def vector(self, i):
-        if not 1 <= i <= 6:
-            raise self.cmd.error(f"Fix mesh/surface/stress vector is accessed out-of-range")
+        if not 1 <= i <= 9:
+            raise self.cmd.error("Fix mesh/surface/stress vector is accessed out-of-range")
+        if i > 6:
+            return float(self.reference_point[i - 7])
         m = self.mesh
         if i <= 3:
             return float((m.f_total if self.updated else self.f_total_old)[i - 1])

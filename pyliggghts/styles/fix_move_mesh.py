@@ -67,6 +67,8 @@ class FixMoveMesh(Fix):
         if self.kind == "linear":
             m.translate(self.vel * dt)
             m.node_velocity += self.vel
+            # the stress reference point travels with the mesh
+            self.fix_mesh.reference_point += self.vel * dt
         else:
             omega = 2.0 * math.pi / self.period
             rot = rotation_matrix(self.axis, math.degrees(omega * dt))

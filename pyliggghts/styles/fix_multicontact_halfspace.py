@@ -16,6 +16,7 @@ are ``pyliggghts.engine.multicontact``.
 import re
 
 from ..engine import materials
+from ..engine.multicontact_lists import MulticontactLists
 from ..errors import DeckError
 from ..registry import style
 from .base import Fix
@@ -94,3 +95,12 @@ class FixMultiContactHalfSpace(Fix):
         except DeckError as err:
             # the message is LIGGGHTS'; the place, unless known better, is this fix's line
             raise err.located(self.cmd.file, self.cmd.line) from None
+        self.lists = MulticontactLists(sim, self) if self.mpr > 0.0 else None
+
+    def setup_pre_force(self):
+        # a later run starts from the records the last step left, as the next step would
+        self.pre_force()
+
+    def pre_force(self):
+        if self.lists is not None:
+            self.lists.update()

@@ -6,7 +6,7 @@ import numpy as np
 from ..engine import materials
 from ..engine.models.granular_args import parse_model_words
 from ..engine.wall_mesh import mesh_candidates, wall_mesh_compute
-from ..engine.wall_primitive import CYLINDER, PLANE, wall_primitive_compute
+from ..engine.wall_primitive import CYLINDER, MC_SHEAR, PLANE, wall_primitive_compute
 from ..registry import style
 from .base import Fix
 
@@ -36,21 +36,24 @@ class MeshContacts:
         self.hist = np.zeros((natoms, nslot, self.dnum))
         self.cand_ptr = np.zeros(self.mesh.ntri + 1, dtype=np.int64)
         self.cand_idx = np.zeros(0, dtype=np.int64)
-        # multicontact hooks (per slot), empty unless a multicontact fix sets them
+        # surface multicontact: per-slot radius corrections, empty when the model is off
         self.radius_add = _EMPTY2
-        self.fn_slot = _EMPTY2
 
     def grow_slots(self):
         n, s = self.partner.shape
         self.partner = np.concatenate([self.partner, -np.ones((n, s), dtype=np.int64)], axis=1)
         self.keep = np.concatenate([self.keep, np.zeros((n, s), dtype=np.bool_)], axis=1)
         self.hist = np.concatenate([self.hist, np.zeros((n, s, self.dnum))], axis=1)
+        if self.radius_add.shape[0]:
+            self.radius_add = np.concatenate([self.radius_add, np.zeros((n, s))], axis=1)
 
     def resize_atoms(self, keep_rows):
         """Follow an atom removal (``keep_rows`` boolean) or an append (longer state)."""
         self.partner = self.partner[keep_rows]
         self.keep = self.keep[keep_rows]
         self.hist = self.hist[keep_rows]
+        if self.radius_add.shape[0]:
+            self.radius_add = self.radius_add[keep_rows]
 
     def ensure_atoms(self, n):
         extra = n - self.partner.shape[0]
@@ -59,6 +62,15 @@ class MeshContacts:
             self.partner = np.concatenate([self.partner, -np.ones((extra, s), dtype=np.int64)])
             self.keep = np.concatenate([self.keep, np.zeros((extra, s), dtype=np.bool_)])
             self.hist = np.concatenate([self.hist, np.zeros((extra, s, self.dnum))])
+
+    def set_width(self, dnum, multicontact):
+        """History values per slot, and whether the slots carry multicontact corrections."""
+        if dnum != self.dnum:
+            n, s = self.partner.shape
+            self.dnum = dnum
+            self.hist = np.zeros((n, s, dnum))
+        n, s = self.partner.shape
+        self.radius_add = np.zeros((n, s)) if multicontact else _EMPTY2
 
 
 @style("fix", "wall/gran")
@@ -126,9 +138,9 @@ class FixWallGran(Fix):
             raise self.fix_error("have to define 'n_meshes' and 'meshes'")
         self.contacts = [MeshContacts(fm, self.model.history_values, sim.atoms.n) for fm in self.meshes]
         self.hist = np.zeros((sim.atoms.n, max(self.model.history_values, 1)))
-        # multicontact hooks for primitive walls (per atom)
+        # surface multicontact: per-atom radius corrections for a primitive wall
         self.radius_add = _EMPTY1
-        self.fn_out = _EMPTY1
+        self.close = np.zeros(2)
 
     # --- argument helpers (LIGGGHTS' fix error wording) ------------------------------------------
     def fix_error(self, text):
@@ -160,13 +172,24 @@ class FixWallGran(Fix):
         self.char_vel = materials.characteristic_velocity(sim, caller) if self.model.normal == "hooke" else 0.0
         self.flags = self.model.flags()
         n = sim.atoms.n
+        self.multicontact = sim.active_multicontact() if self.model.surface == "multicontact" else None
+        if self.model.surface == "multicontact" and not sim.fixes_of_style("multicontact/halfspace"):
+            raise self.cmd.error("No suitable multicontact fix found.")
+        width = max(self.model.history_values, 1) + (MC_SHEAR if self.multicontact else 0)
+        if self.hist.shape[1] != width:
+            self.hist = np.zeros((n, width))
         if self.hist.shape[0] < n:
             self.hist = np.concatenate([self.hist, np.zeros((n - self.hist.shape[0], self.hist.shape[1]))])
+        self.radius_add = np.zeros(n) if self.multicontact else _EMPTY1
+        self.close = np.array(sim.contact_reach()[2:])
         for c in self.contacts:
             c.ensure_atoms(n)
+            c.set_width(width, self.multicontact is not None)
 
     def atoms_removed(self, keep):
         self.hist = self.hist[keep]
+        if self.radius_add.shape[0]:
+            self.radius_add = self.radius_add[keep]
         for c in self.contacts:
             c.resize_atoms(keep)
 
@@ -175,7 +198,8 @@ class FixWallGran(Fix):
         for c in self.contacts:
             m = c.mesh
             c.cand_ptr, c.cand_idx = mesh_candidates(m.nodes, m.edge_vec, m.edge_len, m.normal, m.rbound,
-                                                     m.obtuse, a.x, a.radius, a.n, self.sim.neighbor_skin)
+                                                     m.obtuse, a.x, a.radius, a.n, self.sim.neighbor_skin,
+                                                     self.close)
             m.nodes_last_rebuild = m.nodes.copy()
             # an atom can touch at most the triangles it is a candidate of: size the slots for that
             if len(c.cand_idx):
@@ -196,7 +220,7 @@ class FixWallGran(Fix):
             wall_primitive_compute(kind, axis, params, a.x, a.v, a.omega, a.radius, a.rmass, a.type,
                                    a.mask, self.groupbit, a.f, a.torque, self.hist, self.flags, self.mat,
                                    self.char_vel, self.wall_type, sim.dt, update, self.radius_add,
-                                   self.fn_out)
+                                   self.close)
         for c in self.contacts:
             m = c.mesh
             wall_type = c.fix_mesh.atom_type_wall
@@ -209,6 +233,6 @@ class FixWallGran(Fix):
                                     a.rmass, a.type, a.mask, self.groupbit, a.f, a.torque, c.partner,
                                     c.keep, c.hist, self.flags, self.mat, self.char_vel, wall_type,
                                     sim.dt, update, m.f_tri, m.f_total, m.torque_total,
-                                    c.fix_mesh.reference_point, c.radius_add, c.fn_slot)
+                                    c.fix_mesh.reference_point, c.radius_add, self.close)
             if bad >= 0:
                 raise RuntimeError(f"mesh contact slots of atom {bad} overflowed")

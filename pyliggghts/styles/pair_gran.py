@@ -5,11 +5,10 @@ import numpy as np
 from ..engine import materials
 from ..engine.models.granular_args import parse_model_words
 from ..engine.neighbor import PairList
-from ..engine.pair_contact import pair_gran_compute
+from ..engine.pair_contact import MC_SHEAR, pair_gran_compute
 from ..registry import command, style
 
 _EMPTY_ADD = np.zeros((0, 2))
-_EMPTY_FN = np.zeros(0)
 
 
 @style("pair", "gran")
@@ -27,15 +26,10 @@ class PairGran:
         self.list = PairList(self.model.history_values)
         self.mat = None
         self.char_vel = 0.0
-        # multicontact hooks: per-pair radius corrections and normal forces (set by the fix)
+        # surface multicontact: per-pair radius corrections (i side, j side), set every step by
+        # fix multicontact/halfspace; empty when the model is off
         self.radius_add = _EMPTY_ADD
-        self.fn_out = _EMPTY_FN
-
-    @property
-    def contact_distance_factor(self):
-        # the deck's neigh_modify contact_distance_factor, widened by a model that needs
-        # partners that do not touch yet (multicontact)
-        return max(self.sim.contact_distance_factor, getattr(self, "model_distance_factor", 1.0))
+        self.close = np.array([1.0, 0.0])
 
     def init(self):
         sim = self.sim
@@ -46,16 +40,32 @@ class PairGran:
         if self.model.normal == "hooke":
             self.char_vel = materials.characteristic_velocity(sim, caller)
         self.flags = self.model.flags()
+        if self.model.surface == "multicontact" and not sim.fixes_of_style("multicontact/halfspace"):
+            raise self.cmd.error("No suitable multicontact fix found.")
+        self.multicontact = sim.active_multicontact()
+        width = max(self.model.history_values, 1) + (MC_SHEAR if self.multicontact else 0)
+        if self.list.hist.shape[1] != width:
+            self.list = PairList(width)
+        factor, extra = sim.contact_reach()[:2]
+        self.close = np.array([factor, extra])
+        self._resize_add()
+
+    def _resize_add(self):
+        n = self.list.pi.shape[0] if self.multicontact else 0
+        if self.radius_add.shape[0] != n:
+            self.radius_add = np.zeros((n, 2)) if n else _EMPTY_ADD
 
     def rebuild(self):
-        self.list.rebuild(self.sim.atoms, self.sim.neighbor_skin, self.contact_distance_factor)
+        factor, extra = self.close
+        self.list.rebuild(self.sim.atoms, self.sim.neighbor_skin, factor, extra)
+        self._resize_add()
 
     def compute(self, update_history):
         a = self.sim.atoms
         lst = self.list
         pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, a.f, a.torque,
                           lst.pi, lst.pj, lst.hist, self.flags, self.mat, self.char_vel,
-                          self.sim.dt, update_history, self.radius_add, self.fn_out)
+                          self.sim.dt, update_history, self.radius_add, self.close)
 
 
 @command("pair_coeff")
