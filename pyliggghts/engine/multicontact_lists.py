@@ -18,6 +18,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..errors import SimulationError
 from . import multicontact as mc
 from .pair_contact import MC_FN as PAIR_FN
 from .pair_contact import MC_RAD_I, MC_RAD_J
@@ -179,7 +180,23 @@ class MulticontactLists:
                                              fix.mpr)
         delta = np.empty_like(delta_sorted)
         delta[order] = delta_sorted
+        self._check_runaway(delta, owner, radius)
         self._scatter(delta, targets, pair, walls, npair)
+
+    def _check_runaway(self, delta, owner, radius):
+        """The model has broken down once a correction is as large as the particle itself (the
+        summed displacements feed back into the overlaps that caused them): stop, naming it."""
+        if delta.shape[0] == 0:
+            return
+        ratio = np.abs(delta) / radius[owner]
+        worst = int(np.argmax(ratio))
+        if not ratio[worst] < 1.0:  # also catches NaN
+            sim = self.sim
+            tag = int(sim.atoms.tag[owner[worst]])
+            raise SimulationError(
+                f"Multicontact runaway at step {sim.ntimestep}: the corrected radius of atom {tag} is off by "
+                f"{ratio[worst]:.3g} times its radius (overlaps run away; try max_penetration_ratio or a "
+                "smaller geometric_prefactor)")
 
     def _scatter(self, delta, targets, pair, walls, npair):
         pair.radius_add[:] = 0.0
