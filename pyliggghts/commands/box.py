@@ -45,12 +45,13 @@ def atom_modify(ctx, cmd):
         if w[i] == "map" and i + 1 < len(w) and w[i + 1] in ("array", "hash"):
             i += 2
         elif w[i] == "sort" and i + 2 < len(w):
-            # sorting reorders memory only; results do not depend on it here
             i += 3
         elif w[i] == "first" and i + 1 < len(w):
             i += 2
         else:
             raise cmd.error("Illegal atom_modify command")
+    # map, sort and first arrange memory; pyliggghts keeps atoms in their input order
+    ctx.warning(f"atom_modify {' '.join(w)} has no effect in pyliggghts (atoms keep their input order)")
 
 
 @command("boundary")
@@ -99,20 +100,21 @@ def hard_particles(ctx, cmd):
 def communicate(ctx, cmd):
     if not cmd.args or cmd.args[0] not in ("single", "multi"):
         raise cmd.error("Illegal communicate command")
-    # one process: no ghost atoms to communicate, the settings cannot change results
+    ctx.warning("communicate has no effect in pyliggghts (one process, no ghost atoms)")
 
 
 @command("comm_modify")
 def comm_modify(ctx, cmd):
     if not cmd.args:
         raise cmd.error("Illegal comm_modify command")
+    ctx.warning("comm_modify has no effect in pyliggghts (one process, no ghost atoms)")
 
 
 @command("processors")
 def processors(ctx, cmd):
     if len(cmd.args) < 3:
         raise cmd.error("Illegal processors command")
-    # pyliggghts runs in one process; a processor grid cannot change results
+    ctx.warning("processors has no effect in pyliggghts (one process)")
 
 
 @command("region")

@@ -64,7 +64,8 @@ def neigh_modify(ctx, cmd):
             if val not in ("yes", "no"):
                 raise cmd.error("Illegal neigh_modify command")
         elif key in ("page", "one", "binsize"):
-            _float(cmd, val)  # memory and binning tuning only
+            _float(cmd, val)
+            ctx.warning(f"neigh_modify {key} has no effect in pyliggghts (lists grow as needed)")
         elif key == "contact_distance_factor":
             factor = _float(cmd, val)
             if factor < 1.0:
@@ -113,11 +114,17 @@ def run(ctx, cmd):
         elif key in ("start", "stop"):
             if i + 1 >= len(w):
                 raise cmd.error("Illegal run command")
-            _int(cmd, w[i + 1])  # only ramp-style variables read these; none depend on them here
+            _int(cmd, w[i + 1])
+            ctx.warning(f"run {key} is ignored by pyliggghts (ramp-style formulas use the run's own bounds)")
             i += 2
         elif key in ("pre", "post"):
             if i + 1 >= len(w) or w[i + 1] not in ("yes", "no"):
                 raise cmd.error("Illegal run command")
+            if key == "pre" and w[i + 1] == "no":
+                # skipping the set-up keeps last step's forces, which can change the next steps
+                raise cmd.error("run pre no is not supported by pyliggghts (every run is set up in full)")
+            if key == "post" and w[i + 1] == "no":
+                ctx.warning("run post no: pyliggghts prints its short run summary anyway")
             i += 2
         elif key == "every":
             if i + 1 >= len(w):
