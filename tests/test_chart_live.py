@@ -29,14 +29,14 @@ def test_collision_chart_live(tmp_path, monkeypatch, capsys):
     # the deck's restitution, within the model's own error at a small time step
     assert lig["errors"]["restitution"] < 1e-5
     # the rebound angle is judged against LIGGGHTS at the smallest time step: itself, exactly
-    assert lig["errors"]["rebound_angle"] == 0.0 and lig["reference"]
+    assert lig["errors"]["rebound_angle_deg"] == 0.0 and lig["reference"]
     # a ten times larger time step is less accurate, for both engines
     for engine in ("liggghts", "pyliggghts"):
         coarse = runs[(engine, "1e-5")]
         assert coarse["errors"]["restitution"] > 10 * lig["errors"]["restitution"]
-        assert coarse["errors"]["rebound_angle"] > 0
+        assert coarse["errors"]["rebound_angle_deg"] > 0
     # the same physics: pyliggghts' numbers are LIGGGHTS'
-    for name in ("restitution", "rebound_angle"):
+    for name in ("restitution", "rebound_angle_deg"):
         assert py["values"][name] == pytest.approx(lig["values"][name], rel=1e-9)
     # fix check/timestep/gran added by --check-timestep: dt = 1e-6 is 0.16 % of the Rayleigh time
     assert lig["check"]["rayleigh_percent_max"] == pytest.approx(0.158824, rel=1e-5)

@@ -3,7 +3,7 @@ head-on impact and the rebound angle of the oblique one, from the first and last
 post/collision.txt.
 
 - restitution = -(normal relative velocity after) / (normal relative velocity before), atoms 1, 2;
-- rebound_angle = the angle, in degrees, between the contact normal (x) and the relative velocity
+- rebound_angle_deg = the angle, in degrees, between the contact normal (x) and the relative velocity
   of the centres of atoms 3 and 4 after the impact (26.57 degrees before it).
 """
 
@@ -27,5 +27,5 @@ def measure(outputs, dt):
     rel = last[3] - last[4]
     return {
         "restitution": -after / before,
-        "rebound_angle": math.degrees(math.atan2(rel[2], -rel[0])),
+        "rebound_angle_deg": math.degrees(math.atan2(rel[2], -rel[0])),
     }

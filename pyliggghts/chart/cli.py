@@ -79,6 +79,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="chart", metavar="DIR",
                    help="output folder: chart.json, chart.png, runs/ (default chart/)")
     p.add_argument("--figure", metavar="FILE", help="write the figure here too (e.g. docs/figures/x.png)")
+    p.add_argument("--json", metavar="FILE", help="write the chart data here too")
     p.add_argument("--replot", metavar="CHART_JSON", help="only redraw the figure of an earlier chart.json")
     return p
 
@@ -199,7 +200,11 @@ def main(argv=None) -> int:
         return 2
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "chart.json").write_text(json.dumps(data, indent=1) + "\n")
+    text = json.dumps(data, indent=1) + "\n"
+    (out / "chart.json").write_text(text)
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(text)
     figure = write_plot(data, out / "chart.png")
     if args.figure and figure is not None:
         write_plot(data, Path(args.figure))

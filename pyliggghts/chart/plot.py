@@ -71,26 +71,40 @@ def write_plot(data: dict, path: Path) -> Path | None:
         positive = [e * factor for e in errs if e is not None and e > 0 and math.isfinite(e)]
         lo = min(positive) / 4 if positive else 1e-6
         hi = max(positive) * 4 if positive else 1.0
-        y_fail = hi * 2.5
+        y_fail = hi * 6
         floor = lo
         times = [r[time_key] for r in runs if r.get(time_key)]
+        notes = []
+        first_errors = {r["value"]: r["errors"].get(name) for r in runs
+                        if r["engine"] == engines[0] and r["failure"] is None}
         for engine in engines:
             st = styles[engine]
             mine = sorted((r for r in runs if r["engine"] == engine), key=lambda r: _numeric_key(r["value"]))
             ok = [r for r in mine if r["failure"] is None and r["errors"].get(name) is not None]
             xs = [r[time_key] for r in ok]
             ys = [max(r["errors"][name] * factor, floor) for r in ok]
-            ax.plot(xs, ys, "-", color=st["color"], marker=st["marker"], ms=6, lw=1.4, label=engine)
-            for r, x, y in zip(ok, xs, ys, strict=True):
-                zero = r["errors"][name] == 0
+            same = 0
+            for i, (r, x, y) in enumerate(zip(ok, xs, ys, strict=True)):
+                err = r["errors"][name]
+                zero = err == 0
                 if zero:
-                    ax.plot([x], [y], marker=st["marker"], ms=9, mfc="white", mec=st["color"], ls="none")
+                    ax.plot([x], [y], marker=st["marker"], ms=9, mfc="white", mec=st["color"], ls="none", zorder=3)
+                if engine != engines[0]:
+                    other = first_errors.get(r["value"])
+                    if other is not None and abs(err - other) <= 0.01 * max(abs(other), 1e-300):
+                        same += 1  # the same error as the first engine's: its label says it
+                        continue
                 tag = ""
                 if zero:
                     tag = " (reference)" if r.get("reference") else " (identical)"
                 text = value_label(r["value"]) + _rayleigh(r, engine == engines[0]) + tag
-                ax.annotate(text, (x, y), textcoords="offset points", xytext=(5, 4 if engine == engines[0] else -10),
-                            fontsize=7, color=st["color"])
+                right = i % 2 == 0 or zero
+                ax.annotate(text, (x, y), textcoords="offset points", xytext=(6 if right else -6, 2),
+                            ha="left" if right else "right", va="center", fontsize=7, color=st["color"])
+            ax.plot(xs, ys, "-", color=st["color"], marker=st["marker"], ms=6, lw=1.4, label=engine)
+            if same:
+                notes.append((f"{engine}: the same error as {engines[0]} at {same} of {len(ok)} values "
+                              "(not labelled)", st["color"]))
             failed = [r for r in mine if r["failure"] is not None]
             for j, r in enumerate(failed):
                 x = r[time_key] or (min(times) if times else 1.0)
@@ -100,27 +114,25 @@ def write_plot(data: dict, path: Path) -> Path | None:
                 if f.get("step") is not None:
                     where = f" {'after' if f.get('after') else 'at'} step {f['step']}"
                 text = f"{value_label(r['value'])}{_rayleigh(r, engine == engines[0])}: {f['reason']}{where}"
-                dy = 6 + 9 * j if engine == engines[0] else -12 - 9 * j
-                ax.annotate(text, (x, y_fail), textcoords="offset points", xytext=(6, dy), fontsize=7,
-                            color=st["color"])
+                ax.annotate(text, (x, y_fail), textcoords="offset points", xytext=(8, 10 - 9 * j), fontsize=7,
+                            va="center", color=st["color"])
         if any(r["failure"] is not None for r in runs):
-            ax.axhspan(hi * 1.4, hi * 5, color="0.92", zorder=0)
+            ax.axhspan(hi * 1.6, hi * 30, color="0.93", zorder=0)
             ax.text(0.01, 0.985, "failed runs (x)", transform=ax.transAxes, fontsize=7, va="top", color="0.35")
         ax.set_xscale("log")
         ax.set_yscale("log")
         plain = FuncFormatter(lambda x, _pos: f"{x:g}")
         ax.xaxis.set_major_formatter(plain)
         ax.xaxis.set_minor_formatter(FuncFormatter(lambda x, _pos: f"{x:g}" if f"{x:g}"[0] in "25" else ""))
-        ax.set_ylim(lo / 1.5, hi * 5)
+        ax.set_ylim(lo / 1.5, hi * 30 if any(r["failure"] is not None for r in runs) else hi * 2)
         if times:
             ax.set_xlim(min(times) / 1.6, max(times) * 2.2)
         what = "RMS error" if q["kind"] == "series" else "error"
         unit = " (% of the reference's peak)" if percent else ""
         ax.set_ylabel(f"{what} of {name}{unit}")
         ax.set_xlabel(f"{'wall' if time_key == 'wall' else 'loop'} time per run (s)")
-        ax.set_title(f"{name}: against {q['reference']}", fontsize=9)
+        ax.set_title("\n".join([f"{name}: against {q['reference']}"] + [t for t, _ in notes]), fontsize=9, pad=8)
         ax.grid(True, which="both", alpha=0.25)
-        ax.legend(fontsize=8, loc="lower left")
     m = data.get("machine", {})
     title = data.get("title") or f"{Path(data['deck']).name}: varying {vary}"
     fig.suptitle(title, fontsize=11)
@@ -130,7 +142,9 @@ def write_plot(data: dict, path: Path) -> Path | None:
     if any((r.get("check") or {}).get("rayleigh_percent_max") is not None for r in runs):
         foot += "\n(t_R: the time step in % of the Rayleigh time, from fix check/timestep/gran)"
     fig.text(0.01, 0.01, foot, fontsize=7, color="0.4", va="bottom")
-    fig.tight_layout(rect=(0, 0.05, 1, 0.95))
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower right", ncol=len(engines), fontsize=9, frameon=False)
+    fig.tight_layout(rect=(0, 0.06, 1, 0.95))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)

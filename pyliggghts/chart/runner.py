@@ -313,7 +313,7 @@ class _Chart:
                 "check": run.check,
                 "edit": run.edit_note,
                 "until": res.until_note,
-                "command": res.command,
+                "command": _portable(res.command),
             })
         return {
             "refs": refs,
@@ -330,6 +330,11 @@ class _Chart:
                 if first:
                     return first[0]
         return None
+
+
+def _portable(argv) -> list[str]:
+    # programs by name only: the chart's data is committed and should not carry this machine's paths
+    return [Path(a).name if os.path.isabs(a) else a for a in argv]
 
 
 def machine_info() -> dict:
@@ -395,7 +400,7 @@ def make_chart(opts: ChartOptions) -> dict:
             "time": o.time,
             "check_timestep": o.check_timestep,
         },
-        "engines": [{"name": e.name, "command": list(e.command)} for e in o.engines],
+        "engines": [{"name": e.name, "command": _portable(e.command)} for e in o.engines],
         "machine": {**start, "load_average_end": end_load, "liggghts": judged["liggghts_version"]},
         "ke_reference_max": judged["ke_reference_max"],
         "runs": judged["records"],
