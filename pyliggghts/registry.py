@@ -70,6 +70,8 @@ def listing():
     load_all()
     lines = ["commands:"] + [f"  {n}" for n in sorted(COMMANDS)]
     for cat, table in STYLES.items():
+        if not table:
+            continue
         label = "pair_style" if cat == "pair" else f"{cat} styles"
         lines.append(f"{label}:")
         lines += [f"  {n}" for n in sorted(table)]
