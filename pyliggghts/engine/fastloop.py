@@ -48,7 +48,7 @@ def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
             p_ref[d] += mesh_vel[d] * dt
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
                 has_pair, pi, pj, hist, pair_flags, pair_mat, char_vel,
                 ops, grav,
@@ -102,7 +102,7 @@ def mesh_moved(nodes, last, dist):
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check,
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
             has_pair, pi, pj, hist, pair_flags, pair_mat, char_vel, ops, grav,

@@ -238,9 +238,34 @@ class Simulation:
                 f"Non-finite position, velocity or force of atom {int(a.tag[bad])} at step {self.ntimestep} "
                 "(the time step is too large or the contacts overlap too far)")
 
+    # ---- output jobs -----------------------------------------------------------------------------
+    def output_job(self, job):
+        """Run a prepared dump job now, or on the background writer during a run."""
+        writer = getattr(self, "writer", None)
+        if writer is None:
+            job()
+        else:
+            writer.submit(job)
+
+    def start_writer(self):
+        from ..io.writer import BackgroundWriter
+
+        if getattr(self, "writer", None) is None:
+            self.writer = BackgroundWriter()
+
+    def stop_writer(self):
+        writer = getattr(self, "writer", None)
+        if writer is not None:
+            self.writer = None
+            writer.close()
+
     # ---- lifetime ------------------------------------------------------------------------------
     def close(self):
         """Flush every file a fix or dump writes (on normal exit and on error)."""
+        try:
+            self.stop_writer()
+        except Exception:  # the error that brought us here is the one to report
+            pass
         for obj in self.fixes + self.dumps:
             try:
                 obj.close()

@@ -143,8 +143,13 @@ def run_chunk(sim, nsteps):
     t0 = time.perf_counter()
     plan = FastPlan(sim) if os.environ.get("PYLIGGGHTS_PYTHON_LOOP") != "1" else None
     if plan is not None and plan.ok:
-        for _ in FastRunner(sim, integrator, plan).run(nsteps, out.next_output_step):
-            out.maybe_write()
+        # dumps are formatted on a second thread while the compiled loop runs on
+        sim.start_writer()
+        try:
+            for _ in FastRunner(sim, integrator, plan).run(nsteps, out.next_output_step):
+                out.maybe_write()
+        finally:
+            sim.stop_writer()
     else:
         check = sim.stability_check
         for _ in range(nsteps):

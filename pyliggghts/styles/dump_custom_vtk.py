@@ -118,6 +118,10 @@ class DumpCustomVTK(VtkDump, AtomDump):
         return getters[col - 1]()
 
     def write(self):
+        self.sim.output_job(self.prepare())
+
+    def prepare(self):
+        """Copy what this snapshot shows; the returned job formats and writes it (maybe later)."""
         sim = self.sim
         idx = self.selection()
         current = self.current_filename()
@@ -128,21 +132,26 @@ class DumpCustomVTK(VtkDump, AtomDump):
                 arrays.append(vtk_legacy.Array(name, self.element_names(np.asarray(getters[0]())[idx]),
                                                "string"))
                 continue
-            cols = [np.asarray(g())[idx] for g in getters]
+            cols = [np.array(np.asarray(g())[idx]) for g in getters]
             values = cols[0] if len(cols) == 1 else np.column_stack(cols)
             arrays.append(vtk_legacy.Array(name, values, "int" if kind == "int" else "double",
                                            ncomp=len(cols)))
-        offsets, connectivity = vtk_legacy.vertices(len(idx))
-        try:
-            data = vtk_legacy.polydata(title, sim.atoms.x[idx], "VERTICES", offsets, connectivity,
-                                       point_arrays=arrays, binary=self.vtk_binary)
-        except ValueError as err:
-            raise self.cmd.error(f"dump {self.style}: {err}") from None
-        self.write_file(current, data)
-        lo, hi = box_bounds(sim)
-        self.write_file(bounding_box_name(self, current),
-                        vtk_legacy.rectilinear_box(title, lo, hi, binary=self.vtk_binary))
+        points = np.array(sim.atoms.x[idx])
+        lo, hi = (np.array(b) for b in box_bounds(sim))
+        binary = self.vtk_binary
 
+        def job():
+            offsets, connectivity = vtk_legacy.vertices(len(points))
+            try:
+                data = vtk_legacy.polydata(title, points, "VERTICES", offsets, connectivity,
+                                           point_arrays=arrays, binary=binary)
+            except ValueError as err:
+                raise self.cmd.error(f"dump {self.style}: {err}") from None
+            self.write_file(current, data)
+            self.write_file(bounding_box_name(self, current),
+                            vtk_legacy.rectilinear_box(title, lo, hi, binary=binary))
+
+        return job
 
 def words_index(name):
     """The integer between the last brackets of ``name`` (``c_f[3]`` -> 3)."""
