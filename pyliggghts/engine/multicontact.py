@@ -26,7 +26,7 @@ Float64 throughout and no fastmath, so the sums follow the order of LIGGGHTS' lo
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 # thresholds of LIGGGHTS 3.8's fix multicontact/halfspace
 FORCE_EPS_FACTOR = 1e-14  # loads below Y_i r_i^2 times this are "no load"
@@ -161,20 +161,21 @@ def _particle_sums_sources(start, end, cpos, normal, fn, radius_i, y, nu, gamma,
                 out[q] += c1 * fn[p] * (common + t3) * inv_d
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, overlap_ratio, mpr):
-    """``multicontact_delta`` computed by ``_particle_sums_sources``: the same numbers."""
+    """``multicontact_delta`` computed by ``_particle_sums_sources``: the same numbers.
+
+    Particles are independent (each writes only its own contacts), so they are spread over the
+    threads without changing a bit of the result.
+    """
     n = offsets.shape[0] - 1
     delta = np.zeros(cpos.shape[0])
-    most = 0
-    for i in range(n):
-        most = max(most, offsets[i + 1] - offsets[i])
-    sources = np.empty(most, dtype=np.int64)
-    for i in range(n):
+    for i in prange(n):
         start = offsets[i]
         end = offsets[i + 1]
         if end - start < 2:
             continue
+        sources = np.empty(end - start, dtype=np.int64)
         _particle_sums_sources(start, end, cpos, normal, fn, radius[i], youngs[i], poisson[i], gamma, delta,
                                sources)
         _cutoff(start, end, overlap_ratio, mpr, delta)
