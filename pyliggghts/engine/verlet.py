@@ -129,9 +129,29 @@ def run(sim, nsteps, upto=False, pre=True, post=True, every=None, commands=(), c
                 ctx.one(text)
 
 
+_compile_checked = False
+
+
+def announce_compilation(sim):
+    """Say once, before it happens, that this first run compiles the kernels (numba caches them
+    beside the package, so later runs start at once)."""
+    global _compile_checked
+    if _compile_checked:
+        return
+    _compile_checked = True
+    import glob
+
+    base = os.environ.get("NUMBA_CACHE_DIR")
+    pattern = (os.path.join(base, "**", "fastloop.advance-*.nbi") if base else
+               os.path.join(os.path.dirname(__file__), "__pycache__", "fastloop.advance-*.nbi"))
+    if not glob.glob(pattern, recursive=True):
+        sim.message("pyliggghts: compiling the engine's kernels (first run after installing; cached afterwards)")
+
+
 def run_chunk(sim, nsteps):
     from ..io.schedule import OutputSchedule
 
+    announce_compilation(sim)
     sim.init_run()
     integrator = Verlet(sim)
     sim.firststep = sim.ntimestep
