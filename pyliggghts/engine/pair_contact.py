@@ -2,7 +2,8 @@
 
 import math
 
-from numba import njit
+import numpy as np
+from numba import njit, prange
 
 from .models.granular_model import resolve_contact
 
@@ -11,7 +12,7 @@ from .models.granular_model import resolve_contact
 MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = 0, 1, 2, 3
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
                       flags, mat, char_vel, dt, update_history, radius_add, close):
     """Add contact forces and torques of all touching pairs to ``f`` and ``torque``.
@@ -24,10 +25,17 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
     the overlap of pair m is taken with both radii enlarged, the contact law with i's own radius
     and j's enlarged one (as LIGGGHTS 3.8 does), and each step leaves its record in
     ``hist[m, 0:3]`` for the next step's multicontact sums.
+
+    The contacts are resolved in parallel (each pair owns its history row and its row of
+    ``out``), then added to the atoms in pair order by one thread: the sums are the same, bit for
+    bit, whatever the number of threads.
     """
     mc = radius_add.shape[0] > 0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
-    for m in range(pi.shape[0]):
+    npair = pi.shape[0]
+    out = np.zeros((npair, 9))
+    touching = np.zeros(npair, dtype=np.bool_)
+    for m in prange(npair):
         i = pi[m]
         j = pj[m]
         delx = x[i, 0] - x[j, 0]
@@ -62,19 +70,34 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
             delx, dely, delz, v[i, 0] - v[j, 0], v[i, 1] - v[j, 1], v[i, 2] - v[j, 2],
             omega[i, 0], omega[i, 1], omega[i, 2], omega[j, 0], omega[j, 1], omega[j, 2],
             meff, shear, m, dt, update_history, False)
-        f[i, 0] += Fx
-        f[i, 1] += Fy
-        f[i, 2] += Fz
-        f[j, 0] -= Fx
-        f[j, 1] -= Fy
-        f[j, 2] -= Fz
-        torque[i, 0] += ti1
-        torque[i, 1] += ti2
-        torque[i, 2] += ti3
-        torque[j, 0] += tj1
-        torque[j, 1] += tj2
-        torque[j, 2] += tj3
+        touching[m] = True
+        out[m, 0] = Fx
+        out[m, 1] = Fy
+        out[m, 2] = Fz
+        out[m, 3] = ti1
+        out[m, 4] = ti2
+        out[m, 5] = ti3
+        out[m, 6] = tj1
+        out[m, 7] = tj2
+        out[m, 8] = tj3
         if mc and update_history:
             hist[m, MC_RAD_I] = radi
             hist[m, MC_RAD_J] = radj
             hist[m, MC_FN] = abs(Fx * (delx * rinv) + Fy * (dely * rinv) + Fz * (delz * rinv))
+    for m in range(npair):
+        if not touching[m]:
+            continue
+        i = pi[m]
+        j = pj[m]
+        f[i, 0] += out[m, 0]
+        f[i, 1] += out[m, 1]
+        f[i, 2] += out[m, 2]
+        f[j, 0] -= out[m, 0]
+        f[j, 1] -= out[m, 1]
+        f[j, 2] -= out[m, 2]
+        torque[i, 0] += out[m, 3]
+        torque[i, 1] += out[m, 4]
+        torque[i, 2] += out[m, 5]
+        torque[j, 0] += out[m, 6]
+        torque[j, 1] += out[m, 7]
+        torque[j, 2] += out[m, 8]
