@@ -9,6 +9,7 @@ failed.  matplotlib is imported here only, with the Agg backend.
 from __future__ import annotations
 
 import math
+import textwrap
 from pathlib import Path
 
 __all__ = ["value_label", "write_plot"]
@@ -71,7 +72,13 @@ def write_plot(data: dict, path: Path) -> Path | None:
         positive = [e * factor for e in errs if e is not None and e > 0 and math.isfinite(e)]
         lo = min(positive) / 4 if positive else 1e-6
         hi = max(positive) * 4 if positive else 1.0
-        y_fail = hi * 6
+        any_failed = any(r["failure"] is not None for r in runs)
+        # failed runs get the top third of the panel: crosses low in it, the list of why above them
+        bottom, top_ok = math.log10(lo / 1.5), math.log10(hi * 1.6)
+        band = 0.5 * (top_ok - bottom) if any_failed else 0.0
+        y_top = 10 ** (top_ok + band)
+        y_fail = 10 ** (top_ok + 0.2 * band)
+        failures = []
         floor = lo
         times = [r[time_key] for r in runs if r.get(time_key)]
         notes = []
@@ -106,25 +113,31 @@ def write_plot(data: dict, path: Path) -> Path | None:
                 notes.append((f"{engine}: the same error as {engines[0]} at {same} of {len(ok)} values "
                               "(not labelled)", st["color"]))
             failed = [r for r in mine if r["failure"] is not None]
-            for j, r in enumerate(failed):
+            for r in failed:
                 x = r[time_key] or (min(times) if times else 1.0)
                 ax.plot([x], [y_fail], marker="x", ms=10, mew=2.2, color=st["color"], ls="none")
                 f = r["failure"]
                 where = ""
                 if f.get("step") is not None:
                     where = f" {'after' if f.get('after') else 'at'} step {f['step']}"
-                text = f"{value_label(r['value'])}{_rayleigh(r, engine == engines[0])}: {f['reason']}{where}"
-                ax.annotate(text, (x, y_fail), textcoords="offset points", xytext=(8, 10 - 9 * j), fontsize=7,
-                            va="center", color=st["color"])
-        if any(r["failure"] is not None for r in runs):
-            ax.axhspan(hi * 1.6, hi * 30, color="0.93", zorder=0)
-            ax.text(0.01, 0.985, "failed runs (x)", transform=ax.transAxes, fontsize=7, va="top", color="0.35")
+                ax.annotate(value_label(r["value"]), (x, y_fail), textcoords="offset points",
+                            xytext=(0, -11 if engine == engines[0] else 8), ha="center", fontsize=7,
+                            color=st["color"])
+                failures.append((f"{engine} {value_label(r['value'])}{_rayleigh(r, True)}: {f['reason']}{where}",
+                                 st["color"]))
+        if any_failed:
+            ax.axhspan(10 ** top_ok, y_top, color="0.93", zorder=0)
+            shown = failures[:6]
+            if len(failures) > len(shown):
+                shown.append((f"... and {len(failures) - len(shown)} more (chart.json)", "0.35"))
+            for k, (text, color) in enumerate([("failed runs (x):", "0.35"), *shown]):
+                ax.text(0.01, 0.985 - 0.034 * k, text, transform=ax.transAxes, fontsize=7, va="top", color=color)
         ax.set_xscale("log")
         ax.set_yscale("log")
         plain = FuncFormatter(lambda x, _pos: f"{x:g}")
         ax.xaxis.set_major_formatter(plain)
         ax.xaxis.set_minor_formatter(FuncFormatter(lambda x, _pos: f"{x:g}" if f"{x:g}"[0] in "25" else ""))
-        ax.set_ylim(lo / 1.5, hi * 30 if any(r["failure"] is not None for r in runs) else hi * 2)
+        ax.set_ylim(lo / 1.5, y_top if any_failed else hi * 2)
         if times:
             ax.set_xlim(min(times) / 1.6, max(times) * 2.2)
         what = "RMS error" if q["kind"] == "series" else "error"
@@ -135,15 +148,15 @@ def write_plot(data: dict, path: Path) -> Path | None:
         ax.grid(True, which="both", alpha=0.25)
     m = data.get("machine", {})
     title = data.get("title") or f"{Path(data['deck']).name}: varying {vary}"
-    fig.suptitle(title, fontsize=11)
+    fig.suptitle("\n".join(textwrap.wrap(title, 80 * n)), fontsize=11)
     foot = (f"{m.get('cpu', m.get('machine', ''))}, {m.get('cpus', '?')} cores, {m.get('date', '')[:10]}, "
             f"load average {(m.get('load_average') or ['?'])[0]}; median of {data['options']['repeats']} "
             f"run(s); labels: {vary}")
     if any((r.get("check") or {}).get("rayleigh_percent_max") is not None for r in runs):
         foot += "\n(t_R: the time step in % of the Rayleigh time, from fix check/timestep/gran)"
     fig.text(0.01, 0.01, foot, fontsize=7, color="0.4", va="bottom")
-    handles, labels = axes[0][0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower right", ncol=len(engines), fontsize=9, frameon=False)
+    # the corner of fast and accurate runs is the empty one
+    axes[0][0].legend(fontsize=8, loc="lower left")
     fig.tight_layout(rect=(0, 0.06, 1, 0.95))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

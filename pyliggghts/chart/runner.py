@@ -337,6 +337,26 @@ def _portable(argv) -> list[str]:
     return [Path(a).name if os.path.isabs(a) else a for a in argv]
 
 
+def _checkout() -> str | None:
+    """The pyliggghts that ran: its version and, in a git checkout, the commit (and local changes)."""
+    import subprocess
+
+    from .. import __version__
+
+    root = Path(__file__).resolve().parents[2]
+    text = f"pyliggghts {__version__}"
+    try:
+        head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, timeout=10)
+        if head.returncode == 0:
+            dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no",
+                                    "--", "pyliggghts", "grammar"], capture_output=True, text=True, timeout=10)
+            text += f" (git {head.stdout.strip()}{', with local changes' if dirty.stdout.strip() else ''})"
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return text
+
+
 def machine_info() -> dict:
     info = {
         "host": platform.node(),
@@ -345,6 +365,8 @@ def machine_info() -> dict:
         "cpus": os.cpu_count(),
         "python": platform.python_version(),
         "date": datetime.now().astimezone().isoformat(timespec="seconds"),
+        "pyliggghts": _checkout(),
+        "numba_threads": os.environ.get("NUMBA_NUM_THREADS", "default"),
     }
     try:
         info["load_average"] = [round(x, 2) for x in os.getloadavg()]
