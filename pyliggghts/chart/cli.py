@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -71,6 +72,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--pyliggghts", metavar="CMD", help="command that runs pyliggghts (default: python -m pyliggghts)")
     p.add_argument("-var", "--var", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"),
                    help="index-style variable passed to every run (repeatable)")
+    p.add_argument("--threads", type=int, metavar="N",
+                   help="numba threads of each pyliggghts run (NUMBA_NUM_THREADS; default: numba's)")
     p.add_argument("--no-warmup", action="store_true",
                    help="do not run each engine once (10 steps) before timing")
     p.add_argument("--time", choices=("wall", "loop"), default="wall",
@@ -164,6 +167,11 @@ def main(argv=None) -> int:
         if not args.deck or not args.vary:
             raise ChartError("give DECK and --vary (or --replot CHART_JSON)")
         scale, scale_vars = parse_scale_steps(args.scale_steps)
+        if args.threads is not None:
+            if args.threads < 1:
+                raise ChartError("--threads must be >= 1")
+            # the engines inherit the environment; chart.json records the setting
+            os.environ["NUMBA_NUM_THREADS"] = str(args.threads)
         opts = ChartOptions(
             deck=Path(args.deck),
             variation=parse_vary(args.vary),
