@@ -52,3 +52,20 @@ def test_full_cycle_piston_force_matches_liggghts(tmp_path, monkeypatch):
         assert rms <= bar, f"steps {lo}-{hi}: RMS {rms:.3g} N > {bar:g} N"
     # the VTK dumps ParaView reads: one particle and one mesh file every 100 steps
     assert len(list((work / "post").glob("hydrogel_default_mesh*.vtk"))) == 1200
+
+
+def test_multicontact_first_10000_steps_within_liggghts_spread(tmp_path, monkeypatch):
+    """LIGGGHTS' multicontact deck disagrees with itself by ~1e-5 m when only its skin changes
+    (tests/data/hydrogel/NOISE.md: largest |dx| 1.1e-5 m at step 1000 to 8.9e-5 m at 10 000 over
+    skins 0.002-0.006); pyliggghts must stay within three times that."""
+    work = run_example_deck(tmp_path, monkeypatch, REF / "traj_multicontact" / "in.traj_multicontact")
+    spread = {1000: 1.7e-5, 4000: 1.9e-5, 6000: 3.4e-5, 9000: 7.1e-5, 10000: 8.9e-5}
+    for step, bar in spread.items():
+        _, ours = read_text_dump(work / "post" / f"traj_{step}.txt")
+        _, ref = read_text_dump(REF / "traj_multicontact" / f"traj_{step}.txt")
+        dx = np.abs(ours[:, 1:4] - ref[:, 1:4]).max()
+        assert dx <= 3 * bar, f"step {step}: max |dx| = {dx:.3g} m > 3 x {bar:g} m"
+    ours = np.loadtxt(work / "post" / "piston_force_multicontact.txt")
+    ref = np.loadtxt(REF / "traj_multicontact" / "piston_force_multicontact.txt")
+    rms = np.sqrt(np.mean((ours[:, 3] - ref[:, 3]) ** 2))
+    assert rms <= 3 * 7e-4, f"piston force RMS {rms:.3g} N over the first 10 000 steps"
