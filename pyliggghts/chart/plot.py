@@ -113,15 +113,20 @@ def write_plot(data: dict, path: Path) -> Path | None:
                 notes.append((f"{engine}: the same error as {engines[0]} at {same} of {len(ok)} values "
                               "(not labelled)", st["color"]))
             failed = [r for r in mine if r["failure"] is not None]
+            placed: list[float] = []
             for r in failed:
                 x = r[time_key] or (min(times) if times else 1.0)
+                # crosses at nearly the same time: stack their labels instead of overprinting
+                stack = sum(1 for p in placed if abs(math.log10(x / p)) < 0.06)
+                placed.append(x)
                 ax.plot([x], [y_fail], marker="x", ms=10, mew=2.2, color=st["color"], ls="none")
                 f = r["failure"]
                 where = ""
                 if f.get("step") is not None:
                     where = f" {'after' if f.get('after') else 'at'} step {f['step']}"
                 ax.annotate(value_label(r["value"]), (x, y_fail), textcoords="offset points",
-                            xytext=(0, -11 if engine == engines[0] else 8), ha="center", fontsize=7,
+                            xytext=(0, -11 - 8 * stack if engine == engines[0] else 8 + 8 * stack), ha="center",
+                            fontsize=7,
                             color=st["color"])
                 failures.append((f"{engine} {value_label(r['value'])}{_rayleigh(r, True)}: {f['reason']}{where}",
                                  st["color"]))
@@ -139,7 +144,7 @@ def write_plot(data: dict, path: Path) -> Path | None:
         ax.xaxis.set_minor_formatter(FuncFormatter(lambda x, _pos: f"{x:g}" if f"{x:g}"[0] in "25" else ""))
         ax.set_ylim(lo / 1.5, y_top if any_failed else hi * 2)
         if times:
-            ax.set_xlim(min(times) / 1.6, max(times) * 2.2)
+            ax.set_xlim(min(times) / 2.5, max(times) * 2.2)
         what = "RMS error" if q["kind"] == "series" else "error"
         unit = " (% of the reference's peak)" if percent else ""
         ax.set_ylabel(f"{what} of {name}{unit}")
@@ -154,10 +159,11 @@ def write_plot(data: dict, path: Path) -> Path | None:
             f"run(s); labels: {vary}")
     if any((r.get("check") or {}).get("rayleigh_percent_max") is not None for r in runs):
         foot += "\n(t_R: the time step in % of the Rayleigh time, from fix check/timestep/gran)"
+    foot = "\n".join(textwrap.fill(part, 80 + 100 * (n - 1)) for part in foot.split("\n"))
     fig.text(0.01, 0.01, foot, fontsize=7, color="0.4", va="bottom")
-    # the corner of fast and accurate runs is the empty one
-    axes[0][0].legend(fontsize=8, loc="lower left")
-    fig.tight_layout(rect=(0, 0.06, 1, 0.95))
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower right", ncol=len(engines), fontsize=9, frameon=False)
+    fig.tight_layout(rect=(0, 0.015 + 0.022 * (foot.count("\n") + 1), 1, 0.95))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
