@@ -167,11 +167,8 @@ def main(argv=None) -> int:
         if not args.deck or not args.vary:
             raise ChartError("give DECK and --vary (or --replot CHART_JSON)")
         scale, scale_vars = parse_scale_steps(args.scale_steps)
-        if args.threads is not None:
-            if args.threads < 1:
-                raise ChartError("--threads must be >= 1")
-            # the engines inherit the environment; chart.json records the setting
-            os.environ["NUMBA_NUM_THREADS"] = str(args.threads)
+        if args.threads is not None and args.threads < 1:
+            raise ChartError("--threads must be >= 1")
         opts = ChartOptions(
             deck=Path(args.deck),
             variation=parse_vary(args.vary),
@@ -199,7 +196,17 @@ def main(argv=None) -> int:
         )
         if opts.variation.kind != "timestep" and (scale_vars or not scale):
             raise ChartError("--scale-steps applies to --vary timestep only")
-        data = make_chart(opts)
+        saved = os.environ.get("NUMBA_NUM_THREADS")
+        if args.threads is not None:
+            # the engines inherit the environment; chart.json records the setting
+            os.environ["NUMBA_NUM_THREADS"] = str(args.threads)
+        try:
+            data = make_chart(opts)
+        finally:
+            if saved is None:
+                os.environ.pop("NUMBA_NUM_THREADS", None)
+            else:
+                os.environ["NUMBA_NUM_THREADS"] = saved
     except (ChartError, CrosscheckError) as exc:
         print(f"ERROR: {exc}", file=sys.stderr)
         return 2
