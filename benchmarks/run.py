@@ -591,11 +591,13 @@ def table_rows(results: list[SceneResult]):
                        rss_mb=max(r.maxrss_kb for r in runs) / 1024.0, ok=ok,
                        check="reference" if key == "liggghts" else ("OK" if ok else "FAILED"),
                        detail=(checks[-1].detail if ok else next(c.detail for c in checks if not c.ok))
-                       if checks else "", ratio=None, loop_ratio=None, target=None)
+                       if checks else "", ratio=None, loop_ratio=None, cpu_ratio=None, target=None)
             for test, ref in PAIRS:
                 if key == test and res.runs.get(ref):
                     rwall, rloop = _median(res.runs[ref], "wall"), _median(res.runs[ref], "loop_time")
+                    rcpu = _median(res.runs[ref], "cpu")
                     row["ratio"] = wall / rwall if rwall > 0 else float("nan")
+                    row["cpu_ratio"] = cpu / rcpu if rcpu > 0 else float("nan")
                     row["loop_ratio"] = loop / rloop if rloop > 0 else float("nan")
                     row["target"] = sc.target if test == "pyliggghts" else sc.target_2
                     row["vs"] = ref
@@ -623,12 +625,14 @@ def write_results(path: Path, results: list[SceneResult], args, info: dict, vers
         f"- Each engine run as a whole process in a fresh copy of the scene, alternately, "
         f"{args.repeats} time(s); the table gives medians. pyliggghts ran once untimed before (warm numba cache).",
         "",
-        "Wall = whole process (start-up, reading, writing included); loop = the engine's own `Loop time` "
-        "lines summed; particle-steps/s = atoms × steps / wall; ratio = pyliggghts wall / LIGGGHTS wall "
-        "(loop ratio in brackets); a target is met when the ratio is at most the target.",
+        "Wall = whole process (start-up, reading, writing included); CPU = the child's user + system time "
+        "(all ranks of an mpirun); loop = the engine's own `Loop time` lines summed; particle-steps/s = "
+        "atoms × steps / wall; ratio = pyliggghts wall / LIGGGHTS wall, with the ratios of CPU and loop "
+        "times in brackets; a target is met when the wall ratio is at most the target. On a loaded "
+        "machine each process gets a share of a core, so the wall times run above the CPU times.",
         "",
         "| scene | atoms | steps | engine | wall s (min–max) | CPU s | loop s | particle-steps/s | "
-        "peak RSS MB | ratio (loop) | target | state check |",
+        "peak RSS MB | ratio | target | state check |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
@@ -636,7 +640,7 @@ def write_results(path: Path, results: list[SceneResult], args, info: dict, vers
             met = "met" if r["ok"] and r["ratio"] <= r["target"] else "not met"
             if not r["ok"]:
                 met = "FAILED"
-            ratio = f"{_fmt(r['ratio'])} ({_fmt(r['loop_ratio'])})"
+            ratio = f"{_fmt(r['ratio'])} (CPU {_fmt(r['cpu_ratio'])}, loop {_fmt(r['loop_ratio'])})"
             target = f"≤ {r['target']:.2f}: {met}"
         else:
             ratio, target = "", ""
@@ -698,6 +702,7 @@ def write_plot(path: Path, rows: list[dict]) -> bool:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+        import matplotlib.ticker
     except ImportError:
         return False
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
@@ -717,6 +722,8 @@ def write_plot(path: Path, rows: list[dict]) -> bool:
         ax.plot(n, loop, color=color, marker=marker, ls="--", mfc="none", label=f"{label}: loop")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+    ax.yaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
     ax.set_xlabel("spheres N (box_N, 2000 steps)")
     ax.set_ylabel("wall time per particle-step (µs)")
     ax.grid(True, which="both", alpha=0.3)

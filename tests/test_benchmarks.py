@@ -56,7 +56,7 @@ def test_rows_and_plot_with_pyliggghts_standing_in_for_liggghts(tmp_path):
     assert test[3] == "pyliggghts, 1 thread"
     # the same engine on both sides: the check passes and the final state is the same to the bit
     assert test[-1].startswith("OK:") and "max per-atom dx 0.0e+00 m" in test[-1]
-    assert re.fullmatch(r"\d+\.\d\d \(\d+\.\d\d\)", test[9]), test[9]
+    assert re.fullmatch(r"\d+\.\d\d \(CPU \d+\.\d\d, loop \d+\.\d\d\)", test[9]), test[9]
     assert re.match(r"≤ 1\.00: (met|not met)", test[10])
     text = results.read_text()
     for fact in ("Machine:", "cores", "Load average", "numba", "numpy", "LIGGGHTS 3.8.0"):
