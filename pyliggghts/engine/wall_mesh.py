@@ -283,41 +283,78 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
 @njit(cache=True)
 def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, close):
     """Per triangle, the atoms within reach + skin of it (all edges and corners counted); the
-    reach is the radius plus the close range ``radius*close[0] + close[1]``."""
+    reach is the radius plus the close range ``radius*close[0] + close[1]``.
+
+    Atoms are binned once; each triangle looks only at the bins its bounding box (grown by the
+    largest reach) overlaps, so the cost grows with atoms plus triangles, not their product.
+    """
     ntri = nodes.shape[0]
     ea = np.ones((ntri, 3), dtype=np.bool_)
     counts = np.zeros(ntri + 1, dtype=np.int64)
-    buf = np.empty(max(n * 4, 16), dtype=np.int64)
-    tri_of = np.empty(max(n * 4, 16), dtype=np.int64)
+    cand = np.empty(max(n * 4, 16), dtype=np.int64)
     m = 0
+    if n == 0 or ntri == 0:
+        return np.cumsum(counts), cand[:0].copy()
+    rmax = 0.0
+    lo = np.empty(3)
+    hi = np.empty(3)
+    for d in range(3):
+        lo[d] = x[0, d]
+        hi[d] = x[0, d]
+    for i in range(n):
+        reach = radius[i] * (1.0 + close[0]) + close[1] + skin
+        rmax = max(rmax, reach)
+        for d in range(3):
+            lo[d] = min(lo[d], x[i, d])
+            hi[d] = max(hi[d], x[i, d])
+    cell = max(2.0 * rmax, (hi - lo).max() / 100.0, 1e-12)
+    nb = np.empty(3, dtype=np.int64)
+    for d in range(3):
+        nb[d] = int((hi[d] - lo[d]) / cell) + 1
+    head = -np.ones(nb[0] * nb[1] * nb[2], dtype=np.int64)
+    nxt = -np.ones(n, dtype=np.int64)
+    for i in range(n - 1, -1, -1):
+        cx = min(int((x[i, 0] - lo[0]) / cell), nb[0] - 1)
+        cy = min(int((x[i, 1] - lo[1]) / cell), nb[1] - 1)
+        cz = min(int((x[i, 2] - lo[2]) / cell), nb[2] - 1)
+        b = (cz * nb[1] + cy) * nb[0] + cx
+        nxt[i] = head[b]
+        head[b] = i
     p = np.empty(3)
+    row = np.empty(64, dtype=np.int64)
     for t in range(ntri):
-        cx = (nodes[t, 0, 0] + nodes[t, 1, 0] + nodes[t, 2, 0]) / 3.0
-        cy = (nodes[t, 0, 1] + nodes[t, 1, 1] + nodes[t, 2, 1]) / 3.0
-        cz = (nodes[t, 0, 2] + nodes[t, 1, 2] + nodes[t, 2, 2]) / 3.0
-        for i in range(n):
-            reach = radius[i] * (1.0 + close[0]) + close[1] + skin
-            ddx = x[i, 0] - cx
-            ddy = x[i, 1] - cy
-            ddz = x[i, 2] - cz
-            lim = rbound[t] + reach
-            if ddx * ddx + ddy * ddy + ddz * ddz > lim * lim:
-                continue
-            p[0] = x[i, 0]
-            p[1] = x[i, 1]
-            p[2] = x[i, 2]
-            gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t, p, radius[i])[0]
-            if gap <= skin + radius[i] * close[0] + close[1]:
-                if m == buf.shape[0]:
-                    nb = np.empty(2 * m, dtype=np.int64)
-                    nb[:m] = buf[:m]
-                    buf = nb
-                    nt = np.empty(2 * m, dtype=np.int64)
-                    nt[:m] = tri_of[:m]
-                    tri_of = nt
-                buf[m] = i
-                tri_of[m] = t
-                m += 1
-                counts[t + 1] += 1
-    ptr = np.cumsum(counts)
-    return ptr, buf[:m].copy()
+        tlo = np.empty(3, dtype=np.int64)
+        thi = np.empty(3, dtype=np.int64)
+        for d in range(3):
+            a = min(nodes[t, 0, d], nodes[t, 1, d], nodes[t, 2, d]) - rmax
+            b = max(nodes[t, 0, d], nodes[t, 1, d], nodes[t, 2, d]) + rmax
+            tlo[d] = max(int(np.floor((a - lo[d]) / cell)), 0)
+            thi[d] = min(int(np.floor((b - lo[d]) / cell)), nb[d] - 1)
+        nrow = 0
+        for cz in range(tlo[2], thi[2] + 1):
+            for cy in range(tlo[1], thi[1] + 1):
+                for cx in range(tlo[0], thi[0] + 1):
+                    i = head[(cz * nb[1] + cy) * nb[0] + cx]
+                    while i >= 0:
+                        p[0] = x[i, 0]
+                        p[1] = x[i, 1]
+                        p[2] = x[i, 2]
+                        gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t, p, radius[i])[0]
+                        if gap <= skin + radius[i] * close[0] + close[1]:
+                            if nrow == row.shape[0]:
+                                bigger = np.empty(2 * nrow, dtype=np.int64)
+                                bigger[:nrow] = row[:nrow]
+                                row = bigger
+                            row[nrow] = i
+                            nrow += 1
+                        i = nxt[i]
+        # atoms of one triangle in increasing index order, as a full scan would list them
+        ordered = np.sort(row[:nrow])
+        if m + nrow > cand.shape[0]:
+            bigger = np.empty(max(2 * cand.shape[0], m + nrow), dtype=np.int64)
+            bigger[:m] = cand[:m]
+            cand = bigger
+        cand[m:m + nrow] = ordered
+        m += nrow
+        counts[t + 1] = nrow
+    return np.cumsum(counts), cand[:m].copy()
