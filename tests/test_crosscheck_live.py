@@ -82,13 +82,11 @@ def test_until_stops_both_engines(tmp_path, capsys):
         assert read_dump(out / side / DUMP)[-1].step == 1000
 
 
-@pytest.mark.xfail(reason="the pyliggghts engine does not run this deck yet", strict=False)
 def test_pyliggghts_matches_liggghts(tmp_path):
     rc, doc, _ = run(tmp_path, DECK)
     assert rc == 0, [q["quantity"] for q in doc["quantities"] if not q["passed"]] or doc.get("error")
 
 
-@pytest.mark.xfail(reason="the pyliggghts engine does not run this deck yet", strict=False)
 def test_pyliggghts_against_changed_restitution_fails_in_v_and_x(tmp_path):
     rc, doc, _ = run(tmp_path, DECK, "--liggghts-deck", DECK_E05)
     assert rc == 1, doc.get("error")
