@@ -18,7 +18,8 @@ def test_one_and_two_threads_write_identical_files(tmp_path, deck):
         work = copy_example("hydrogel", tmp_path / f"t{threads}")
         text = (work / deck).read_text().replace("run             ${ts_move} upto", f"run {steps} upto\nquit")
         (work / "in.short").write_text(text)
-        env = dict(os.environ, NUMBA_NUM_THREADS=str(threads))
+        # a low threshold puts the pair contacts of this small deck on the parallel path
+        env = dict(os.environ, NUMBA_NUM_THREADS=str(threads), PYLIGGGHTS_PARALLEL_MIN="100")
         subprocess.run([sys.executable, "-m", "pyliggghts", "-in", "in.short", "-log", "none", "-screen", "none"],
                        cwd=work, env=env, check=True)
         outs.append(work / "post")

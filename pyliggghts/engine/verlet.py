@@ -74,6 +74,10 @@ class Verlet:
             return
         if not sim.lost_ignore:
             raise SimulationError(f"Lost atoms: original {sim.natoms_original} current {int(inside.sum())}")
+        if not inside.any():
+            # nothing is left to simulate: LIGGGHTS stops here too (with a message about atom types)
+            raise SimulationError(f"All atoms have left the simulation box by step {sim.ntimestep} "
+                                  "(the time step is too large or the walls let them through)")
         a.remove(inside)
         for fix in sim.fixes:
             hook = getattr(fix, "atoms_removed", None)
