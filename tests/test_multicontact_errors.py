@@ -115,10 +115,7 @@ CASES = {
 
 # the material is checked by pyliggghts' pair style before the fix gets to it (see the report in
 # docs/multicontact_stability.md); LIGGGHTS checks it in the fix's constructor, at the fix line
-KNOWN_WRONG = {
-    "missing_youngs_modulus": "pyliggghts reports the missing material for 'model hertz' at the run line",
-    "missing_poissons_ratio": "pyliggghts reports the missing material for 'model hertz' at the run line",
-}
+KNOWN_WRONG = {}
 
 
 def cases(liggghts_only=False):

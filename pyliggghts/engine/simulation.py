@@ -214,10 +214,14 @@ class Simulation:
             self.warning("No pair style defined")
         if self.neighbor_skin is None:
             self.neighbor_skin = {"si": 0.001, "cgs": 0.1, "lj": 0.3}.get(self.units, 0.3)
+        early = [f for f in self.fixes if getattr(f, "init_before_pair", False)]
+        for fix in early:
+            fix.init()
         if self.pair is not None:
             self.pair.init()
         for fix in self.fixes:
-            fix.init()
+            if fix not in early:
+                fix.init()
         for comp in self.computes.values():
             init = getattr(comp, "init", None)
             if init is not None:

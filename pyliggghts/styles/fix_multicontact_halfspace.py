@@ -38,6 +38,8 @@ def numeric(word, cmd):
 
 @style("fix", "multicontact/halfspace")
 class FixMultiContactHalfSpace(Fix):
+    # its material checks come before the pair style's, as LIGGGHTS reports them
+    init_before_pair = True
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
         self.gamma = DEFAULT_GAMMA
