@@ -201,7 +201,7 @@ pair_style gran model hertz tangential history{surface}
 pair_coeff * *
 timestep 0.00001
 fix floor all wall/gran model hertz tangential history{surface} primitive type 2 zplane 0.0
-fix piston_m all mesh/surface/stress file meshes/piston.stl type 2 move 0. 0. {H!r}
+fix piston_m all mesh/surface/stress file meshes/piston_layer.stl type 2 move 0. 0. {H!r}
 fix piston all wall/gran model hertz tangential history{surface} mesh n_meshes 1 meshes piston_m
 {fix}
 fix integr all nve/sphere

@@ -10,7 +10,8 @@
   fix multicontact/halfspace). 48 spheres, radii 9.5-10.5 mm, are dropped at random
   non-overlapping places of a 63 mm square column (start.data), settle under gravity without
   multicontact (in.settle) and their resting state is packing.data.
-* meshes/piston.stl: a square of two triangles at z = 0 that covers both boxes.
+* meshes/piston_layer.stl, meshes/piston_packing.stl: the pistons, squares of two triangles at
+  z = 0 that cover the boxes.
 
 Material and density are the hydrogel tutorial's (Y = 23.3 kPa, 11.5 kg/m^3).
 """
@@ -34,7 +35,6 @@ LAYER_N = 6  # spheres per row
 LAYER_PITCH = 0.022  # grid pitch (m); also the box side over LAYER_N
 LAYER_SIDE = LAYER_N * LAYER_PITCH
 
-PISTON_HALF = 0.068  # the piston covers [-0.001, 0.135]^2 (centre 0.067)
 
 
 def random_sites(radius, rng):
@@ -61,8 +61,8 @@ def write_data(path, radius, pos, side, height, fmt=".6f"):
     path.write_text("\n".join(text))
 
 
-def write_piston(path):
-    lo, hi = 0.067 - PISTON_HALF, 0.067 + PISTON_HALF
+def write_piston(path, lo, hi):
+    """A square [lo, hi]^2 at z = 0 of two triangles (LIGGGHTS wants their centres inside the box)."""
     facets = [((hi, hi, 0.0), (lo, lo, 0.0), (lo, hi, 0.0)), ((hi, hi, 0.0), (hi, lo, 0.0), (lo, lo, 0.0))]
     out = ["solid piston"]
     for tri in facets:
@@ -99,7 +99,8 @@ def settle():
 if __name__ == "__main__":
     (HERE / "data").mkdir(exist_ok=True)
     (HERE / "meshes").mkdir(exist_ok=True)
-    write_piston(HERE / "meshes" / "piston.stl")
+    write_piston(HERE / "meshes" / "piston_layer.stl", -0.001, 0.135)
+    write_piston(HERE / "meshes" / "piston_packing.stl", -0.001, PACK_SIDE + 0.001)
     radius, pos = layer(np.random.default_rng(2015))
     write_data(HERE / "data" / "layer.data", radius, pos, LAYER_SIDE, 0.05, fmt=".17g")
     rng = np.random.default_rng(2015)
