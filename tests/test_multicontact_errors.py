@@ -113,8 +113,8 @@ CASES = {
         "fix mc", False),
 }
 
-# the material is checked by pyliggghts' pair style before the fix gets to it (see the report in
-# docs/multicontact_stability.md); LIGGGHTS checks it in the fix's constructor, at the fix line
+# cases where pyliggghts is known to differ from LIGGGHTS, name: reason (marked as expected
+# failures of the CLI test; none at present)
 KNOWN_WRONG = {}
 
 
