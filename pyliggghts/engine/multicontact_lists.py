@@ -180,15 +180,18 @@ class MulticontactLists:
                                              fix.mpr)
         delta = np.empty_like(delta_sorted)
         delta[order] = delta_sorted
-        self._check_runaway(delta, owner, radius)
+        self._check_runaway(delta, owner, radius, loads, ratios)
         self._scatter(delta, targets, pair, walls, npair)
 
-    def _check_runaway(self, delta, owner, radius):
-        """The model has broken down once a correction is as large as the particle itself (the
-        summed displacements feed back into the overlaps that caused them): stop, naming it."""
+    def _check_runaway(self, delta, owner, radius, loads, overlap_ratio):
+        """The model has broken down once the correction of a contact is as large as the particle
+        itself (the summed displacements feed back into the overlaps that caused them): stop,
+        naming it.  Only contacts that touch count: a partner out of reach may receive any
+        correction without a force ever using it."""
         if delta.shape[0] == 0:
             return
-        ratio = np.abs(delta) / radius[owner]
+        touching = (loads > 0.0) | (overlap_ratio > 0.0)
+        ratio = np.where(touching, np.abs(delta) / radius[owner], 0.0)
         worst = int(np.argmax(ratio))
         if not ratio[worst] < 1.0:  # also catches NaN
             sim = self.sim

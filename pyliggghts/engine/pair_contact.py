@@ -33,7 +33,8 @@ def _resolve_pair(m, x, v, omega, radius, rmass, atype, pi, pj, hist, shear, fla
         radj = radj + radius_add[m, 1]
     else:
         radsum = radi + radj
-    if rsq >= radsum * radsum:
+    if rsq >= radsum * radsum or radsum <= 0.0:
+        # (a correction can make a far partner's radius sum negative: that pair does not touch)
         reach = radsum * close[0] + close[1]
         if rsq < reach * reach:
             for d in range(shear.shape[1]):
