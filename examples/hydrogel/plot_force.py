@@ -4,7 +4,7 @@ compression level, for the default and the multicontact deck, pyliggghts and LIG
     python examples/hydrogel/plot_force.py [--ours DIR] [--liggghts DIR] [--out FILE]
 
 --ours      folder with pyliggghts' piston_force_{default,multicontact}.txt
-            (default: examples/hydrogel/results, or post/ after running the decks)
+            (default: examples/hydrogel/results; after running both decks, examples/hydrogel/post)
 --liggghts  folder with LIGGGHTS' files (default: tests/data/hydrogel)
 --out       the PNG (default: docs/figures/hydrogel_force.png)
 """
