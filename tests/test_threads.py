@@ -1,5 +1,5 @@
-"""One thread or two: the same output, bit for bit (pair forces are resolved in parallel and
-added in pair order; multicontact sums are per particle)."""
+"""One thread or two: the same output, bit for bit (the multicontact sums run per particle on
+the threads; everything else runs on one)."""
 
 import filecmp
 import os
@@ -18,8 +18,7 @@ def test_one_and_two_threads_write_identical_files(tmp_path, deck):
         work = copy_example("hydrogel", tmp_path / f"t{threads}")
         text = (work / deck).read_text().replace("run             ${ts_move} upto", f"run {steps} upto\nquit")
         (work / "in.short").write_text(text)
-        # a low threshold puts the pair contacts of this small deck on the parallel path
-        env = dict(os.environ, NUMBA_NUM_THREADS=str(threads), PYLIGGGHTS_PARALLEL_MIN="100")
+        env = dict(os.environ, NUMBA_NUM_THREADS=str(threads))
         subprocess.run([sys.executable, "-m", "pyliggghts", "-in", "in.short", "-log", "none", "-screen", "none"],
                        cwd=work, env=env, check=True)
         outs.append(work / "post")

@@ -20,7 +20,7 @@ from numba import njit
 
 from .integrate import add_gravity, nve_sphere_final, nve_sphere_initial
 from .neighbor import max_displacement_exceeds
-from .pair_contact import PARALLEL_MIN, pair_gran_compute
+from .pair_contact import pair_gran_compute
 from .stability import first_non_finite
 from .wall_mesh import wall_mesh_compute
 from .wall_primitive import wall_primitive_compute
@@ -55,7 +55,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
                 pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
                 has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
                 cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
-                f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close, parallel_min):
+                f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close):
     """Forces, walls in deck order, final_integrate."""
     no_add = np.zeros((0, 2))  # the multicontact hooks stay unused on this path
     no_1 = np.zeros(0)
@@ -68,7 +68,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         torque_total[:] = 0.0
     if has_pair:
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                          pair_flags, pair_mat, char_vel, dt, True, no_add, pair_close, parallel_min)
+                          pair_flags, pair_mat, char_vel, dt, True, no_add, pair_close)
     for k in range(ops.shape[0]):
         kind = ops[k, 0]
         w = ops[k, 1]
@@ -110,7 +110,7 @@ def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check
             has_mesh, mesh_first_mover, mesh_vel, mesh_moving, nodes, nodes_last, node_vel, ev, el, normal,
             rbound, obtuse, ea, ca, cp_ptr, cp_idx, cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat,
             partner, keep, m_hist, f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
-            parallel_min, rec, rec0):
+            rec, rec0):
     """Up to ``nsteps`` whole steps.  Returns (status, steps done, step, next_reneighbor, ago).
 
     With NEED_REBUILD the last step stopped after its first half; Python rebuilds and finishes it.
@@ -141,7 +141,7 @@ def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check
                     pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
                     has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
                     cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
-                    f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close, parallel_min)
+                    f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close)
         if rec.shape[1] > 0:
             for d in range(3):
                 rec[rec0 + k, d] = f_total[d]
@@ -309,7 +309,7 @@ class FastRunner:
                     lst.pi if lst else np.zeros(0, np.int64), lst.pj if lst else np.zeros(0, np.int64),
                     lst.hist if lst else np.zeros((0, 1)), self.pair_flags, self.pair_mat, self.char_vel,
                     self.ops, self.grav, self.pw_kind, self.pw_axis, self.pw_param, self.pw_type, self.pw_bit,
-                    self.pw_flags, self.pw_mat, pw_hist, *mesh, self.pair_close, self.wall_close, PARALLEL_MIN, rec, k0)
+                    self.pw_flags, self.pw_mat, pw_hist, *mesh, self.pair_close, self.wall_close, rec, k0)
                 sim.ntimestep, sim.next_reneighbor, integ.ago = step, nre, ago
                 if status == NON_FINITE:
                     k0 += k
@@ -333,7 +333,7 @@ class FastRunner:
                             lst.pj if lst else np.zeros(0, np.int64), lst.hist if lst else np.zeros((0, 1)),
                             self.pair_flags, self.pair_mat, self.char_vel, self.ops, self.grav, self.pw_kind,
                             self.pw_axis, self.pw_param, self.pw_type, self.pw_bit, self.pw_flags, self.pw_mat,
-                            pw_hist, m[0], m[4], m[6], *m[7:], self.pair_close, self.wall_close, PARALLEL_MIN)
+                            pw_hist, m[0], m[4], m[6], *m[7:], self.pair_close, self.wall_close)
                 if self.rec_width:
                     rec[k0, :3] = m[26]
                     rec[k0, 3:] = m[27]

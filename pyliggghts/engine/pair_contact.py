@@ -1,10 +1,8 @@
 """Sphere-sphere contact forces over the half neighbour list (pair_style gran)."""
 
 import math
-import os
 
-import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from .models.granular_model import resolve_contact
 
@@ -12,84 +10,10 @@ from .models.granular_model import resolve_contact
 # (radius of i, corrected radius of j, |F.n|), then the tangential model's shear
 MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = 0, 1, 2, 3
 
-# pairs; below this one thread is faster than waking a second (tests lower it to exercise both)
-PARALLEL_MIN = int(os.environ.get("PYLIGGGHTS_PARALLEL_MIN", "20000"))
-
-
-@njit(cache=True)
-def _resolve_pair(m, x, v, omega, radius, rmass, atype, pi, pj, hist, shear, flags, mat, char_vel, dt,
-                  update_history, radius_add, close, mc, out, touching):
-    """Resolve pair m: its force and torques into out[m], its history row updated."""
-    i = pi[m]
-    j = pj[m]
-    delx = x[i, 0] - x[j, 0]
-    dely = x[i, 1] - x[j, 1]
-    delz = x[i, 2] - x[j, 2]
-    rsq = delx * delx + dely * dely + delz * delz
-    radi = radius[i]
-    radj = radius[j]
-    if mc:
-        radsum = radi + radius_add[m, 0] + radj + radius_add[m, 1]
-        radj = radj + radius_add[m, 1]
-    else:
-        radsum = radi + radj
-    if rsq >= radsum * radsum or radsum <= 0.0:
-        # (a correction can make a far partner's radius sum negative: that pair does not touch)
-        reach = radsum * close[0] + close[1]
-        if rsq < reach * reach:
-            for d in range(shear.shape[1]):
-                shear[m, d] = 0.0
-            if mc and update_history:
-                hist[m, MC_RAD_I] = radi
-                hist[m, MC_RAD_J] = radj
-                hist[m, MC_FN] = 0.0
-        return
-    r = math.sqrt(rsq)
-    rinv = 1.0 / r
-    mi = rmass[i]
-    mj = rmass[j]
-    meff = mi * mj / (mi + mj)
-    deltan = radsum - r
-    Fx, Fy, Fz, ti1, ti2, ti3, tj1, tj2, tj3, Fn = resolve_contact(
-        flags, mat, char_vel, atype[i], atype[j], radi, radj, deltan, deltan, r, rinv,
-        delx, dely, delz, v[i, 0] - v[j, 0], v[i, 1] - v[j, 1], v[i, 2] - v[j, 2],
-        omega[i, 0], omega[i, 1], omega[i, 2], omega[j, 0], omega[j, 1], omega[j, 2],
-        meff, shear, m, dt, update_history, False)
-    touching[m] = True
-    out[m, 0] = Fx
-    out[m, 1] = Fy
-    out[m, 2] = Fz
-    out[m, 3] = ti1
-    out[m, 4] = ti2
-    out[m, 5] = ti3
-    out[m, 6] = tj1
-    out[m, 7] = tj2
-    out[m, 8] = tj3
-    if mc and update_history:
-        hist[m, MC_RAD_I] = radi
-        hist[m, MC_RAD_J] = radj
-        hist[m, MC_FN] = abs(Fx * (delx * rinv) + Fy * (dely * rinv) + Fz * (delz * rinv))
-
-
-@njit(cache=True)
-def _resolve_serial(x, v, omega, radius, rmass, atype, pi, pj, hist, shear, flags, mat, char_vel, dt,
-                    update_history, radius_add, close, mc, out, touching):
-    for m in range(pi.shape[0]):
-        _resolve_pair(m, x, v, omega, radius, rmass, atype, pi, pj, hist, shear, flags, mat, char_vel, dt,
-                      update_history, radius_add, close, mc, out, touching)
-
-
-@njit(cache=True, parallel=True)
-def _resolve_parallel(x, v, omega, radius, rmass, atype, pi, pj, hist, shear, flags, mat, char_vel, dt,
-                      update_history, radius_add, close, mc, out, touching):
-    for m in prange(pi.shape[0]):
-        _resolve_pair(m, x, v, omega, radius, rmass, atype, pi, pj, hist, shear, flags, mat, char_vel, dt,
-                      update_history, radius_add, close, mc, out, touching)
-
 
 @njit(cache=True)
 def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                      flags, mat, char_vel, dt, update_history, radius_add, close, parallel_min):
+                      flags, mat, char_vel, dt, update_history, radius_add, close):
     """Add contact forces and torques of all touching pairs to ``f`` and ``torque``.
 
     ``close = (factor, extra)``: a pair whose centre distance is below ``radsum*factor + extra``
@@ -100,37 +24,58 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
     the overlap of pair m is taken with both radii enlarged, the contact law with i's own radius
     and j's enlarged one (as LIGGGHTS 3.8 does), and each step leaves its record in
     ``hist[m, 0:3]`` for the next step's multicontact sums.
-
-    Lists of at least ``parallel_min`` pairs are resolved in parallel (each pair owns its history
-    row and its row of ``out``); the forces are then added to the atoms in pair order by one
-    thread, so the sums are the same, bit for bit, whatever the number of threads.  Short lists
-    stay on one thread, where waking the others would cost more than it saves.
     """
     mc = radius_add.shape[0] > 0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
-    npair = pi.shape[0]
-    out = np.zeros((npair, 9))
-    touching = np.zeros(npair, dtype=np.bool_)
-    if npair >= parallel_min:
-        _resolve_parallel(x, v, omega, radius, rmass, atype, pi, pj, hist, shear, flags, mat, char_vel, dt,
-                          update_history, radius_add, close, mc, out, touching)
-    else:
-        _resolve_serial(x, v, omega, radius, rmass, atype, pi, pj, hist, shear, flags, mat, char_vel, dt,
-                        update_history, radius_add, close, mc, out, touching)
-    for m in range(npair):
-        if not touching[m]:
-            continue
+    for m in range(pi.shape[0]):
         i = pi[m]
         j = pj[m]
-        f[i, 0] += out[m, 0]
-        f[i, 1] += out[m, 1]
-        f[i, 2] += out[m, 2]
-        f[j, 0] -= out[m, 0]
-        f[j, 1] -= out[m, 1]
-        f[j, 2] -= out[m, 2]
-        torque[i, 0] += out[m, 3]
-        torque[i, 1] += out[m, 4]
-        torque[i, 2] += out[m, 5]
-        torque[j, 0] += out[m, 6]
-        torque[j, 1] += out[m, 7]
-        torque[j, 2] += out[m, 8]
+        delx = x[i, 0] - x[j, 0]
+        dely = x[i, 1] - x[j, 1]
+        delz = x[i, 2] - x[j, 2]
+        rsq = delx * delx + dely * dely + delz * delz
+        radi = radius[i]
+        radj = radius[j]
+        if mc:
+            radsum = radi + radius_add[m, 0] + radj + radius_add[m, 1]
+            radj = radj + radius_add[m, 1]
+        else:
+            radsum = radi + radj
+        if rsq >= radsum * radsum or radsum <= 0.0:
+            # (a correction can make a far partner's radius sum negative: that pair does not touch)
+            reach = radsum * close[0] + close[1]
+            if rsq < reach * reach:
+                for d in range(shear.shape[1]):
+                    shear[m, d] = 0.0
+                if mc and update_history:
+                    hist[m, MC_RAD_I] = radi
+                    hist[m, MC_RAD_J] = radj
+                    hist[m, MC_FN] = 0.0
+            continue
+        r = math.sqrt(rsq)
+        rinv = 1.0 / r
+        mi = rmass[i]
+        mj = rmass[j]
+        meff = mi * mj / (mi + mj)
+        deltan = radsum - r
+        Fx, Fy, Fz, ti1, ti2, ti3, tj1, tj2, tj3, Fn = resolve_contact(
+            flags, mat, char_vel, atype[i], atype[j], radi, radj, deltan, deltan, r, rinv,
+            delx, dely, delz, v[i, 0] - v[j, 0], v[i, 1] - v[j, 1], v[i, 2] - v[j, 2],
+            omega[i, 0], omega[i, 1], omega[i, 2], omega[j, 0], omega[j, 1], omega[j, 2],
+            meff, shear, m, dt, update_history, False)
+        f[i, 0] += Fx
+        f[i, 1] += Fy
+        f[i, 2] += Fz
+        f[j, 0] -= Fx
+        f[j, 1] -= Fy
+        f[j, 2] -= Fz
+        torque[i, 0] += ti1
+        torque[i, 1] += ti2
+        torque[i, 2] += ti3
+        torque[j, 0] += tj1
+        torque[j, 1] += tj2
+        torque[j, 2] += tj3
+        if mc and update_history:
+            hist[m, MC_RAD_I] = radi
+            hist[m, MC_RAD_J] = radj
+            hist[m, MC_FN] = abs(Fx * (delx * rinv) + Fy * (dely * rinv) + Fz * (delz * rinv))
