@@ -47,6 +47,7 @@ SCREEN = "screen.bench"
 LOOP_RE = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 COMPILE_RE = re.compile(r"compil", re.IGNORECASE)
 TIME = "/usr/bin/time" if os.access("/usr/bin/time", os.X_OK) else None
+IMPORT_ROOT = [ROOT]  # where the pyliggghts runs import pyliggghts from (--pyliggghts-path)
 
 
 # ---- engines ------------------------------------------------------------------------------------
@@ -314,6 +315,12 @@ class Run:
         return sum(s * n for _, _, s, n in self.loops)
 
     def error(self) -> str:
+        if self.rc < 0:
+            try:
+                name = signal.Signals(-self.rc).name
+            except ValueError:
+                name = str(-self.rc)
+            return f"killed by signal {-self.rc} ({name})"
         lines = [ln.strip() for ln in self.screen.splitlines() if ln.strip()]
         lines = [ln for ln in lines if ln.strip("-= ")]
         errs = [ln for ln in lines if ln.startswith("ERROR") or "Error" in ln]
@@ -365,9 +372,13 @@ def run_process(argv, cwd: Path, env: dict, timeout: float):
     rss = int(usage.ru_maxrss)
     if TIME:
         try:
-            rss = int(rss_path.read_text().split()[-1])
+            text = rss_path.read_text()
+            rss = int(text.split()[-1])
         except (OSError, ValueError, IndexError):
-            rss = -1
+            text, rss = "", -1
+        m = re.search(r"terminated by signal (\d+)", text)
+        if m:  # GNU time exits 128 + signal; say which signal
+            proc.returncode = -int(m.group(1))
     return wall, cpu, rss, proc.returncode, killed.is_set(), screen_path.read_text(errors="replace")
 
 
@@ -378,7 +389,7 @@ def run_engine(engine: Engine, sc: Scene, scratch: Path, tag: str, deck: str | N
         shutil.rmtree(work)
     copy_scene(sc.source, work)
     env = dict(os.environ)
-    env["PYTHONPATH"] = str(ROOT) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    env["PYTHONPATH"] = str(IMPORT_ROOT[0]) + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
     env.update(dict(engine.env))
     env.update(extra_env or {})
     argv = engine.command(deck or sc.deck, sc.variables if variables is None else variables)
@@ -533,6 +544,11 @@ def versions(engines: dict) -> dict:
         except Exception:  # noqa: BLE001 - a version is only reported
             v[mod] = "?"
     v["liggghts"] = _sh("dpkg-query -W -f '${Version}' liggghts") or "?"
+    stamp = Path(IMPORT_ROOT[0]) / "COMMIT"
+    if Path(IMPORT_ROOT[0]) != ROOT:
+        # a frozen copy, so that commits landing during a long run do not change the engine under it
+        v["git"] = (stamp.read_text().strip() if stamp.is_file() else "?") + ", run from a snapshot of it"
+        return v
     v["git"] = _sh(f"git -C {shlex.quote(str(ROOT))} rev-parse --short HEAD")
     dirty = _sh(f"git -C {shlex.quote(str(ROOT))} status --porcelain --untracked-files=no -- pyliggghts")
     if dirty:
@@ -754,6 +770,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--liggghts", help="reference command (default: liggghts)")
     ap.add_argument("--pyliggghts", help="pyliggghts command (default: this Python -m pyliggghts)")
     ap.add_argument("--mpirun", help="mpirun command (default: mpirun)")
+    ap.add_argument("--pyliggghts-path", type=Path,
+                    help="import pyliggghts from this folder (e.g. a `git archive` snapshot with a COMMIT file)")
     ap.add_argument("--results", type=Path, default=RESULTS)
     ap.add_argument("--plot", type=Path, default=PLOT)
     ap.add_argument("--scene-root", type=Path, default=make_scenes.SCENES, help="where generated scenes live")
@@ -774,6 +792,8 @@ def main(argv=None) -> int:
         args.repeats = 1 if args.quick else 3
     two_process = (not args.quick) if args.two_process is None else args.two_process
     cold = (not args.quick) if args.cold is None else args.cold
+    if args.pyliggghts_path:
+        IMPORT_ROOT[0] = args.pyliggghts_path.resolve()
     engines = make_engines(args.liggghts, args.pyliggghts, args.mpirun)
     if not shutil.which(engines["liggghts"].argv[0]):
         print(f"ERROR: LIGGGHTS not found: {engines['liggghts'].argv[0]}", file=sys.stderr)
