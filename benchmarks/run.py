@@ -623,13 +623,22 @@ def table_rows(results: list[SceneResult]):
     return rows
 
 
+def _public_argv(argv):
+    """The command line as RESULTS.md shows it: folders of this machine left out."""
+    out, hide = [], False
+    for word in argv:
+        out.append("DIR" if hide else word)
+        hide = word in ("--pyliggghts-path", "--scratch", "--scene-root")
+    return out
+
+
 def write_results(path: Path, results: list[SceneResult], args, info: dict, vers: dict, load_start: str,
                   load_end: str, started: str, plot_written: bool, plot_path: Path) -> list[dict]:
     rows = table_rows(results)
     out = [
         "# Benchmarks: pyliggghts against LIGGGHTS, side by side",
         "",
-        f"Written by `python benchmarks/run.py {' '.join(args.argv)}` on {started}"
+        f"Written by `python benchmarks/run.py {' '.join(_public_argv(args.argv))}` on {started}"
         + (" (quick run: one repeat, a subset of the scenes)" if args.quick else "") + ".",
         "",
         f"- Machine: {info['cpu']}, {info['cores']} cores, {info['memory']}; {platform.system()} "
