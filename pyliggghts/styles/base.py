@@ -47,6 +47,34 @@ class Fix:
     def overrides(self, hook):
         return getattr(type(self), hook) is not getattr(Fix, hook)
 
+    # argument reading with LIGGGHTS' wording (error->fix_error, force->numeric/inumeric)
+    def fix_error(self, text):
+        return self.cmd.error(f"Fix {self.style_name} (id {self.id}): {text}")
+
+    def number(self, word):
+        try:
+            return float(word)
+        except ValueError:
+            raise self.cmd.error(f"Expected floating point parameter instead of '{word}' in input "
+                                 "script or data file") from None
+
+    def integer(self, word):
+        try:
+            return int(word)
+        except ValueError:
+            raise self.cmd.error(f"Expected integer parameter instead of '{word}' in input script or "
+                                 "data file") from None
+
+    def arg_number(self, words, i):
+        if i >= len(words):
+            raise self.fix_error("not enough arguments")
+        return self.number(words[i])
+
+    def arg_integer(self, words, i):
+        if i >= len(words):
+            raise self.fix_error("not enough arguments")
+        return self.integer(words[i])
+
     # hooks (no-ops unless a style overrides them)
     def init(self):
         pass

@@ -16,12 +16,12 @@ class FixGravity(Fix):
             raise cmd.error("Illegal fix gravity command")
         if w[0].startswith("v_") or any(a.startswith("v_") for a in w[2:]):
             raise cmd.error("Fix gravity with variables is not supported by pyliggghts")
-        magnitude = self._num(w[0])
+        magnitude = self.number(w[0])
         style_name = w[1]
         if style_name == "vector":
             if len(w) != 5:
                 raise cmd.error("Illegal fix gravity command")
-            xdir, ydir, zdir = (self._num(s) for s in w[2:5])
+            xdir, ydir, zdir = (self.number(s) for s in w[2:5])
             length = math.sqrt(xdir * xdir + ydir * ydir + zdir * zdir)
             if length == 0.0:
                 raise cmd.error("Gravity direction vector = 0")
@@ -29,12 +29,12 @@ class FixGravity(Fix):
         elif style_name == "chute":
             if len(w) != 3:
                 raise cmd.error("Illegal fix gravity command")
-            phi, theta = 0.0, 180.0 - self._num(w[2])
+            phi, theta = 0.0, 180.0 - self.number(w[2])
             g = self._spherical(phi, theta)
         elif style_name == "spherical":
             if len(w) != 4:
                 raise cmd.error("Illegal fix gravity command")
-            g = self._spherical(self._num(w[2]), self._num(w[3]))
+            g = self._spherical(self.number(w[2]), self.number(w[3]))
         else:
             raise cmd.error("Illegal fix gravity command")
         self.acc = tuple(magnitude * c for c in g)
@@ -44,13 +44,6 @@ class FixGravity(Fix):
         d = math.pi / 180.0
         return (math.sin(d * theta) * math.cos(d * phi), math.sin(d * theta) * math.sin(d * phi),
                 math.cos(d * theta))
-
-    def _num(self, word):
-        try:
-            return float(word)
-        except ValueError:
-            raise self.cmd.error(f"Expected floating point parameter instead of '{word}' in input "
-                                 "script or data file") from None
 
     def setup(self):
         self.post_force()

@@ -66,7 +66,7 @@ class FixMeshSurface(Fix):
         while i < len(w):
             key = w[i]
             if key == "type":
-                self.atom_type_wall = self._int(w, i + 1)
+                self.atom_type_wall = self.arg_integer(w, i + 1)
                 if self.atom_type_wall < 1:
                     raise self.fix_error("'type' > 0 required")
                 i += 2
@@ -75,20 +75,20 @@ class FixMeshSurface(Fix):
                 i += 2
             elif key == "precision":
                 self._need(w, i, 1)
-                p = self._num(w, i + 1)
+                p = self.arg_number(w, i + 1)
                 if p < 0.0 or p > 0.001:
                     raise self.fix_error("0 < precision < 0.001 required")
                 i += 2
             elif key == "curvature":
                 self._need(w, i, 1)
-                self.curvature = self._num(w, i + 1)
+                self.curvature = self.arg_number(w, i + 1)
                 i += 2
             elif key in ("move", "rotate", "scale"):
                 if nodes is None:
                     nodes = read_stl(path, cmd)
                 if key == "move":
                     self._need(w, i, 3)
-                    nodes = nodes + np.array([self._num(w, i + k) for k in (1, 2, 3)])
+                    nodes = nodes + np.array([self.arg_number(w, i + k) for k in (1, 2, 3)])
                     i += 4
                 elif key == "rotate":
                     self._need(w, i, 6)
@@ -96,16 +96,16 @@ class FixMeshSurface(Fix):
                         raise self.fix_error("expecting keyword 'axis' after keyword 'rotate'")
                     if w[i + 5] != "angle":
                         raise self.fix_error("expecting keyword 'angle' after axis definition")
-                    rot = rotation_matrix([self._num(w, i + k) for k in (2, 3, 4)], self._num(w, i + 6))
+                    rot = rotation_matrix([self.arg_number(w, i + k) for k in (2, 3, 4)], self.arg_number(w, i + 6))
                     nodes = nodes @ rot.T
                     i += 7
                 else:
                     self._need(w, i, 1)
-                    nodes = nodes * self._num(w, i + 1)
+                    nodes = nodes * self.arg_number(w, i + 1)
                     i += 2
             elif key == "temperature":
                 self._need(w, i, 1)
-                self.temperature = self._num(w, i + 1)
+                self.temperature = self.arg_number(w, i + 1)
                 i += 2
             elif self.track_stress and key == "stress":
                 self._need(w, i, 1)
@@ -114,7 +114,7 @@ class FixMeshSurface(Fix):
                 i += 2
             elif self.track_stress and key == "reference_point":
                 self._need(w, i, 3)
-                self.reference_point = np.array([self._num(w, i + k) for k in (1, 2, 3)])
+                self.reference_point = np.array([self.arg_number(w, i + k) for k in (1, 2, 3)])
                 i += 4
             else:
                 raise self.fix_error(f"unknown keyword {key}")
@@ -125,30 +125,9 @@ class FixMeshSurface(Fix):
         sim.message(f"\nReading STL file '{path}' (mesh processing step 1/3) ")
 
     # --- argument helpers ---------------------------------------------------------------------
-    def fix_error(self, text):
-        return self.cmd.error(f"Fix {self.style_name} (id {self.id}): {text}")
-
     def _need(self, w, i, k):
         if len(w) < i + 1 + k:
             raise self.fix_error("not enough arguments")
-
-    def _num(self, w, i):
-        if i >= len(w):
-            raise self.fix_error("not enough arguments")
-        try:
-            return float(w[i])
-        except ValueError:
-            raise self.cmd.error(
-                f"Expected floating point parameter instead of '{w[i]}' in input script or data file") from None
-
-    def _int(self, w, i):
-        if i >= len(w):
-            raise self.fix_error("not enough arguments")
-        try:
-            return int(w[i])
-        except ValueError:
-            raise self.cmd.error(
-                f"Expected integer parameter instead of '{w[i]}' in input script or data file") from None
 
     # --- run --------------------------------------------------------------------------------------
     def init(self):

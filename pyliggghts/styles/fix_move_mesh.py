@@ -27,16 +27,16 @@ class FixMoveMesh(Fix):
         if self.kind == "linear":
             if len(w) != 6:
                 raise self.fix_error("not enough arguments" if len(w) < 6 else "too many arguments")
-            self.vel = np.array([self._num(s) for s in w[3:6]])
+            self.vel = np.array([self.number(s) for s in w[3:6]])
         elif self.kind == "rotate":
             if len(w) != 13 or w[3] != "origin" or w[7] != "axis" or w[11] != "period":
                 raise self.fix_error("expecting 'rotate origin ox oy oz axis ax ay az period T'")
-            self.origin = np.array([self._num(s) for s in w[4:7]])
-            axis = np.array([self._num(s) for s in w[8:11]])
+            self.origin = np.array([self.number(s) for s in w[4:7]])
+            axis = np.array([self.number(s) for s in w[8:11]])
             if not np.any(axis):
                 raise self.fix_error("axis must not be a zero vector")
             self.axis = axis / np.linalg.norm(axis)
-            self.period = self._num(w[12])
+            self.period = self.number(w[12])
             if self.period == 0.0:
                 raise self.fix_error("period must not be zero")
         else:
@@ -44,16 +44,6 @@ class FixMoveMesh(Fix):
         movers = [f for f in sim.fixes if isinstance(f, FixMoveMesh) and f.mesh is self.mesh]
         self.first = not movers
         self.mesh.moving = True
-
-    def fix_error(self, text):
-        return self.cmd.error(f"Fix move/mesh (id {self.id}): {text}")
-
-    def _num(self, word):
-        try:
-            return float(word)
-        except ValueError:
-            raise self.cmd.error(f"Expected floating point parameter instead of '{word}' in input "
-                                 "script or data file") from None
 
     def setup(self):
         if self.first:

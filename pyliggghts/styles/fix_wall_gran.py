@@ -91,7 +91,7 @@ class FixWallGran(Fix):
                 meshwall = False
                 if i + 1 >= len(w) or w[i + 1] != "type":
                     raise self.fix_error("expecting keyword 'type'")
-                self.wall_type = self._int(w, i + 2)
+                self.wall_type = self.arg_integer(w, i + 2)
                 if self.wall_type < 1 or self.wall_type > sim.ntypes:
                     raise self.fix_error("1 <= type <= max type as defined in create_box'")
                 if i + 3 >= len(w):
@@ -102,7 +102,7 @@ class FixWallGran(Fix):
                 kind, axis, nparam = PRIMITIVES[name]
                 if len(w) - (i + 4) < nparam:
                     raise self.fix_error("not enough arguments for primitive wall")
-                params = np.array([self._num(w, i + 4 + k) for k in range(nparam)])
+                params = np.array([self.arg_number(w, i + 4 + k) for k in range(nparam)])
                 self.primitive = (kind, axis, params, name)
                 i += 4 + nparam
             elif key == "mesh":
@@ -111,7 +111,7 @@ class FixWallGran(Fix):
             elif key == "n_meshes":
                 if meshwall is not True:
                     raise self.fix_error("have to use keyword 'mesh' before using 'n_meshes'")
-                n_meshes = self._int(w, i + 1)
+                n_meshes = self.arg_integer(w, i + 1)
                 if n_meshes < 1:
                     raise self.fix_error("'n_meshes' > 0 required")
                 i += 2
@@ -141,28 +141,6 @@ class FixWallGran(Fix):
         # surface multicontact: per-atom radius corrections for a primitive wall
         self.radius_add = _EMPTY1
         self.close = np.zeros(2)
-
-    # --- argument helpers (LIGGGHTS' fix error wording) ------------------------------------------
-    def fix_error(self, text):
-        return self.cmd.error(f"Fix wall/gran (id {self.id}): {text}")
-
-    def _num(self, w, i):
-        if i >= len(w):
-            raise self.fix_error("not enough arguments")
-        try:
-            return float(w[i])
-        except ValueError:
-            raise self.cmd.error(
-                f"Expected floating point parameter instead of '{w[i]}' in input script or data file") from None
-
-    def _int(self, w, i):
-        if i >= len(w):
-            raise self.fix_error("not enough arguments")
-        try:
-            return int(w[i])
-        except ValueError:
-            raise self.cmd.error(
-                f"Expected integer parameter instead of '{w[i]}' in input script or data file") from None
 
     # --- run --------------------------------------------------------------------------------------
     def init(self):
