@@ -402,7 +402,7 @@ def warmup(engine: Engine, sc: Scene, scratch: Path, extra_env=None) -> Run:
     """An untimed short run so that numba's cache is filled before the timed runs."""
     work_deck = "in.bench_warmup"
     src = (sc.source / sc.deck).read_text()
-    short = re.sub(r"(?m)^(\s*run\s+)\S+", r"\g<1>20", src)
+    short = re.sub(r"(?m)^(\s*run\s+)\S+", r"\g<1>200", src)
     tmp = scratch / f"{sc.name}.warmup-src"
     if tmp.exists():
         shutil.rmtree(tmp)
@@ -675,9 +675,14 @@ def write_results(path: Path, results: list[SceneResult], args, info: dict, vers
         out.append(f"| {r['scene']} | {r['natoms']} | {r['steps']} | {r['label']} | {wall} | {_fmt(r['cpu'])} | "
                    f"{_fmt(r['loop'])} | {_fmt_rate(r['rate'])} | {r['rss_mb']:.0f} | {ratio} | {target} | "
                    f"{check} |")
-    if any(r["engine"] == "pyliggghts_t2" for r in rows):
-        out += ["", "¹ pyliggghts has no thread parallelism yet: this is the one-thread program run with "
-                "NUMBA_NUM_THREADS=2, so the two-core target is not yet within reach. The LIGGGHTS "
+    t2 = [r for r in rows if r["engine"] == "pyliggghts_t2"]
+    if t2:
+        use = max(r["cpu"] / r["wall"] for r in t2 if r["wall"] > 0) if any(r["wall"] > 0 for r in t2) else 0.0
+        threads = ("it ran on one core (CPU time / wall time at most "
+                   f"{use:.2f}): pyliggghts has no thread parallelism for these scenes yet, and the two-core "
+                   "target is not yet within reach") if use < 1.2 else \
+            f"CPU time / wall time reached {use:.2f}, so a second core did work"
+        out += ["", "¹ pyliggghts run with NUMBA_NUM_THREADS=2: " + threads + ". The LIGGGHTS "
                 "`mpirun -np 2` row's state check compares it with LIGGGHTS on one process: LIGGGHTS' "
                 "own spread, the floor of each tolerance. Peak RSS of an mpirun run is its largest process."]
     startup = [res for res in results if res.scene.kind == "startup"]
