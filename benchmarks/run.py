@@ -11,7 +11,8 @@ the cost per particle-step of the box scenes against N to ``benchmarks/scaling.p
 
 Scenes: box_1000 box_10000 box_100000 mesh_box hydrogel_default startup, and
 hydrogel_multicontact with --with-multicontact.  ``box_<N>`` works for any N (made on demand).
---quick: box_1000 box_10000 startup (warm only), one repeat, no two-process runs.
+--quick: box_1000 box_10000 startup (warm only), one repeat, no two-process runs, written to
+RESULTS-quick.md and scaling-quick.png so that the committed full table stays.
 """
 
 from __future__ import annotations
@@ -786,8 +787,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--mpirun", help="mpirun command (default: mpirun)")
     ap.add_argument("--pyliggghts-path", type=Path,
                     help="import pyliggghts from this folder (e.g. a `git archive` snapshot with a COMMIT file)")
-    ap.add_argument("--results", type=Path, default=RESULTS)
-    ap.add_argument("--plot", type=Path, default=PLOT)
+    ap.add_argument("--results", type=Path, help="default: benchmarks/RESULTS.md (--quick: RESULTS-quick.md)")
+    ap.add_argument("--plot", type=Path, help="default: benchmarks/scaling.png (--quick: scaling-quick.png)")
     ap.add_argument("--scene-root", type=Path, default=make_scenes.SCENES, help="where generated scenes live")
     ap.add_argument("--scratch", type=Path, help="folder for the runs' copies (default: a temporary one)")
     ap.add_argument("--keep", action="store_true", help="keep the runs' folders")
@@ -804,6 +805,11 @@ def main(argv=None) -> int:
         names = [*names, "hydrogel_multicontact"]
     if args.repeats is None:
         args.repeats = 1 if args.quick else 3
+    # a routine quick run leaves the committed full table alone
+    if args.results is None:
+        args.results = RESULTS.with_name("RESULTS-quick.md") if args.quick else RESULTS
+    if args.plot is None:
+        args.plot = PLOT.with_name("scaling-quick.png") if args.quick else PLOT
     two_process = (not args.quick) if args.two_process is None else args.two_process
     cold = (not args.quick) if args.cold is None else args.cold
     if args.pyliggghts_path:
