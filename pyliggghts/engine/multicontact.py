@@ -57,6 +57,38 @@ def correction_active(overlap_ratio, mpr):
     return overlap_ratio < mpr
 
 
+@njit(cache=True, inline="always")
+def _pair_terms(cpos, normal, p, q, c2, c3, keep_c3):
+    """The displacement between contacts p < q of one particle, both ways: (ok, at p from a load
+    at q, at q from a load at p, 1/distance); delta = c1 * load * term * (1/distance), in that
+    order of operations (LIGGGHTS').
+    ok is False for points too close to act on each other (coincident contacts)."""
+    # w points from contact q to contact p
+    wx = cpos[p, 0] - cpos[q, 0]
+    wy = cpos[p, 1] - cpos[q, 1]
+    wz = cpos[p, 2] - cpos[q, 2]
+    d2 = wx * wx + wy * wy + wz * wz
+    if d2 <= 0.0:
+        return False, 0.0, 0.0, 0.0
+    inv_d = 1.0 / math.sqrt(d2)
+    if not inv_d < 1.0 / MIN_DISTANCE:
+        return False, 0.0, 0.0, 0.0
+    nn = normal[p, 0] * normal[q, 0] + normal[p, 1] * normal[q, 1] + normal[p, 2] * normal[q, 2]
+    # a_x = u.(inward normal of x), u = w/|w| from q to p
+    a_p = -(wx * normal[p, 0] + wy * normal[p, 1] + wz * normal[p, 2]) * inv_d
+    a_q = -(wx * normal[q, 0] + wy * normal[q, 1] + wz * normal[q, 2]) * inv_d
+    common = c2 * nn + a_q * a_p
+    # the (1 - 2 nu) term, dropped where its divisor vanishes
+    t3p = 0.0
+    t3q = 0.0
+    if keep_c3:
+        if 1.0 + a_q > DIVISOR_EPS:
+            t3p = -c3 * (nn + a_p) / (1.0 + a_q)
+        if 1.0 - a_p > DIVISOR_EPS:
+            t3q = -c3 * (nn - a_q) / (1.0 - a_p)
+    return True, common + t3p, common + t3q, inv_d
+
+
 @njit(cache=True)
 def _particle_sums(start, end, row, cpos, normal, fn, radius_i, y, nu, gamma, out):
     """Add into out[start:end] the sums of one particle whose contact m reads data row row[m]."""
@@ -75,37 +107,13 @@ def _particle_sums(start, end, row, cpos, normal, fn, radius_i, y, nu, gamma, ou
             fq = fn[rq]
             if not (fp > f_eps or fq > f_eps):
                 continue
-            # w points from contact q to contact p
-            wx = cpos[rp, 0] - cpos[rq, 0]
-            wy = cpos[rp, 1] - cpos[rq, 1]
-            wz = cpos[rp, 2] - cpos[rq, 2]
-            d2 = wx * wx + wy * wy + wz * wz
-            if d2 <= 0.0:
+            ok, to_p, to_q, inv_d = _pair_terms(cpos, normal, rp, rq, c2, c3, keep_c3)
+            if not ok:
                 continue
-            inv_d = 1.0 / math.sqrt(d2)
-            if not inv_d < 1.0 / MIN_DISTANCE:
-                continue
-            nn = normal[rp, 0] * normal[rq, 0] + normal[rp, 1] * normal[rq, 1] + normal[rp, 2] * normal[rq, 2]
-            # a_x = u.(inward normal of x), u = w/|w| from q to p
-            a_p = -(wx * normal[rp, 0] + wy * normal[rp, 1] + wz * normal[rp, 2]) * inv_d
-            a_q = -(wx * normal[rq, 0] + wy * normal[rq, 1] + wz * normal[rq, 2]) * inv_d
-            common = c2 * nn + a_q * a_p
             if fq > f_eps:
-                # load at q displaces the surface at p
-                t3 = 0.0
-                if keep_c3:
-                    divisor = 1.0 + a_q
-                    if divisor > DIVISOR_EPS:
-                        t3 = -c3 * (nn + a_p) / divisor
-                out[p] += c1 * fq * (common + t3) * inv_d
+                out[p] += c1 * fq * to_p * inv_d
             if fp > f_eps:
-                # load at p displaces the surface at q (u reversed)
-                t3 = 0.0
-                if keep_c3:
-                    divisor = 1.0 - a_p
-                    if divisor > DIVISOR_EPS:
-                        t3 = -c3 * (nn - a_q) / divisor
-                out[q] += c1 * fp * (common + t3) * inv_d
+                out[q] += c1 * fp * to_q * inv_d
 
 
 @njit(cache=True)
@@ -132,33 +140,13 @@ def _particle_sums_sources(start, end, cpos, normal, fn, radius_i, y, nu, gamma,
                 continue
             p = min(src, r)
             q = max(src, r)
-            wx = cpos[p, 0] - cpos[q, 0]
-            wy = cpos[p, 1] - cpos[q, 1]
-            wz = cpos[p, 2] - cpos[q, 2]
-            d2 = wx * wx + wy * wy + wz * wz
-            if d2 <= 0.0:
+            ok, to_p, to_q, inv_d = _pair_terms(cpos, normal, p, q, c2, c3, keep_c3)
+            if not ok:
                 continue
-            inv_d = 1.0 / math.sqrt(d2)
-            if not inv_d < 1.0 / MIN_DISTANCE:
-                continue
-            nn = normal[p, 0] * normal[q, 0] + normal[p, 1] * normal[q, 1] + normal[p, 2] * normal[q, 2]
-            a_p = -(wx * normal[p, 0] + wy * normal[p, 1] + wz * normal[p, 2]) * inv_d
-            a_q = -(wx * normal[q, 0] + wy * normal[q, 1] + wz * normal[q, 2]) * inv_d
-            common = c2 * nn + a_q * a_p
-            t3 = 0.0
             if src == q:
-                # load at q displaces the surface at p
-                if keep_c3:
-                    divisor = 1.0 + a_q
-                    if divisor > DIVISOR_EPS:
-                        t3 = -c3 * (nn + a_p) / divisor
-                out[p] += c1 * fn[q] * (common + t3) * inv_d
+                out[p] += c1 * fn[q] * to_p * inv_d
             else:
-                if keep_c3:
-                    divisor = 1.0 - a_p
-                    if divisor > DIVISOR_EPS:
-                        t3 = -c3 * (nn - a_q) / divisor
-                out[q] += c1 * fn[p] * (common + t3) * inv_d
+                out[q] += c1 * fn[p] * to_q * inv_d
 
 
 @njit(cache=True, parallel=True)
