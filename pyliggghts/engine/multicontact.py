@@ -116,37 +116,74 @@ def _particle_sums(start, end, row, cpos, normal, fn, radius_i, y, nu, gamma, ou
                 out[q] += c1 * fp * to_q * inv_d
 
 
-@njit(cache=True)
-def _particle_sums_sources(start, end, cpos, normal, fn, radius_i, y, nu, gamma, out, sources):
+@njit(cache=True, error_model="numpy")
+def _particle_sums_sources(start, end, cpos, normal, fn, radius_i, y, nu, gamma, out, scratch):
     """The same sums as ``_particle_sums`` (same terms, same order per receiver), visiting only
-    pairs that hold a load: each receiver loops over the loaded contacts in ascending list order.
-    With a few touching contacts among many listed partners this is several times less work."""
+    pairs that hold a load: the loaded contacts in ascending list order, each acting on every
+    receiver.  With a few touching contacts among many listed partners this is several times
+    less work.
+
+    ``_pair_terms`` written from the receiver's side: with w from the source to the receiver,
+    A = -(w.n_receiver)/d and B = -(w.n_source)/d, the term is c2 nn + B A - c3 (nn + A)/(1 + B)
+    whichever of the two comes first in the list (the other order only negates w, exactly), so
+    one branch-free loop over the receivers serves both, and the compiler vectorises it.  Each
+    receiver still adds its sources in ascending order (a skipped term adds +0, which changes
+    nothing).  ``scratch[:, start:end]`` is working space.
+    """
     c1 = -(1.0 + nu) / (2.0 * math.pi * y) * gamma
     c2 = 3.0 - 4.0 * nu
     c3 = 1.0 - 2.0 * nu
     keep_c3 = abs(c3) > C3_EPS
     f_eps = force_epsilon(y, radius_i)
-    ns = 0
-    for m in range(start, end):
-        if fn[m] > f_eps:
-            sources[ns] = m
-            ns += 1
-    if ns == 0:
+    cnt = end - start
+    rx = scratch[0, start:end]
+    ry = scratch[1, start:end]
+    rz = scratch[2, start:end]
+    rnx = scratch[3, start:end]
+    rny = scratch[4, start:end]
+    rnz = scratch[5, start:end]
+    acc = scratch[6, start:end]
+    loaded = False
+    for r in range(cnt):
+        m = start + r
+        rx[r] = cpos[m, 0]
+        ry[r] = cpos[m, 1]
+        rz[r] = cpos[m, 2]
+        rnx[r] = normal[m, 0]
+        rny[r] = normal[m, 1]
+        rnz[r] = normal[m, 2]
+        acc[r] = out[m]
+        loaded |= fn[m] > f_eps
+    if not loaded:
         return
-    for r in range(start, end):
-        for k in range(ns):
-            src = sources[k]
-            if src == r:
-                continue
-            p = min(src, r)
-            q = max(src, r)
-            ok, to_p, to_q, inv_d = _pair_terms(cpos, normal, p, q, c2, c3, keep_c3)
-            if not ok:
-                continue
-            if src == q:
-                out[p] += c1 * fn[q] * to_p * inv_d
-            else:
-                out[q] += c1 * fn[p] * to_q * inv_d
+    floor = 1.0 / MIN_DISTANCE
+    for m in range(start, end):
+        if not fn[m] > f_eps:
+            continue
+        load = c1 * fn[m]
+        sx = cpos[m, 0]
+        sy = cpos[m, 1]
+        sz = cpos[m, 2]
+        snx = normal[m, 0]
+        sny = normal[m, 1]
+        snz = normal[m, 2]
+        for r in range(cnt):
+            wx = rx[r] - sx
+            wy = ry[r] - sy
+            wz = rz[r] - sz
+            d2 = wx * wx + wy * wy + wz * wz
+            inv_d = 1.0 / math.sqrt(d2)
+            nn = rnx[r] * snx + rny[r] * sny + rnz[r] * snz
+            a = -(wx * rnx[r] + wy * rny[r] + wz * rnz[r]) * inv_d
+            b = -(wx * snx + wy * sny + wz * snz) * inv_d
+            term = c2 * nn + b * a
+            t3 = -c3 * (nn + a) / (1.0 + b)
+            if keep_c3 and 1.0 + b > DIVISOR_EPS:
+                term = term + t3
+            # coincident points (the source itself among the receivers) do not act
+            acc[r] += load * term * inv_d if d2 > 0.0 and inv_d < floor else 0.0
+    for r in range(cnt):
+        out[start + r] = acc[r]
 
 
 @njit(cache=True, parallel=True)
@@ -158,14 +195,14 @@ def multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson
     """
     n = offsets.shape[0] - 1
     delta = np.zeros(cpos.shape[0])
+    scratch = np.empty((7, cpos.shape[0]))
     for i in prange(n):
         start = offsets[i]
         end = offsets[i + 1]
         if end - start < 2:
             continue
-        sources = np.empty(end - start, dtype=np.int64)
         _particle_sums_sources(start, end, cpos, normal, fn, radius[i], youngs[i], poisson[i], gamma, delta,
-                               sources)
+                               scratch)
         _cutoff(start, end, overlap_ratio, mpr, delta)
     return delta
 
