@@ -32,16 +32,34 @@ from .wall_primitive import MC_S, PLANE
 
 RECORD_EPS = 1e-14  # wall records with |s|^2 below this carry no contact point (LIGGGHTS 3.8)
 
-# where an entry's correction goes: target[k] = (kind, a, b, c)
-TO_PAIR, TO_PRIMITIVE, TO_MESH = 0, 1, 2
+
+
+@njit(cache=True, inline="always")
+def _place(k, s0, s1, s2, floor, cpos, normal):
+    """Contact point k and its outward normal (``multicontact.surface_normals``)."""
+    cpos[k, 0] = s0
+    cpos[k, 1] = s1
+    cpos[k, 2] = s2
+    mag = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+    den = max(mag, floor)
+    if den <= 0.0:
+        normal[k, 0] = 0.0
+        normal[k, 1] = 0.0
+        normal[k, 2] = 0.0
+    else:
+        inv = 1.0 / den
+        normal[k, 0] = s0 * inv
+        normal[k, 1] = s1 * inv
+        normal[k, 2] = s2 * inv
 
 
 @njit(cache=True)
-def _pair_entries(place, x, radius, youngs, pi, pj, hist, pfactor, pextra, slot, cpos, fn, ratio, target):
-    """Count (``place`` False: slot[o] += 1 per entry) or place (slot[o] is the next free entry of
-    owner o) the pair entries: for every listed pair, an entry for i and one for j.  A pair is
-    listed while it has a record and its centre distance is below (ri + rj)*pfactor + pextra."""
+def _count_pairs(x, radius, pi, pj, hist, pfactor, pextra, plen, count):
+    """Which pairs are listed (plen[m] = centre distance, 0 when not), one entry each for i and
+    j: a pair is listed while it has a record and its centre distance is below
+    (ri + rj)*pfactor + pextra."""
     for m in range(pi.shape[0]):
+        plen[m] = 0.0
         i = pi[m]
         j = pj[m]
         if not hist[m, MC_RAD_I] > 0.0:
@@ -50,43 +68,57 @@ def _pair_entries(place, x, radius, youngs, pi, pj, hist, pfactor, pextra, slot,
         dy = x[j, 1] - x[i, 1]
         dz = x[j, 2] - x[i, 2]
         length = math.sqrt(dx * dx + dy * dy + dz * dz)
-        ri = radius[i]
-        rj = radius[j]
-        if not length < (ri + rj) * pfactor + pextra or length <= 0.0:
+        if not length < (radius[i] + radius[j]) * pfactor + pextra or length <= 0.0:
             continue
+        plen[m] = length
+        count[i] += 1
+        count[j] += 1
+
+
+@njit(cache=True)
+def _place_pairs(x, radius, youngs, pi, pj, hist, plen, slot, cpos, normal, fn, ratio, dest):
+    """The listed pairs' entries at slot[o] (the next free entry of owner o); dest[m] = (entry of
+    i, entry of j), -1 for a pair not listed."""
+    for m in range(pi.shape[0]):
+        length = plen[m]
+        if length == 0.0:
+            dest[m, 0] = -1
+            dest[m, 1] = -1
+            continue
+        i = pi[m]
+        j = pj[m]
         ki = slot[i]
         kj = slot[j]
         slot[i] += 1
         slot[j] += 1
-        if not place:
-            continue
+        dest[m, 0] = ki
+        dest[m, 1] = kj
+        dx = x[j, 0] - x[i, 0]
+        dy = x[j, 1] - x[i, 1]
+        dz = x[j, 2] - x[i, 2]
+        ri = radius[i]
+        rj = radius[j]
         f = hist[m, PAIR_FN]
         r0 = hist[m, MC_RAD_I]
         r1 = hist[m, MC_RAD_J]
         # contact points as pair_surface_positions computes them
         if f > mc.force_epsilon(youngs[i], ri):
             shift = (r0 - r1) * 0.5 / length
-            for c, d in ((0, dx), (1, dy), (2, dz)):
-                t = d * shift
-                cpos[ki, c] = t + 0.5 * d
-                cpos[kj, c] = t - 0.5 * d
+            tx = dx * shift
+            ty = dy * shift
+            tz = dz * shift
+            _place(ki, tx + 0.5 * dx, ty + 0.5 * dy, tz + 0.5 * dz, mc.NORMAL_FLOOR * ri, cpos, normal)
+            _place(kj, tx - 0.5 * dx, ty - 0.5 * dy, tz - 0.5 * dz, mc.NORMAL_FLOOR * rj, cpos, normal)
         else:
             a = r0 / length
             b = -r1 / length
-            for c, d in ((0, dx), (1, dy), (2, dz)):
-                cpos[ki, c] = d * a
-                cpos[kj, c] = d * b
+            _place(ki, dx * a, dy * a, dz * a, mc.NORMAL_FLOOR * ri, cpos, normal)
+            _place(kj, dx * b, dy * b, dz * b, mc.NORMAL_FLOOR * rj, cpos, normal)
         overlap = ri + rj - length
         fn[ki] = f
         fn[kj] = f
         ratio[ki] = overlap / ri
         ratio[kj] = overlap / rj
-        target[ki, 0] = TO_PAIR
-        target[ki, 1] = m
-        target[ki, 2] = 0
-        target[kj, 0] = TO_PAIR
-        target[kj, 1] = m
-        target[kj, 2] = 1
 
 
 @njit(cache=True)
@@ -99,67 +131,98 @@ def _primitive_gap(kind, axis, param, x, i, r):
     return abs(math.hypot(x[i, ay] - param[1], x[i, az] - param[2]) - param[0]) - r
 
 
+@njit(cache=True, inline="always")
+def _has_point(s0, s1, s2):
+    return s0 * s0 + s1 * s1 + s2 * s2 > RECORD_EPS
+
+
 @njit(cache=True)
-def _primitive_entries(place, w, kind, axis, param, hist, x, radius, slot, cpos, fn, ratio, target):
+def _primitive_entries(place, kind, axis, param, hist, x, radius, slot, cpos, normal, fn, ratio, dest):
+    """Count (``place`` False: slot[i] += 1) or place one primitive wall's entries; dest[i] is
+    atom i's entry (-1: none)."""
     for i in range(hist.shape[0]):
         s0 = hist[i, MC_S]
         s1 = hist[i, MC_S + 1]
         s2 = hist[i, MC_S + 2]
-        if not s0 * s0 + s1 * s1 + s2 * s2 > RECORD_EPS:
+        if not _has_point(s0, s1, s2):
+            if place:
+                dest[i] = -1
             continue
         k = slot[i]
         slot[i] += 1
         if not place:
             continue
-        cpos[k, 0] = s0
-        cpos[k, 1] = s1
-        cpos[k, 2] = s2
+        dest[i] = k
+        _place(k, s0, s1, s2, mc.NORMAL_FLOOR * radius[i], cpos, normal)
         fn[k] = hist[i, WALL_FN]
         ratio[k] = -_primitive_gap(kind, axis, param, x, i, radius[i]) / radius[i]
-        target[k, 0] = TO_PRIMITIVE
-        target[k, 1] = w
-        target[k, 2] = i
 
 
 @njit(cache=True)
-def _mesh_entries(place, w, partner, hist, radius, slot, cpos, fn, ratio, target):
+def _mesh_entries(place, partner, hist, radius, slot, cpos, normal, fn, ratio, dest):
+    """The same for one mesh wall, its contacts of each atom in slot order; dest[i, s]."""
     for i in range(partner.shape[0]):
         for s in range(partner.shape[1]):
-            if partner[i, s] < 0:
-                continue
             s0 = hist[i, s, MC_S]
             s1 = hist[i, s, MC_S + 1]
             s2 = hist[i, s, MC_S + 2]
-            d2 = s0 * s0 + s1 * s1 + s2 * s2
-            if not d2 > RECORD_EPS:
+            if partner[i, s] < 0 or not _has_point(s0, s1, s2):
+                if place:
+                    dest[i, s] = -1
                 continue
             k = slot[i]
             slot[i] += 1
             if not place:
                 continue
-            cpos[k, 0] = s0
-            cpos[k, 1] = s1
-            cpos[k, 2] = s2
+            dest[i, s] = k
+            _place(k, s0, s1, s2, mc.NORMAL_FLOOR * radius[i], cpos, normal)
             fn[k] = hist[i, s, WALL_FN]
-            ratio[k] = (radius[i] - math.sqrt(d2)) / radius[i]
-            target[k, 0] = TO_MESH
-            target[k, 1] = w
-            target[k, 2] = i
-            target[k, 3] = s
+            ratio[k] = (radius[i] - math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)) / radius[i]
 
 
 @njit(cache=True)
-def _entries(place, x, radius, youngs, pfactor, pextra, pi, pj, phist, walls, pw_kind, pw_axis, pw_param,
-             pw_hist, m_partner, m_hist, slot, cpos, fn, ratio, target):
-    _pair_entries(place, x, radius, youngs, pi, pj, phist, pfactor, pextra, slot, cpos, fn, ratio, target)
+def _wall_entries(place, x, radius, walls, pw_kind, pw_axis, pw_param, pw_hist, m_partner, m_hist, slot, cpos,
+                  normal, fn, ratio, pw_dest, m_dest):
     n = x.shape[0]
     for k in range(walls.shape[0]):
         w = walls[k, 1]
         if walls[k, 0] == TO_PRIMITIVE:
-            _primitive_entries(place, w, pw_kind[w], pw_axis[w], pw_param[w], pw_hist[w, :n], x, radius, slot,
-                               cpos, fn, ratio, target)
+            _primitive_entries(place, pw_kind[w], pw_axis[w], pw_param[w], pw_hist[w, :n], x, radius, slot,
+                               cpos, normal, fn, ratio, pw_dest[w])
         else:
-            _mesh_entries(place, w, m_partner[w, :n], m_hist[w, :n], radius, slot, cpos, fn, ratio, target)
+            _mesh_entries(place, m_partner[w, :n], m_hist[w, :n], radius, slot, cpos, normal, fn, ratio,
+                          m_dest[w])
+
+
+@njit(cache=True)
+def _gather(dest, delta, out):
+    """out = the correction of each destination's entry, 0 where it has none."""
+    d = dest.ravel()
+    o = out.ravel()
+    for k in range(d.shape[0]):
+        o[k] = delta[d[k]] if d[k] >= 0 else 0.0
+
+
+@njit(cache=True)
+def _worst(offsets, delta, fn, ratio, radius):
+    """The largest |correction| / radius over the contacts that touch (the first NaN wins), and
+    whose it is: the model has broken down once a touching contact's correction is as large as
+    the particle itself.  A partner out of reach may receive any correction unused."""
+    worst = 0.0
+    owner = -1
+    for i in range(offsets.shape[0] - 1):
+        for k in range(offsets[i], offsets[i + 1]):
+            if fn[k] > 0.0 or ratio[k] > 0.0:
+                r = abs(delta[k]) / radius[i]
+                if math.isnan(r):
+                    return r, i
+                if r > worst:
+                    worst = r
+                    owner = i
+    return worst, owner
+
+
+TO_PRIMITIVE, TO_MESH = 1, 2
 
 
 @njit(cache=True)
@@ -182,51 +245,34 @@ def multicontact_update(x, radius, atype, youngs_type, poisson_type, gamma, mpr,
     for i in range(n):
         youngs[i] = youngs_type[atype[i]]
         poisson[i] = poisson_type[atype[i]]
-    slot = np.zeros(n + 1, dtype=np.int64)
-    cpos = np.empty((0, 3))
-    fn = np.empty(0)
-    ratio = np.empty(0)
-    target = np.empty((0, 4), dtype=np.int64)
-    _entries(False, x, radius, youngs, pfactor, pextra, pi, pj, phist, walls, pw_kind, pw_axis, pw_param,
-             pw_hist, m_partner, m_hist, slot[1:], cpos, fn, ratio, target)
+    npair = pi.shape[0]
+    plen = np.empty(npair)
+    offsets = np.zeros(n + 1, dtype=np.int64)
+    e3 = np.empty((0, 3))
+    e1 = np.empty(0)
+    pw_dest = np.full(pw_add.shape, -1, dtype=np.int64)
+    m_dest = np.full(m_add.shape, -1, dtype=np.int64)
+    _count_pairs(x, radius, pi, pj, phist, pfactor, pextra, plen, offsets[1:])
+    _wall_entries(False, x, radius, walls, pw_kind, pw_axis, pw_param, pw_hist, m_partner, m_hist,
+                  offsets[1:], e3, e3, e1, e1, pw_dest, m_dest)
     for i in range(n):
-        slot[i + 1] += slot[i]
-    offsets = slot.copy()
+        offsets[i + 1] += offsets[i]
     total = offsets[n]
     cpos = np.empty((total, 3))
+    normal = np.empty((total, 3))
     fn = np.empty(total)
     ratio = np.empty(total)
-    target = np.zeros((total, 4), dtype=np.int64)
-    _entries(True, x, radius, youngs, pfactor, pextra, pi, pj, phist, walls, pw_kind, pw_axis, pw_param,
-             pw_hist, m_partner, m_hist, slot[:n], cpos, fn, ratio, target)
+    pair_dest = np.empty((npair, 2), dtype=np.int64)
+    slot = offsets[:n].copy()
+    _place_pairs(x, radius, youngs, pi, pj, phist, plen, slot, cpos, normal, fn, ratio, pair_dest)
+    _wall_entries(True, x, radius, walls, pw_kind, pw_axis, pw_param, pw_hist, m_partner, m_hist,
+                  slot, cpos, normal, fn, ratio, pw_dest, m_dest)
 
-    normal = mc.surface_normals(offsets, cpos, radius)
     delta = mc.multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, ratio, mpr)
-
-    pair_add[:, :] = 0.0
-    pw_add[:, :] = 0.0
-    m_add[:, :, :] = 0.0
-    worst = 0.0
-    owner = -1
-    for i in range(n):
-        for k in range(offsets[i], offsets[i + 1]):
-            kind = target[k, 0]
-            if kind == TO_PAIR:
-                pair_add[target[k, 1], target[k, 2]] = delta[k]
-            elif kind == TO_PRIMITIVE:
-                pw_add[target[k, 1], target[k, 2]] = delta[k]
-            else:
-                m_add[target[k, 1], target[k, 2], target[k, 3]] = delta[k]
-            # the model has broken down once the correction of a contact that touches is as large
-            # as the particle itself; a partner out of reach may receive any correction unused
-            if fn[k] > 0.0 or ratio[k] > 0.0:
-                r = abs(delta[k]) / radius[i]
-                if owner >= 0 and math.isnan(worst):
-                    continue  # the first NaN stands
-                if math.isnan(r) or r > worst:
-                    worst = r
-                    owner = i
-    return worst, owner
+    _gather(pair_dest, delta, pair_add)
+    _gather(pw_dest, delta, pw_add)
+    _gather(m_dest, delta, m_add)
+    return _worst(offsets, delta, fn, ratio, radius)
 
 
 def runaway_error(sim, worst, owner):
