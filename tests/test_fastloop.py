@@ -9,10 +9,9 @@ from pyliggghts import run_deck
 from pyliggghts.engine.fastloop import FastPlan
 
 
-def run_short_hydrogel(tmp_path, monkeypatch, name, python_loop, steps=2500):
+def run_short_hydrogel(tmp_path, monkeypatch, name, python_loop, steps=2500, deck="in.hydrogel_default"):
     work = copy_example("hydrogel", tmp_path / name)
-    deck = (work / "in.hydrogel_default").read_text().replace("run             ${ts_move} upto",
-                                                              f"run {steps} upto\nquit")
+    deck = (work / deck).read_text().replace("run             ${ts_move} upto", f"run {steps} upto\nquit")
     (work / "in.short").write_text(deck)
     monkeypatch.chdir(work)
     if python_loop:
@@ -36,8 +35,23 @@ def test_compiled_loop_equals_python_step(tmp_path, monkeypatch):
     assert (fast.pair.list.hist == slow.pair.list.hist).all()
 
 
+def test_compiled_loop_equals_python_step_with_multicontact(tmp_path, monkeypatch):
+    # the multicontact pre_force runs inside the compiled loop: same corrections, same bits
+    kw = dict(steps=700, deck="in.hydrogel_multicontact")
+    fast_dir, fast = run_short_hydrogel(tmp_path, monkeypatch, "fast", python_loop=False, **kw)
+    assert FastPlan(fast).ok and FastPlan(fast).multicontact is not None
+    slow_dir, slow = run_short_hydrogel(tmp_path, monkeypatch, "slow", python_loop=True, **kw)
+    name = "piston_force_multicontact.txt"
+    text = (fast_dir / "post" / name).read_text()
+    assert len(text.splitlines()) > 5 and text == (slow_dir / "post" / name).read_text()
+    for field in ("x", "v", "omega", "f", "torque"):
+        assert (getattr(fast.atoms, field) == getattr(slow.atoms, field)).all(), field
+    assert (fast.pair.list.hist == slow.pair.list.hist).all()
+    assert (fast.pair.radius_add == slow.pair.radius_add).all() and fast.pair.radius_add.any()
+
+
 @pytest.mark.parametrize("line, reason", [
-    ("fix mc all multicontact/halfspace", "fix multicontact/halfspace"),
+    ("fix ts all check/timestep/gran 1000 0.1 0.1", "fix check/timestep/gran"),
 ])
 def test_decks_with_other_fixes_take_the_python_step(tmp_path, monkeypatch, line, reason):
     from pyliggghts.deck.interpreter import Interpreter

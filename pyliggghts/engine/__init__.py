@@ -6,3 +6,7 @@ from numba import config as _numba_config
 # its TBB pool, longer than a whole step of a small deck.  An explicit NUMBA_THREADING_LAYER
 # still wins over this order.
 _numba_config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
+
+from . import kernel_cache as _kernel_cache  # noqa: E402
+
+_kernel_cache.refresh()

@@ -4,7 +4,8 @@ A deck whose fixes are all of the kinds below runs its steps inside one compiled
 of one Python call per fix per step (at 514 spheres a Python step costs as much as its physics):
 
     nve/sphere, gravity (constant), wall/gran primitive and mesh (one mesh), mesh/surface(/stress),
-    move/mesh linear, property/global, ave/time of f_ values of a mesh/surface/stress
+    move/mesh linear, property/global, ave/time of f_ values of a mesh/surface/stress,
+    multicontact/halfspace (its pre_force, ``multicontact_update``, runs first in each step's forces)
 
 Every other deck uses the Python step (``Verlet.step``); both call the same kernels in the same
 order, so they give the same numbers to the last bit (tests/test_fastloop.py).
@@ -19,6 +20,7 @@ import numpy as np
 from numba import njit
 
 from .integrate import add_gravity, nve_sphere_final, nve_sphere_initial
+from .multicontact_lists import TO_MESH, TO_PRIMITIVE, multicontact_update, runaway_error
 from .neighbor import max_displacement_exceeds
 from .pair_contact import pair_gran_compute
 from .stability import first_non_finite
@@ -26,7 +28,7 @@ from .wall_mesh import wall_mesh_compute
 from .wall_primitive import wall_primitive_compute
 
 OP_GRAVITY, OP_PRIMITIVE, OP_MESH = 0, 1, 2
-DONE, NEED_REBUILD, NON_FINITE = 0, 1, 2
+DONE, NEED_REBUILD, NON_FINITE, RUNAWAY = 0, 1, 2, 3
 
 
 
@@ -55,11 +57,24 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
                 pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
                 has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
                 cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
-                f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close):
-    """Forces, walls in deck order, final_integrate."""
-    no_add = np.zeros((0, 2))  # the multicontact hooks stay unused on this path
-    no_1 = np.zeros(0)
-    no_2 = np.zeros((0, 0))
+                f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
+                mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add):
+    """pre_force (multicontact), forces, walls in deck order, final_integrate.
+
+    Returns (worst, owner) of the multicontact runaway check (-1: no correction computed).
+    With ``mc_on`` False the correction arrays have no rows and the kernels use the base law.
+    """
+    worst = 0.0
+    owner = -1
+    if mc_on:
+        ns = partner.shape[1]
+        worst, owner = multicontact_update(
+            x, radius, atype, youngs_t, poisson_t, gamma, mpr, pair_close[0], pair_close[1], pi, pj, hist,
+            pair_add, mc_walls, pw_kind, pw_axis, pw_param, pw_hist, pw_add,
+            partner.reshape((1, partner.shape[0], ns)), m_hist.reshape((1, m_hist.shape[0], ns, m_hist.shape[2])),
+            m_add.reshape((1, m_add.shape[0], m_add.shape[1])))
+        if owner >= 0 and not worst < 1.0:
+            return worst, owner
     f[:, :] = 0.0
     torque[:, :] = 0.0
     if has_mesh and mesh_stress:
@@ -68,7 +83,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         torque_total[:] = 0.0
     if has_pair:
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                          pair_flags, pair_mat, char_vel, dt, True, no_add, pair_close)
+                          pair_flags, pair_mat, char_vel, dt, True, pair_add, pair_close)
     for k in range(ops.shape[0]):
         kind = ops[k, 0]
         w = ops[k, 1]
@@ -77,16 +92,17 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         elif kind == OP_PRIMITIVE:
             wall_primitive_compute(pw_kind[w], pw_axis[w], pw_param[w], x, v, omega, radius, rmass, atype,
                                    mask, pw_bit[w], f, torque, pw_hist[w], pw_flags[w], pw_mat[w],
-                                   char_vel, pw_type[w], dt, True, no_1, wall_close)
+                                   char_vel, pw_type[w], dt, True, pw_add[w], wall_close)
         else:
             bad = wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
                                     cand_ptr, cand_idx, x, v, omega, radius, rmass, atype, mask, m_bit,
                                     f, torque, partner, keep, m_hist, m_flags, m_mat, char_vel, m_type, dt,
-                                    True, f_tri, f_total, torque_total, p_ref, no_2, wall_close)
+                                    True, f_tri, f_total, torque_total, p_ref, m_add, wall_close)
             if bad >= 0:
                 raise RuntimeError("mesh contact slots overflowed")
     for b in nve_bits:
         nve_sphere_final(v, omega, f, torque, radius, rmass, mask, b, 0.5 * dt)
+    return worst, owner
 
 
 @njit(cache=True)
@@ -110,10 +126,11 @@ def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check
             has_mesh, mesh_first_mover, mesh_vel, mesh_moving, nodes, nodes_last, node_vel, ev, el, normal,
             rbound, obtuse, ea, ca, cp_ptr, cp_idx, cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat,
             partner, keep, m_hist, f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
-            rec, rec0):
+            mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add, rec, rec0, runaway):
     """Up to ``nsteps`` whole steps.  Returns (status, steps done, step, next_reneighbor, ago).
 
     With NEED_REBUILD the last step stopped after its first half; Python rebuilds and finishes it.
+    With RUNAWAY the last step stopped in its pre_force; ``runaway`` holds (worst, owner).
     """
     triggersq = 0.25 * skin * skin
     for k in range(nsteps):
@@ -136,12 +153,18 @@ def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check
         if has_mesh and mesh_moving and mesh_moved(nodes, nodes_last, 0.5 * skin):
             if next_reneighbor < step or step + 1 < next_reneighbor:
                 next_reneighbor = step + 1
-        second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
-                    has_pair, pi, pj, hist, pair_flags, pair_mat, char_vel, ops, grav,
-                    pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
-                    has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
-                    cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
-                    f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close)
+        worst, owner = second_half(
+            x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
+            has_pair, pi, pj, hist, pair_flags, pair_mat, char_vel, ops, grav,
+            pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
+            has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
+            cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
+            f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
+            mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add)
+        if owner >= 0 and not worst < 1.0:
+            runaway[0] = worst
+            runaway[1] = owner
+            return RUNAWAY, k, step, next_reneighbor, ago
         if rec.shape[1] > 0:
             for d in range(3):
                 rec[rec0 + k, d] = f_total[d]
@@ -174,12 +197,21 @@ class FastPlan:
         self.stress_fixes = []
         self.ave_fixes = []
         pair = sim.pair
-        if pair is not None and (pair.model.surface != "default" or pair.radius_add.shape[0]):
+        surfaces = ("default", "multicontact")
+        if pair is not None and pair.model.surface not in surfaces:
             self.reason = "pair surface model"
             return
+        self.multicontact = None  # the fix whose corrections the loop computes
         for fix in sim.fixes:
             name = fix.style_name
             if name == "property/global":
+                continue
+            if name == "multicontact/halfspace":
+                if fix.lists is not None:
+                    if self.multicontact is not None or pair is None:
+                        self.reason = "more than one multicontact fix"
+                        return
+                    self.multicontact = fix
                 continue
             if name == "nve/sphere":
                 self.nve_bits.append(fix.groupbit)
@@ -187,7 +219,7 @@ class FastPlan:
                 self.ops.append((OP_GRAVITY, len(self.grav)))
                 self.grav.append((float(fix.groupbit), *fix.acc))
             elif name == "wall/gran":
-                if fix.model.surface != "default":
+                if fix.model.surface not in surfaces:
                     self.reason = "wall surface model"
                     return
                 if fix.primitive is not None:
@@ -259,6 +291,12 @@ class FastRunner:
         reach = sim.contact_reach()
         self.pair_close = np.array(reach[:2])
         self.wall_close = np.array(reach[2:])
+        mc = p.multicontact
+        self.mc_on = mc is not None
+        self.mc_walls = np.array([(TO_PRIMITIVE, w) if kind == OP_PRIMITIVE else (TO_MESH, 0)
+                                  for kind, w in p.ops if kind != OP_GRAVITY], dtype=np.int64).reshape(-1, 2)
+        self.mc_args = ((mc.youngs, mc.poisson, mc.gamma, mc.mpr) if mc is not None else
+                        (np.zeros(nt), np.zeros(nt), 0.0, 0.0))
 
     def _mesh_args(self):
         p = self.plan
@@ -281,6 +319,20 @@ class FastRunner:
                 fix.mat, c.partner, c.keep, c.hist, m.f_tri, m.f_total, m.torque_total,
                 c.fix_mesh.reference_point, p.stress is not None and p.stress.mesh is m)
 
+    def _mesh_add(self):
+        p = self.plan
+        return p.mesh_wall[1].radius_add if p.mesh_wall is not None else np.zeros((0, 0))
+
+    def _pw_add(self):
+        n = self.sim.atoms.n
+        return _stack([f.radius_add[:n] for f in self.plan.walls], (n if self.mc_on else 0,))
+
+    def _mc(self):
+        """The multicontact arguments of ``advance`` and ``second_half`` after the mesh ones."""
+        pair = self.sim.pair
+        pair_add = pair.radius_add if pair is not None else np.zeros((0, 2))
+        return (self.mc_on, self.mc_walls, *self.mc_args, pair_add)
+
     def _pw_hist(self):
         w = self.plan.walls
         n = self.sim.atoms.n
@@ -295,6 +347,8 @@ class FastRunner:
             target = min(nsteps - done, max(next_output() - sim.ntimestep, 1))
             rec = np.zeros((target, self.rec_width))
             pw_hist = self._pw_hist()
+            pw_add = self._pw_add()
+            runaway = np.zeros(2)
             k0 = 0
             step0 = sim.ntimestep
             while k0 < target:
@@ -309,11 +363,17 @@ class FastRunner:
                     lst.pi if lst else np.zeros(0, np.int64), lst.pj if lst else np.zeros(0, np.int64),
                     lst.hist if lst else np.zeros((0, 1)), self.pair_flags, self.pair_mat, self.char_vel,
                     self.ops, self.grav, self.pw_kind, self.pw_axis, self.pw_param, self.pw_type, self.pw_bit,
-                    self.pw_flags, self.pw_mat, pw_hist, *mesh, self.pair_close, self.wall_close, rec, k0)
+                    self.pw_flags, self.pw_mat, pw_hist, *mesh, self.pair_close, self.wall_close, *self._mc(),
+                    pw_add, self._mesh_add(), rec, k0, runaway)
                 sim.ntimestep, sim.next_reneighbor, integ.ago = step, nre, ago
+                if status == RUNAWAY:
+                    k0 += k
+                    self._store_wall_hist(pw_hist, pw_add)
+                    self._replay(rec[:k0], step0)
+                    runaway_error(sim, runaway[0], int(runaway[1]))
                 if status == NON_FINITE:
                     k0 += k
-                    self._store_wall_hist(pw_hist)
+                    self._store_wall_hist(pw_hist, pw_add)
                     self._replay(rec[:k0], step0)
                     sim.stability_check(integ)
                 if status == DONE:
@@ -321,34 +381,43 @@ class FastRunner:
                     break
                 # the step stopped before its forces: rebuild, then finish it here
                 k0 += k
-                self._store_wall_hist(pw_hist)
+                self._store_wall_hist(pw_hist, pw_add)
                 integ.rebuild_neighbors()
                 pw_hist = self._pw_hist()
+                pw_add = self._pw_add()
                 a = sim.atoms
                 lst = pair.list if pair is not None else None
                 mesh = self._mesh_args()
                 m = mesh
-                second_half(a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask, self.nve_bits,
-                            sim.dt, self.has_pair, lst.pi if lst else np.zeros(0, np.int64),
-                            lst.pj if lst else np.zeros(0, np.int64), lst.hist if lst else np.zeros((0, 1)),
-                            self.pair_flags, self.pair_mat, self.char_vel, self.ops, self.grav, self.pw_kind,
-                            self.pw_axis, self.pw_param, self.pw_type, self.pw_bit, self.pw_flags, self.pw_mat,
-                            pw_hist, m[0], m[4], m[6], *m[7:], self.pair_close, self.wall_close)
+                worst, owner = second_half(
+                    a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask, self.nve_bits,
+                    sim.dt, self.has_pair, lst.pi if lst else np.zeros(0, np.int64),
+                    lst.pj if lst else np.zeros(0, np.int64), lst.hist if lst else np.zeros((0, 1)),
+                    self.pair_flags, self.pair_mat, self.char_vel, self.ops, self.grav, self.pw_kind,
+                    self.pw_axis, self.pw_param, self.pw_type, self.pw_bit, self.pw_flags, self.pw_mat,
+                    pw_hist, m[0], m[4], m[6], *m[7:], self.pair_close, self.wall_close, *self._mc(),
+                    pw_add, self._mesh_add())
+                if owner >= 0 and not worst < 1.0:
+                    self._store_wall_hist(pw_hist, pw_add)
+                    self._replay(rec[:k0], step0)
+                    runaway_error(sim, worst, owner)
                 if self.rec_width:
                     rec[k0, :3] = m[26]
                     rec[k0, 3:] = m[27]
                 k0 += 1
                 sim.stability_check(integ)
-            self._store_wall_hist(pw_hist)
+            self._store_wall_hist(pw_hist, pw_add)
             self._replay(rec[:k0], step0)
             done += k0
             if self.plan.stress is not None:
                 self.plan.stress.updated = True
             yield sim.ntimestep
 
-    def _store_wall_hist(self, pw_hist):
+    def _store_wall_hist(self, pw_hist, pw_add):
         for k, fix in enumerate(self.plan.walls):
             fix.hist[: pw_hist.shape[1]] = pw_hist[k][:, : fix.hist.shape[1]]
+            if self.mc_on:
+                fix.radius_add[: pw_add.shape[1]] = pw_add[k]
 
     def _replay(self, rec, step0):
         """fix ave/time samples the recorded mesh totals as if it had run at every step."""

@@ -76,9 +76,10 @@ def _count_pairs(x, radius, pi, pj, hist, pfactor, pextra, plen, count):
 
 
 @njit(cache=True)
-def _place_pairs(x, radius, youngs, pi, pj, hist, plen, slot, cpos, normal, fn, ratio, dest):
+def _place_pairs(x, radius, youngs, pi, pj, hist, plen, scaled, slot, cpos, normal, fn, ratio, dest):
     """The listed pairs' entries at slot[o] (the next free entry of owner o); dest[m] = (entry of
-    i, entry of j), -1 for a pair not listed."""
+    i, entry of j), -1 for a pair not listed.  ratio: the base overlap, divided by the owner's
+    radius when ``scaled`` (max_penetration_ratio needs it; otherwise only its sign is read)."""
     for m in range(pi.shape[0]):
         length = plen[m]
         if length == 0.0:
@@ -117,8 +118,8 @@ def _place_pairs(x, radius, youngs, pi, pj, hist, plen, slot, cpos, normal, fn, 
         overlap = ri + rj - length
         fn[ki] = f
         fn[kj] = f
-        ratio[ki] = overlap / ri
-        ratio[kj] = overlap / rj
+        ratio[ki] = overlap / ri if scaled else overlap
+        ratio[kj] = overlap / rj if scaled else overlap
 
 
 @njit(cache=True)
@@ -137,7 +138,7 @@ def _has_point(s0, s1, s2):
 
 
 @njit(cache=True)
-def _primitive_entries(place, kind, axis, param, hist, x, radius, slot, cpos, normal, fn, ratio, dest):
+def _primitive_entries(place, scaled, kind, axis, param, hist, x, radius, slot, cpos, normal, fn, ratio, dest):
     """Count (``place`` False: slot[i] += 1) or place one primitive wall's entries; dest[i] is
     atom i's entry (-1: none)."""
     for i in range(hist.shape[0]):
@@ -155,11 +156,12 @@ def _primitive_entries(place, kind, axis, param, hist, x, radius, slot, cpos, no
         dest[i] = k
         _place(k, s0, s1, s2, mc.NORMAL_FLOOR * radius[i], cpos, normal)
         fn[k] = hist[i, WALL_FN]
-        ratio[k] = -_primitive_gap(kind, axis, param, x, i, radius[i]) / radius[i]
+        overlap = -_primitive_gap(kind, axis, param, x, i, radius[i])
+        ratio[k] = overlap / radius[i] if scaled else overlap
 
 
 @njit(cache=True)
-def _mesh_entries(place, partner, hist, radius, slot, cpos, normal, fn, ratio, dest):
+def _mesh_entries(place, scaled, partner, hist, radius, slot, cpos, normal, fn, ratio, dest):
     """The same for one mesh wall, its contacts of each atom in slot order; dest[i, s]."""
     for i in range(partner.shape[0]):
         for s in range(partner.shape[1]):
@@ -177,20 +179,21 @@ def _mesh_entries(place, partner, hist, radius, slot, cpos, normal, fn, ratio, d
             dest[i, s] = k
             _place(k, s0, s1, s2, mc.NORMAL_FLOOR * radius[i], cpos, normal)
             fn[k] = hist[i, s, WALL_FN]
-            ratio[k] = (radius[i] - math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)) / radius[i]
+            overlap = radius[i] - math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+            ratio[k] = overlap / radius[i] if scaled else overlap
 
 
 @njit(cache=True)
-def _wall_entries(place, x, radius, walls, pw_kind, pw_axis, pw_param, pw_hist, m_partner, m_hist, slot, cpos,
+def _wall_entries(place, scaled, x, radius, walls, pw_kind, pw_axis, pw_param, pw_hist, m_partner, m_hist, slot, cpos,
                   normal, fn, ratio, pw_dest, m_dest):
     n = x.shape[0]
     for k in range(walls.shape[0]):
         w = walls[k, 1]
         if walls[k, 0] == TO_PRIMITIVE:
-            _primitive_entries(place, pw_kind[w], pw_axis[w], pw_param[w], pw_hist[w, :n], x, radius, slot,
+            _primitive_entries(place, scaled, pw_kind[w], pw_axis[w], pw_param[w], pw_hist[w, :n], x, radius, slot,
                                cpos, normal, fn, ratio, pw_dest[w])
         else:
-            _mesh_entries(place, m_partner[w, :n], m_hist[w, :n], radius, slot, cpos, normal, fn, ratio,
+            _mesh_entries(place, scaled, m_partner[w, :n], m_hist[w, :n], radius, slot, cpos, normal, fn, ratio,
                           m_dest[w])
 
 
@@ -207,10 +210,20 @@ def _gather(dest, delta, out):
 def _worst(offsets, delta, fn, ratio, radius):
     """The largest |correction| / radius over the contacts that touch (the first NaN wins), and
     whose it is: the model has broken down once a touching contact's correction is as large as
-    the particle itself.  A partner out of reach may receive any correction unused."""
+    the particle itself.  A partner out of reach may receive any correction unused.  A step where
+    every correction stays below half its radius returns (0, -1) without dividing."""
+    n = offsets.shape[0] - 1
+    suspect = False
+    for i in range(n):
+        half = 0.5 * radius[i]
+        for k in range(offsets[i], offsets[i + 1]):
+            if not abs(delta[k]) < half and (fn[k] > 0.0 or ratio[k] > 0.0):
+                suspect = True
+    if not suspect:
+        return 0.0, -1
     worst = 0.0
     owner = -1
-    for i in range(offsets.shape[0] - 1):
+    for i in range(n):
         for k in range(offsets[i], offsets[i + 1]):
             if fn[k] > 0.0 or ratio[k] > 0.0:
                 r = abs(delta[k]) / radius[i]
@@ -253,7 +266,7 @@ def multicontact_update(x, radius, atype, youngs_type, poisson_type, gamma, mpr,
     pw_dest = np.full(pw_add.shape, -1, dtype=np.int64)
     m_dest = np.full(m_add.shape, -1, dtype=np.int64)
     _count_pairs(x, radius, pi, pj, phist, pfactor, pextra, plen, offsets[1:])
-    _wall_entries(False, x, radius, walls, pw_kind, pw_axis, pw_param, pw_hist, m_partner, m_hist,
+    _wall_entries(False, False, x, radius, walls, pw_kind, pw_axis, pw_param, pw_hist, m_partner, m_hist,
                   offsets[1:], e3, e3, e1, e1, pw_dest, m_dest)
     for i in range(n):
         offsets[i + 1] += offsets[i]
@@ -264,8 +277,9 @@ def multicontact_update(x, radius, atype, youngs_type, poisson_type, gamma, mpr,
     ratio = np.empty(total)
     pair_dest = np.empty((npair, 2), dtype=np.int64)
     slot = offsets[:n].copy()
-    _place_pairs(x, radius, youngs, pi, pj, phist, plen, slot, cpos, normal, fn, ratio, pair_dest)
-    _wall_entries(True, x, radius, walls, pw_kind, pw_axis, pw_param, pw_hist, m_partner, m_hist,
+    scaled = 0.0 < mpr < 1.0
+    _place_pairs(x, radius, youngs, pi, pj, phist, plen, scaled, slot, cpos, normal, fn, ratio, pair_dest)
+    _wall_entries(True, scaled, x, radius, walls, pw_kind, pw_axis, pw_param, pw_hist, m_partner, m_hist,
                   slot, cpos, normal, fn, ratio, pw_dest, m_dest)
 
     delta = mc.multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, ratio, mpr)

@@ -1,0 +1,65 @@
+"""Keeping numba's on-disk cache of the engine's kernels consistent with their source.
+
+numba checks a cached function against its own file only: a kernel compiled into a caller in
+another file (every kernel is, into the compiled time loop) stays in the caller's cache after the
+kernel's source changed, and the stale machine code can crash.  So the engine stamps its cache
+folders with a hash of all engine sources and empties them when the sources differ from the
+stamp (after an upgrade or an edit); the next run recompiles and says so.
+"""
+
+import glob
+import hashlib
+import os
+
+from numba import config
+
+ENGINE = os.path.dirname(os.path.abspath(__file__))
+STAMP = "pyliggghts-kernels.sha1"
+
+
+def _kernel_dirs():
+    return [d for d, _, files in os.walk(ENGINE) if "__pycache__" not in d and any(f.endswith(".py") for f in files)]
+
+
+def source_hash():
+    h = hashlib.sha1()
+    for d in sorted(_kernel_dirs()):
+        for name in sorted(os.listdir(d)):
+            if name.endswith(".py"):
+                h.update(name.encode())
+                with open(os.path.join(d, name), "rb") as f:
+                    h.update(f.read())
+    return h.hexdigest()
+
+
+def cache_dirs():
+    """Where numba keeps the kernels of each engine folder: beside the source, or under
+    NUMBA_CACHE_DIR (named as numba names it: folder name and a hash of its path)."""
+    out = []
+    for d in _kernel_dirs():
+        out.append(os.path.join(d, "__pycache__"))
+        if config.CACHE_DIR:
+            tag = hashlib.sha1(d.encode()).hexdigest()
+            out.append(os.path.join(config.CACHE_DIR, f"{os.path.basename(d)}_{tag}"))
+    return out
+
+
+def refresh():
+    """Empty every cache folder whose stamp is not the current source hash."""
+    digest = source_hash()
+    for d in cache_dirs():
+        stamp = os.path.join(d, STAMP)
+        try:
+            with open(stamp) as f:
+                if f.read().strip() == digest:
+                    continue
+        except OSError:
+            pass
+        try:
+            for path in glob.glob(os.path.join(d, "*.nbi")) + glob.glob(os.path.join(d, "*.nbc")):
+                os.remove(path)
+            if os.path.isdir(d):
+                with open(stamp, "w") as f:
+                    f.write(digest + "\n")
+        except OSError:
+            pass  # a read-only install: numba then caches elsewhere or not at all
