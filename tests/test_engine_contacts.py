@@ -149,3 +149,18 @@ def test_tangential_history_survives_neighbour_rebuilds(run_text):
     np.testing.assert_array_equal(a.sim.atoms.omega, b.sim.atoms.omega)
     # and a rebuild that dropped the history would not go unnoticed
     assert np.max(np.abs(b.sim.atoms.omega)) > 0
+
+
+def test_primitive_wall_near_list_keeps_atoms_within_reach_and_clears_the_rest():
+    # a plane at z = 0, skin 0.1: atoms whose gap is below the skin are near; a far atom's stale
+    # history row is cleared, as the force routine would clear it on its first step
+    import numpy as np
+
+    from pyliggghts.engine.wall_primitive import PLANE, near_atoms
+
+    x = np.array([[0.0, 0.0, 0.05], [0.0, 0.0, 0.15], [0.0, 0.0, 1.0], [0.0, 0.0, -0.2]])
+    radius = np.full(4, 0.1)
+    hist = np.ones((4, 3))
+    near = near_atoms(PLANE, 2, np.array([0.0]), x, radius, 4, np.array([0.0, 0.0]), 0.1, hist)
+    assert near.tolist() == [0, 1]
+    assert (hist[:2] == 1.0).all() and (hist[2:] == 0.0).all()

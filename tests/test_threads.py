@@ -1,5 +1,5 @@
-"""One thread or two: the same output, bit for bit (the multicontact sums run per particle on
-the threads; everything else runs on one)."""
+"""One thread or two: the same output, bit for bit (the pair contacts and the multicontact sums
+run on the threads; the force sums and everything else run on one)."""
 
 import filecmp
 import os

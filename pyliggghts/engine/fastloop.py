@@ -52,9 +52,9 @@ def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
 
 @njit(cache=True, nogil=True)
 def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
-                has_pair, pi, pj, hist, pair_flags, pair_mat, char_vel,
+                has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel,
                 ops, grav,
-                pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
+                pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
                 has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
                 cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
                 f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
@@ -83,7 +83,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         torque_total[:] = 0.0
     if has_pair:
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                          pair_flags, pair_mat, char_vel, dt, True, pair_add, pair_close)
+                          pair_flags, pair_mat, char_vel, dt, True, pair_add, pair_close, pair_work)
     for k in range(ops.shape[0]):
         kind = ops[k, 0]
         w = ops[k, 1]
@@ -92,7 +92,8 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         elif kind == OP_PRIMITIVE:
             wall_primitive_compute(pw_kind[w], pw_axis[w], pw_param[w], x, v, omega, radius, rmass, atype,
                                    mask, pw_bit[w], f, torque, pw_hist[w], pw_flags[w], pw_mat[w],
-                                   char_vel, pw_type[w], dt, True, pw_add[w], wall_close)
+                                   char_vel, pw_type[w], dt, True, pw_add[w], wall_close,
+                                   pw_near[pw_near_ptr[w]:pw_near_ptr[w + 1]])
         else:
             bad = wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
                                     cand_ptr, cand_idx, x, v, omega, radius, rmass, atype, mask, m_bit,
@@ -121,8 +122,8 @@ def mesh_moved(nodes, last, dist):
 @njit(cache=True, nogil=True)
 def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check,
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
-            has_pair, pi, pj, hist, pair_flags, pair_mat, char_vel, ops, grav,
-            pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
+            has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel, ops, grav,
+            pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
             has_mesh, mesh_first_mover, mesh_vel, mesh_moving, nodes, nodes_last, node_vel, ev, el, normal,
             rbound, obtuse, ea, ca, cp_ptr, cp_idx, cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat,
             partner, keep, m_hist, f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
@@ -155,8 +156,8 @@ def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check
                 next_reneighbor = step + 1
         worst, owner = second_half(
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
-            has_pair, pi, pj, hist, pair_flags, pair_mat, char_vel, ops, grav,
-            pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
+            has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel, ops, grav,
+            pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
             has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
             cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
             f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
@@ -255,7 +256,8 @@ class FastPlan:
             # a stress mesh no wall touches keeps zero force: nothing to compute for it
         for av in self.ave_fixes:
             for which, ident, index in zip(av.which, av.ids, av.argindex, strict=True):
-                if which != "f" or self.stress is None or ident != self.stress.id or not 1 <= index <= 6:
+                if (av.mode != "scalar" or which != "f" or self.stress is None or ident != self.stress.id
+                        or not 1 <= index <= 6):
                     self.reason = "fix ave/time of values other than the mesh force"
                     return
 
@@ -319,6 +321,14 @@ class FastRunner:
                 fix.mat, c.partner, c.keep, c.hist, m.f_tri, m.f_total, m.torque_total,
                 c.fix_mesh.reference_point, p.stress is not None and p.stress.mesh is m)
 
+    def _pair_list(self):
+        """(pi, pj, hist, work) of the pair style's current list."""
+        pair = self.sim.pair
+        if pair is None:
+            return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 1)), np.zeros((0, 10))
+        lst = pair.list
+        return lst.pi, lst.pj, lst.hist, lst.work
+
     def _mesh_add(self):
         p = self.plan
         return p.mesh_wall[1].radius_add if p.mesh_wall is not None else np.zeros((0, 0))
@@ -332,6 +342,13 @@ class FastRunner:
         pair = self.sim.pair
         pair_add = pair.radius_add if pair is not None else np.zeros((0, 2))
         return (self.mc_on, self.mc_walls, *self.mc_args, pair_add)
+
+    def _pw_near(self):
+        """Each primitive wall's near atoms (refreshed at rebuilds) as (offsets, indices)."""
+        near = [f.near for f in self.plan.walls]
+        ptr = np.zeros(len(near) + 1, dtype=np.int64)
+        ptr[1:] = np.cumsum([len(a) for a in near])
+        return ptr, (np.concatenate(near).astype(np.int64) if near else np.zeros(0, np.int64))
 
     def _pw_hist(self):
         w = self.plan.walls
@@ -353,18 +370,15 @@ class FastRunner:
             step0 = sim.ntimestep
             while k0 < target:
                 a = sim.atoms
-                pair = sim.pair
-                lst = pair.list if pair is not None else None
                 mesh = self._mesh_args()
                 status, k, step, nre, ago = advance(
                     target - k0, sim.ntimestep, sim.next_reneighbor, integ.ago, integ.xhold, sim.neighbor_skin,
                     sim.neigh_delay, sim.neigh_every, sim.neigh_check, a.x, a.v, a.omega, a.f, a.torque,
                     a.radius, a.rmass, a.type, a.mask, self.nve_bits, sim.dt, self.has_pair,
-                    lst.pi if lst else np.zeros(0, np.int64), lst.pj if lst else np.zeros(0, np.int64),
-                    lst.hist if lst else np.zeros((0, 1)), self.pair_flags, self.pair_mat, self.char_vel,
+                    *self._pair_list(), self.pair_flags, self.pair_mat, self.char_vel,
                     self.ops, self.grav, self.pw_kind, self.pw_axis, self.pw_param, self.pw_type, self.pw_bit,
-                    self.pw_flags, self.pw_mat, pw_hist, *mesh, self.pair_close, self.wall_close, *self._mc(),
-                    pw_add, self._mesh_add(), rec, k0, runaway)
+                    self.pw_flags, self.pw_mat, pw_hist, *self._pw_near(), *mesh, self.pair_close, self.wall_close,
+                    *self._mc(), pw_add, self._mesh_add(), rec, k0, runaway)
                 sim.ntimestep, sim.next_reneighbor, integ.ago = step, nre, ago
                 if status == RUNAWAY:
                     k0 += k
@@ -386,16 +400,14 @@ class FastRunner:
                 pw_hist = self._pw_hist()
                 pw_add = self._pw_add()
                 a = sim.atoms
-                lst = pair.list if pair is not None else None
                 mesh = self._mesh_args()
                 m = mesh
                 worst, owner = second_half(
                     a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask, self.nve_bits,
-                    sim.dt, self.has_pair, lst.pi if lst else np.zeros(0, np.int64),
-                    lst.pj if lst else np.zeros(0, np.int64), lst.hist if lst else np.zeros((0, 1)),
+                    sim.dt, self.has_pair, *self._pair_list(),
                     self.pair_flags, self.pair_mat, self.char_vel, self.ops, self.grav, self.pw_kind,
                     self.pw_axis, self.pw_param, self.pw_type, self.pw_bit, self.pw_flags, self.pw_mat,
-                    pw_hist, m[0], m[4], m[6], *m[7:], self.pair_close, self.wall_close, *self._mc(),
+                    pw_hist, *self._pw_near(), m[0], m[4], m[6], *m[7:], self.pair_close, self.wall_close, *self._mc(),
                     pw_add, self._mesh_add())
                 if owner >= 0 and not worst < 1.0:
                     self._store_wall_hist(pw_hist, pw_add)
@@ -420,25 +432,18 @@ class FastRunner:
                 fix.radius_add[: pw_add.shape[1]] = pw_add[k]
 
     def _replay(self, rec, step0):
-        """fix ave/time samples the recorded mesh totals as if it had run at every step."""
+        """fix ave/time samples the recorded mesh totals as if it had run at every step (its
+        values are f_ of the stress mesh, 1-3 force and 4-6 torque: columns of ``rec``)."""
         if not self.plan.ave_fixes or rec.shape[0] == 0:
             return
         sim = self.sim
-        mesh = self.plan.stress.mesh
         final_step = sim.ntimestep
-        keep_f, keep_t = mesh.f_total.copy(), mesh.torque_total.copy()
-        stress = self.plan.stress
+        columns = [(av, [index - 1 for index in av.argindex]) for av in self.plan.ave_fixes]
         for k in range(rec.shape[0]):
             step = step0 + 1 + k
-            due = [av for av in self.plan.ave_fixes if av.nvalid == step]
-            if not due:
-                continue
-            sim.ntimestep = step
-            mesh.f_total[:] = rec[k, :3]
-            mesh.torque_total[:] = rec[k, 3:]
-            stress.updated = True
-            for av in due:
-                av.end_of_step()
+            for av, cols in columns:
+                if av.nvalid == step:
+                    sim.ntimestep = step
+                    row = rec[k]
+                    av.end_of_step([float(row[c]) for c in cols])
         sim.ntimestep = final_step
-        mesh.f_total[:] = keep_f
-        mesh.torque_total[:] = keep_t

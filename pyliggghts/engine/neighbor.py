@@ -179,6 +179,7 @@ class PairList:
         self.pj = np.empty(0, np.int64)
         self.keys = np.empty(0, np.int64)
         self.hist = np.zeros((0, max(dnum, 1)))
+        self.work = np.zeros((0, 10))  # per-pair results of the force routine
 
     def rebuild(self, atoms, skin, factor, extra=0.0):
         x, r, n = atoms.x, atoms.radius, atoms.n
@@ -189,3 +190,4 @@ class PairList:
             order = np.argsort(self.keys, kind="stable")
             transfer_history(self.keys[order], self.hist[order], keys, overlaps(x, r, pi, pj, factor, extra), hist)
         self.pi, self.pj, self.keys, self.hist = pi, pj, keys, hist
+        self.work = np.empty((pi.shape[0], 10))

@@ -2,7 +2,7 @@
 
 import math
 
-from numba import njit
+from numba import njit, prange
 
 from .models.granular_model import resolve_contact
 
@@ -11,10 +11,15 @@ from .models.granular_model import resolve_contact
 MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = 0, 1, 2, 3
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                      flags, mat, char_vel, dt, update_history, radius_add, close):
+                      flags, mat, char_vel, dt, update_history, radius_add, close, work):
     """Add contact forces and torques of all touching pairs to ``f`` and ``torque``.
+
+    The contacts are resolved in parallel, each into its row of ``work`` (npair x 10: force,
+    torque on i, torque on j, touching); the sums then run in list order on one thread, so every
+    atom adds its contacts in the same order as a serial loop (and as LIGGGHTS): the same bits
+    with any number of threads.
 
     ``close = (factor, extra)``: a pair whose centre distance is below ``radsum*factor + extra``
     but that does not touch is "close": its shear spring is released (LIGGGHTS' surfacesClose);
@@ -27,7 +32,8 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
     """
     mc = radius_add.shape[0] > 0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
-    for m in range(pi.shape[0]):
+    for m in prange(pi.shape[0]):
+        work[m, 9] = 0.0
         i = pi[m]
         j = pj[m]
         delx = x[i, 0] - x[j, 0]
@@ -63,19 +69,39 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
             delx, dely, delz, v[i, 0] - v[j, 0], v[i, 1] - v[j, 1], v[i, 2] - v[j, 2],
             omega[i, 0], omega[i, 1], omega[i, 2], omega[j, 0], omega[j, 1], omega[j, 2],
             meff, shear, m, dt, update_history, False)
-        f[i, 0] += Fx
-        f[i, 1] += Fy
-        f[i, 2] += Fz
-        f[j, 0] -= Fx
-        f[j, 1] -= Fy
-        f[j, 2] -= Fz
-        torque[i, 0] += ti1
-        torque[i, 1] += ti2
-        torque[i, 2] += ti3
-        torque[j, 0] += tj1
-        torque[j, 1] += tj2
-        torque[j, 2] += tj3
+        work[m, 0] = Fx
+        work[m, 1] = Fy
+        work[m, 2] = Fz
+        work[m, 3] = ti1
+        work[m, 4] = ti2
+        work[m, 5] = ti3
+        work[m, 6] = tj1
+        work[m, 7] = tj2
+        work[m, 8] = tj3
+        work[m, 9] = 1.0
         if mc and update_history:
             hist[m, MC_RAD_I] = radi
             hist[m, MC_RAD_J] = radj
             hist[m, MC_FN] = abs(Fx * (delx * rinv) + Fy * (dely * rinv) + Fz * (delz * rinv))
+    _add_pair_forces(pi, pj, work, f, torque)
+
+
+@njit(cache=True)
+def _add_pair_forces(pi, pj, work, f, torque):
+    for m in range(pi.shape[0]):
+        if work[m, 9] == 0.0:
+            continue
+        i = pi[m]
+        j = pj[m]
+        f[i, 0] += work[m, 0]
+        f[i, 1] += work[m, 1]
+        f[i, 2] += work[m, 2]
+        f[j, 0] -= work[m, 0]
+        f[j, 1] -= work[m, 1]
+        f[j, 2] -= work[m, 2]
+        torque[i, 0] += work[m, 3]
+        torque[i, 1] += work[m, 4]
+        torque[i, 2] += work[m, 5]
+        torque[j, 0] += work[m, 6]
+        torque[j, 1] += work[m, 7]
+        torque[j, 2] += work[m, 8]

@@ -82,10 +82,37 @@ def record_close_wall(hist, row, ddx, ddy, ddz, radi):
 
 
 @njit(cache=True)
+def _gap(kind, axis, param, x, i, r):
+    if kind == PLANE:
+        return resolve_plane(axis, param[0], x[i, axis], r)[0]
+    return resolve_cylinder(axis, param, x, i, r)[0]
+
+
+@njit(cache=True)
+def near_atoms(kind, axis, param, x, radius, n, close, skin, hist):
+    """The atoms a static primitive wall can reach before the next neighbour rebuild: those whose
+    gap now is below their close reach (r*factor + extra) plus the skin.  Until the next rebuild
+    no atom moves more than half the skin, so every other atom stays beyond reach, where the wall
+    keeps no history: their rows are cleared here, as the force routine would clear them.
+    """
+    near = np.empty(n, dtype=np.int64)
+    k = 0
+    for i in range(n):
+        if _gap(kind, axis, param, x, i, radius[i]) < radius[i] * close[0] + close[1] + skin:
+            near[k] = i
+            k += 1
+        else:
+            for d in range(hist.shape[1]):
+                hist[i, d] = 0.0
+    return near[:k].copy()
+
+
+@njit(cache=True)
 def wall_primitive_compute(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit,
                            f, torque, hist, flags, mat, char_vel, wall_type, dt, update_history,
-                           radius_add, close):
-    """Forces of one primitive wall on every atom of the group; ``hist`` has a row per atom.
+                           radius_add, close, near):
+    """Forces of one primitive wall on the atoms ``near`` lists (in the group); ``hist`` has a
+    row per atom.
 
     ``close = (factor, extra)``: an atom whose gap to the wall is below ``r*factor + extra`` is
     close (its shear is released but its record kept); farther atoms lose their history.
@@ -95,7 +122,7 @@ def wall_primitive_compute(kind, axis, param, x, v, omega, radius, rmass, atype,
     mc = radius_add.shape[0] > 0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
     vwall = np.zeros(3)
-    for i in range(x.shape[0]):
+    for i in near:
         if (mask[i] & groupbit) == 0:
             continue
         radi = radius[i] + radius_add[i] if mc else radius[i]

@@ -276,7 +276,10 @@ class FixAveTime(Fix):
     def setup(self):
         self.end_of_step()
 
-    def end_of_step(self):
+    def end_of_step(self, sample=None):
+        """Sample (and at the end of a repeat window, average and write) on a due step.
+        ``sample``: the scalar values of this step when the caller already has them (the
+        compiled loop's record of the step), else they are looked up."""
         step = self.sim.ntimestep
         if step != self.nvalid:
             return
@@ -284,7 +287,7 @@ class FixAveTime(Fix):
             self.values[...] = 0.0
         if self.mode == "scalar":
             for j in range(self.nvalues):
-                value = self._scalar_value(j)
+                value = self._scalar_value(j) if sample is None else sample[j]
                 if self.offcol[j]:
                     self.values[j] = value
                 else:

@@ -6,7 +6,7 @@ import numpy as np
 from ..engine import materials
 from ..engine.models.granular_args import parse_model_words
 from ..engine.wall_mesh import mesh_candidates, wall_mesh_compute
-from ..engine.wall_primitive import CYLINDER, MC_SHEAR, PLANE, wall_primitive_compute
+from ..engine.wall_primitive import CYLINDER, MC_SHEAR, PLANE, near_atoms, wall_primitive_compute
 from ..registry import style
 from .base import Fix
 
@@ -141,6 +141,7 @@ class FixWallGran(Fix):
         # surface multicontact: per-atom radius corrections for a primitive wall
         self.radius_add = _EMPTY1
         self.close = np.zeros(2)
+        self.near = np.zeros(0, dtype=np.int64)  # atoms within reach, refreshed at each rebuild
 
     # --- run --------------------------------------------------------------------------------------
     def init(self):
@@ -164,6 +165,17 @@ class FixWallGran(Fix):
             c.ensure_atoms(n)
             c.set_width(width, self.multicontact is not None)
 
+    def _near_atoms(self):
+        """The atoms this wall can reach before the next rebuild (``wall_primitive.near_atoms``):
+        all of them where no bound holds, i.e. without the displacement check of the neighbour
+        list, or with multicontact corrections, which may enlarge an atom by up to its radius."""
+        sim = self.sim
+        a = sim.atoms
+        if not sim.neigh_check or self.radius_add.shape[0]:
+            return np.arange(a.n, dtype=np.int64)
+        kind, axis, params, _ = self.primitive
+        return near_atoms(kind, axis, params, a.x, a.radius, a.n, self.close, sim.neighbor_skin, self.hist)
+
     def atoms_removed(self, keep):
         self.hist = self.hist[keep]
         if self.radius_add.shape[0]:
@@ -173,6 +185,8 @@ class FixWallGran(Fix):
 
     def pre_neighbor(self):
         a = self.sim.atoms
+        if self.primitive is not None:
+            self.near = self._near_atoms()
         for c in self.contacts:
             m = c.mesh
             c.cand_ptr, c.cand_idx = mesh_candidates(m.nodes, m.edge_vec, m.edge_len, m.normal, m.rbound,
@@ -198,7 +212,7 @@ class FixWallGran(Fix):
             wall_primitive_compute(kind, axis, params, a.x, a.v, a.omega, a.radius, a.rmass, a.type,
                                    a.mask, self.groupbit, a.f, a.torque, self.hist, self.flags, self.mat,
                                    self.char_vel, self.wall_type, sim.dt, update, self.radius_add,
-                                   self.close)
+                                   self.close, self.near)
         for c in self.contacts:
             m = c.mesh
             wall_type = c.fix_mesh.atom_type_wall
