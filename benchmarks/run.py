@@ -260,7 +260,7 @@ class Scene:
     timeout: float = 3600.0
 
 
-MULTICONTACT_BARS = (3e-2, 6e-2, 2.3e-1, 3.9e-1)  # 3x LIGGGHTS' spread with neighbor 0.0041
+MULTICONTACT_BARS = (1.0e-1, 8.1e-2, 2.5e-1, 3.8e-1)  # 3x LIGGGHTS' largest spread over skins 0.0041, 0.002, 0.006
 DEFAULT_BARS = (3e-6, 1e-5, 3e-3, 3e-3)
 
 

@@ -19,19 +19,30 @@ def _bin_atoms(x, n, lo, cell, nbins):
     cell_of = np.empty(n, dtype=np.int64)
     # insert in reverse so that each bin lists its atoms in increasing index order
     for i in range(n - 1, -1, -1):
-        c = np.empty(3, dtype=np.int64)
-        for d in range(3):
+        b = 0
+        for d in range(2, -1, -1):
             k = int(np.floor((x[i, d] - lo[d]) / cell))
             if k < 0:
                 k = 0
             if k >= nbins[d]:
                 k = nbins[d] - 1
-            c[d] = k
-        b = (c[2] * nbins[1] + c[1]) * nbins[0] + c[0]
+            b = b * nbins[d] + k
         cell_of[i] = b
         nxt[i] = head[b]
         head[b] = i
     return head, nxt, cell_of
+
+
+@njit(cache=True)
+def _insertion_sort(a, n):
+    """Sort a[:n] in place (a row of a few dozen partners: no allocation, no recursion)."""
+    for k in range(1, n):
+        v = a[k]
+        m = k - 1
+        while m >= 0 and a[m] > v:
+            a[m + 1] = a[m]
+            m -= 1
+        a[m + 1] = v
 
 
 @njit(cache=True)
@@ -103,7 +114,7 @@ def build_half_list(x, radius, n, skin, factor, extra):
                                 row[nrow] = j
                                 nrow += 1
                         j = nxt[j]
-        row_sorted = np.sort(row[:nrow])
+        _insertion_sort(row, nrow)
         if npair + nrow > cap:
             cap = max(2 * cap, npair + nrow)
             pi2 = np.empty(cap, dtype=np.int64)
@@ -113,7 +124,7 @@ def build_half_list(x, radius, n, skin, factor, extra):
             pi, pj = pi2, pj2
         for k in range(nrow):
             pi[npair] = i
-            pj[npair] = row_sorted[k]
+            pj[npair] = row[k]
             npair += 1
     return pi[:npair].copy(), pj[:npair].copy()
 
