@@ -164,3 +164,40 @@ def test_primitive_wall_near_list_keeps_atoms_within_reach_and_clears_the_rest()
     near = near_atoms(PLANE, 2, np.array([0.0]), x, radius, 4, np.array([0.0, 0.0]), 0.1, hist)
     assert near.tolist() == [0, 1]
     assert (hist[:2] == 1.0).all() and (hist[2:] == 0.0).all()
+
+
+def test_per_atom_force_sums_of_large_systems_equal_the_list_order_sums_bit_for_bit():
+    # above PARALLEL_MIN_ATOMS each atom gathers its pair forces through the per-atom index;
+    # that must add them in the list's order, as the serial sums (and LIGGGHTS) do
+    import numpy as np
+
+    from pyliggghts.engine.integrate import PARALLEL_MIN_ATOMS
+    from pyliggghts.engine.models.granular_model import N_FLAGS, N_MAT
+    from pyliggghts.engine.neighbor import build_half_list, pairs_of_atoms
+    from pyliggghts.engine.pair_contact import pair_gran_compute
+
+    rng = np.random.default_rng(3)
+    n = PARALLEL_MIN_ATOMS + 500
+    side = int(round(n ** (1 / 3))) + 1
+    grid = np.stack(np.meshgrid(*[np.arange(side)] * 3, indexing="ij"), -1).reshape(-1, 3)[:n]
+    x = grid * 1.9e-3 + rng.normal(scale=1e-4, size=(n, 3))
+    v = rng.normal(scale=0.1, size=(n, 3))
+    omega = rng.normal(scale=10.0, size=(n, 3))
+    radius = np.full(n, 1e-3)
+    rmass = np.full(n, 4e-6)
+    atype = np.ones(n, dtype=np.int32)
+    mat = np.zeros((N_MAT, 2, 2))
+    mat[:, 1, 1] = (6e6, 2.5e6, -0.3, 0.5, -0.7)
+    flags = np.zeros(N_FLAGS, dtype=np.int64)
+    pi, pj = build_half_list(x, radius, n, 2e-4, 1.0, 0.0)
+    ptr, adj = pairs_of_atoms(pi, pj, n)
+    out = []
+    for index in ((ptr, adj), (np.zeros(1, np.int64), np.zeros(0, np.int64))):
+        f = np.zeros((n, 3))
+        torque = np.zeros((n, 3))
+        hist = np.zeros((pi.shape[0], 3))
+        pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist, flags, mat, 0.0, 1e-6, True,
+                          np.zeros((0, 2)), np.array([1.0, 0.0]), np.empty((pi.shape[0], 10)), *index)
+        out.append((f, torque))
+    assert np.abs(out[0][0]).max() > 0.0
+    assert (out[0][0] == out[1][0]).all() and (out[0][1] == out[1][1]).all()
