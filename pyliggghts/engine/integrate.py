@@ -12,11 +12,15 @@ PARALLEL_MIN_ATOMS = 8192
 
 
 @njit(cache=True, inline="always")
-def _kick(i, v, omega, f, torque, radius, rmass, dtf, dtfrotate):
+def _kick_v(i, v, f, rmass, dtf):
     dtfm = dtf / rmass[i]
     v[i, 0] += dtfm * f[i, 0]
     v[i, 1] += dtfm * f[i, 1]
     v[i, 2] += dtfm * f[i, 2]
+
+
+@njit(cache=True, inline="always")
+def _kick_omega(i, omega, torque, radius, rmass, dtfrotate):
     dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i])
     omega[i, 0] += dtirotate * torque[i, 0]
     omega[i, 1] += dtirotate * torque[i, 1]
@@ -26,17 +30,18 @@ def _kick(i, v, omega, f, torque, radius, rmass, dtf, dtfrotate):
 @njit(cache=True, inline="always")
 def _initial_one(i, x, v, omega, f, torque, radius, rmass, mask, groupbit, dtv, dtf, dtfrotate):
     if mask[i] & groupbit:
-        dtfm = dtf / rmass[i]
-        v[i, 0] += dtfm * f[i, 0]
-        v[i, 1] += dtfm * f[i, 1]
-        v[i, 2] += dtfm * f[i, 2]
+        _kick_v(i, v, f, rmass, dtf)
         x[i, 0] += dtv * v[i, 0]
         x[i, 1] += dtv * v[i, 1]
         x[i, 2] += dtv * v[i, 2]
-        dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i])
-        omega[i, 0] += dtirotate * torque[i, 0]
-        omega[i, 1] += dtirotate * torque[i, 1]
-        omega[i, 2] += dtirotate * torque[i, 2]
+        _kick_omega(i, omega, torque, radius, rmass, dtfrotate)
+
+
+@njit(cache=True, inline="always")
+def _final_one(i, v, omega, f, torque, radius, rmass, mask, groupbit, dtf, dtfrotate):
+    if mask[i] & groupbit:
+        _kick_v(i, v, f, rmass, dtf)
+        _kick_omega(i, omega, torque, radius, rmass, dtfrotate)
 
 
 @njit(cache=True, parallel=True)
@@ -57,12 +62,10 @@ def nve_sphere_final(v, omega, f, torque, radius, rmass, mask, groupbit, dtf):
     n = v.shape[0]
     if n >= PARALLEL_MIN_ATOMS:
         for i in prange(n):
-            if mask[i] & groupbit:
-                _kick(i, v, omega, f, torque, radius, rmass, dtf, dtfrotate)
+            _final_one(i, v, omega, f, torque, radius, rmass, mask, groupbit, dtf, dtfrotate)
     else:
         for i in range(n):
-            if mask[i] & groupbit:
-                _kick(i, v, omega, f, torque, radius, rmass, dtf, dtfrotate)
+            _final_one(i, v, omega, f, torque, radius, rmass, mask, groupbit, dtf, dtfrotate)
 
 
 @njit(cache=True, inline="always")

@@ -91,45 +91,37 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
         _add_pair_forces(pi, pj, work, f, torque)
 
 
+@njit(cache=True, inline="always")
+def _add_contact(f, torque, o, work, m, side):
+    """Pair m's force and torque on its atom o (side 0: o is i, side 1: o is j)."""
+    if side == 0:
+        f[o, 0] += work[m, 0]
+        f[o, 1] += work[m, 1]
+        f[o, 2] += work[m, 2]
+        torque[o, 0] += work[m, 3]
+        torque[o, 1] += work[m, 4]
+        torque[o, 2] += work[m, 5]
+    else:
+        f[o, 0] -= work[m, 0]
+        f[o, 1] -= work[m, 1]
+        f[o, 2] -= work[m, 2]
+        torque[o, 0] += work[m, 6]
+        torque[o, 1] += work[m, 7]
+        torque[o, 2] += work[m, 8]
+
+
 @njit(cache=True, parallel=True)
 def _gather_pair_forces(adj_ptr, adj, work, f, torque):
     for o in prange(adj_ptr.shape[0] - 1):
         for a in range(adj_ptr[o], adj_ptr[o + 1]):
             m = adj[a] >> 1
-            if work[m, 9] == 0.0:
-                continue
-            if adj[a] & 1 == 0:
-                f[o, 0] += work[m, 0]
-                f[o, 1] += work[m, 1]
-                f[o, 2] += work[m, 2]
-                torque[o, 0] += work[m, 3]
-                torque[o, 1] += work[m, 4]
-                torque[o, 2] += work[m, 5]
-            else:
-                f[o, 0] -= work[m, 0]
-                f[o, 1] -= work[m, 1]
-                f[o, 2] -= work[m, 2]
-                torque[o, 0] += work[m, 6]
-                torque[o, 1] += work[m, 7]
-                torque[o, 2] += work[m, 8]
+            if work[m, 9] != 0.0:
+                _add_contact(f, torque, o, work, m, adj[a] & 1)
 
 
 @njit(cache=True)
 def _add_pair_forces(pi, pj, work, f, torque):
     for m in range(pi.shape[0]):
-        if work[m, 9] == 0.0:
-            continue
-        i = pi[m]
-        j = pj[m]
-        f[i, 0] += work[m, 0]
-        f[i, 1] += work[m, 1]
-        f[i, 2] += work[m, 2]
-        f[j, 0] -= work[m, 0]
-        f[j, 1] -= work[m, 1]
-        f[j, 2] -= work[m, 2]
-        torque[i, 0] += work[m, 3]
-        torque[i, 1] += work[m, 4]
-        torque[i, 2] += work[m, 5]
-        torque[j, 0] += work[m, 6]
-        torque[j, 1] += work[m, 7]
-        torque[j, 2] += work[m, 8]
+        if work[m, 9] != 0.0:
+            _add_contact(f, torque, pi[m], work, m, 0)
+            _add_contact(f, torque, pj[m], work, m, 1)
