@@ -19,7 +19,7 @@ and calls ``advance`` again.  Each step records the mesh's total force and torqu
 import numpy as np
 from numba import njit
 
-from .integrate import add_gravity, clear_forces, nve_sphere_final, nve_sphere_initial
+from .integrate import add_gravity, nve_sphere_final, nve_sphere_initial
 from .multicontact_lists import TO_MESH, TO_PRIMITIVE, multicontact_update, runaway_error
 from .neighbor import max_displacement_exceeds
 from .pair_contact import pair_gran_compute
@@ -52,7 +52,7 @@ def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
 
 @njit(cache=True, nogil=True)
 def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
-                has_pair, pi, pj, hist, pair_work, adj_ptr, adj, pair_flags, pair_mat, char_vel,
+                has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel,
                 ops, grav,
                 pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
                 has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
@@ -75,14 +75,15 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
             m_add.reshape((1, m_add.shape[0], m_add.shape[1])))
         if owner >= 0 and not worst < 1.0:
             return worst, owner
-    clear_forces(f, torque)
+    f[:, :] = 0.0
+    torque[:, :] = 0.0
     if has_mesh and mesh_stress:
         f_tri[:, :] = 0.0
         f_total[:] = 0.0
         torque_total[:] = 0.0
     if has_pair:
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                          pair_flags, pair_mat, char_vel, dt, True, pair_add, pair_close, pair_work, adj_ptr, adj)
+                          pair_flags, pair_mat, char_vel, dt, True, pair_add, pair_close, pair_work)
     for k in range(ops.shape[0]):
         kind = ops[k, 0]
         w = ops[k, 1]
@@ -121,7 +122,7 @@ def mesh_moved(nodes, last, dist):
 @njit(cache=True, nogil=True)
 def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check,
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
-            has_pair, pi, pj, hist, pair_work, adj_ptr, adj, pair_flags, pair_mat, char_vel, ops, grav,
+            has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel, ops, grav,
             pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
             has_mesh, mesh_first_mover, mesh_vel, mesh_moving, nodes, nodes_last, node_vel, ev, el, normal,
             rbound, obtuse, ea, ca, cp_ptr, cp_idx, cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat,
@@ -155,7 +156,7 @@ def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check
                 next_reneighbor = step + 1
         worst, owner = second_half(
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
-            has_pair, pi, pj, hist, pair_work, adj_ptr, adj, pair_flags, pair_mat, char_vel, ops, grav,
+            has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel, ops, grav,
             pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
             has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
             cand_ptr, cand_idx, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
@@ -321,13 +322,12 @@ class FastRunner:
                 c.fix_mesh.reference_point, p.stress is not None and p.stress.mesh is m)
 
     def _pair_list(self):
-        """(pi, pj, hist, work, adj_ptr, adj) of the pair style's current list."""
+        """(pi, pj, hist, work) of the pair style's current list."""
         pair = self.sim.pair
         if pair is None:
-            return (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 1)), np.zeros((0, 10)),
-                    np.zeros(1, np.int64), np.zeros(0, np.int64))
+            return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 1)), np.zeros((0, 10))
         lst = pair.list
-        return lst.pi, lst.pj, lst.hist, lst.work, lst.adj_ptr, lst.adj
+        return lst.pi, lst.pj, lst.hist, lst.work
 
     def _mesh_add(self):
         p = self.plan

@@ -8,9 +8,7 @@ it still overlaps, exactly as LIGGGHTS' contact history does.
 """
 
 import numpy as np
-from numba import njit, prange
-
-from .integrate import PARALLEL_MIN_ATOMS
+from numba import njit
 
 
 @njit(cache=True)
@@ -172,17 +170,8 @@ def overlaps(x, radius, pi, pj, factor, extra):
     return out
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def max_displacement_exceeds(x, xhold, n, triggersq):
-    if n >= PARALLEL_MIN_ATOMS:
-        moved = 0
-        for i in prange(n):
-            dx = x[i, 0] - xhold[i, 0]
-            dy = x[i, 1] - xhold[i, 1]
-            dz = x[i, 2] - xhold[i, 2]
-            if dx * dx + dy * dy + dz * dz > triggersq:
-                moved += 1
-        return moved > 0
     for i in range(n):
         dx = x[i, 0] - xhold[i, 0]
         dy = x[i, 1] - xhold[i, 1]
@@ -190,28 +179,6 @@ def max_displacement_exceeds(x, xhold, n, triggersq):
         if dx * dx + dy * dy + dz * dz > triggersq:
             return True
     return False
-
-
-@njit(cache=True)
-def pairs_of_atoms(pi, pj, n):
-    """Per-atom index of the half list: atom o's pairs are adj[ptr[o]:ptr[o+1]] in ascending pair
-    order, each as 2*m + side (side 0: o is pi[m], 1: o is pj[m])."""
-    ptr = np.zeros(n + 1, dtype=np.int64)
-    for m in range(pi.shape[0]):
-        ptr[pi[m] + 1] += 1
-        ptr[pj[m] + 1] += 1
-    for i in range(n):
-        ptr[i + 1] += ptr[i]
-    fill = ptr[:n].copy()
-    adj = np.empty(2 * pi.shape[0], dtype=np.int64)
-    for m in range(pi.shape[0]):
-        i = pi[m]
-        j = pj[m]
-        adj[fill[i]] = 2 * m
-        fill[i] += 1
-        adj[fill[j]] = 2 * m + 1
-        fill[j] += 1
-    return ptr, adj
 
 
 class PairList:
@@ -224,7 +191,6 @@ class PairList:
         self.keys = np.empty(0, np.int64)
         self.hist = np.zeros((0, max(dnum, 1)))
         self.work = np.zeros((0, 10))  # per-pair results of the force routine
-        self.adj_ptr, self.adj = np.zeros(1, np.int64), np.zeros(0, np.int64)  # pairs of each atom
 
     def rebuild(self, atoms, skin, factor, extra=0.0):
         x, r, n = atoms.x, atoms.radius, atoms.n
@@ -236,4 +202,3 @@ class PairList:
             transfer_history(self.keys[order], self.hist[order], keys, overlaps(x, r, pi, pj, factor, extra), hist)
         self.pi, self.pj, self.keys, self.hist = pi, pj, keys, hist
         self.work = np.empty((pi.shape[0], 10))
-        self.adj_ptr, self.adj = pairs_of_atoms(pi, pj, n)

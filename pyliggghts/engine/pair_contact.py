@@ -4,7 +4,6 @@ import math
 
 from numba import njit, prange
 
-from .integrate import PARALLEL_MIN_ATOMS
 from .models.granular_model import resolve_contact
 
 # history columns of a pair with ``surface multicontact``: the surface model's record comes first
@@ -14,14 +13,13 @@ MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = 0, 1, 2, 3
 
 @njit(cache=True, parallel=True)
 def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                      flags, mat, char_vel, dt, update_history, radius_add, close, work, adj_ptr, adj):
+                      flags, mat, char_vel, dt, update_history, radius_add, close, work):
     """Add contact forces and torques of all touching pairs to ``f`` and ``torque``.
 
     The contacts are resolved in parallel, each into its row of ``work`` (npair x 10: force,
-    torque on i, torque on j, touching); then every atom adds its contacts in list order, as a
-    serial loop (and LIGGGHTS) does: the same bits with any number of threads.  Large systems do
-    those sums per atom on the threads, through the per-atom index ``adj_ptr``/``adj`` of the
-    list (``neighbor.pairs_of_atoms``).
+    torque on i, torque on j, touching); the sums then run in list order on one thread, so every
+    atom adds its contacts in the same order as a serial loop (and as LIGGGHTS): the same bits
+    with any number of threads.
 
     ``close = (factor, extra)``: a pair whose centre distance is below ``radsum*factor + extra``
     but that does not touch is "close": its shear spring is released (LIGGGHTS' surfacesClose);
@@ -85,43 +83,25 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
             hist[m, MC_RAD_I] = radi
             hist[m, MC_RAD_J] = radj
             hist[m, MC_FN] = abs(Fx * (delx * rinv) + Fy * (dely * rinv) + Fz * (delz * rinv))
-    if f.shape[0] >= PARALLEL_MIN_ATOMS and adj_ptr.shape[0] == f.shape[0] + 1:
-        _gather_pair_forces(adj_ptr, adj, work, f, torque)
-    else:
-        _add_pair_forces(pi, pj, work, f, torque)
-
-
-@njit(cache=True, inline="always")
-def _add_contact(f, torque, o, work, m, side):
-    """Pair m's force and torque on its atom o (side 0: o is i, side 1: o is j)."""
-    if side == 0:
-        f[o, 0] += work[m, 0]
-        f[o, 1] += work[m, 1]
-        f[o, 2] += work[m, 2]
-        torque[o, 0] += work[m, 3]
-        torque[o, 1] += work[m, 4]
-        torque[o, 2] += work[m, 5]
-    else:
-        f[o, 0] -= work[m, 0]
-        f[o, 1] -= work[m, 1]
-        f[o, 2] -= work[m, 2]
-        torque[o, 0] += work[m, 6]
-        torque[o, 1] += work[m, 7]
-        torque[o, 2] += work[m, 8]
-
-
-@njit(cache=True, parallel=True)
-def _gather_pair_forces(adj_ptr, adj, work, f, torque):
-    for o in prange(adj_ptr.shape[0] - 1):
-        for a in range(adj_ptr[o], adj_ptr[o + 1]):
-            m = adj[a] >> 1
-            if work[m, 9] != 0.0:
-                _add_contact(f, torque, o, work, m, adj[a] & 1)
+    _add_pair_forces(pi, pj, work, f, torque)
 
 
 @njit(cache=True)
 def _add_pair_forces(pi, pj, work, f, torque):
     for m in range(pi.shape[0]):
-        if work[m, 9] != 0.0:
-            _add_contact(f, torque, pi[m], work, m, 0)
-            _add_contact(f, torque, pj[m], work, m, 1)
+        if work[m, 9] == 0.0:
+            continue
+        i = pi[m]
+        j = pj[m]
+        f[i, 0] += work[m, 0]
+        f[i, 1] += work[m, 1]
+        f[i, 2] += work[m, 2]
+        f[j, 0] -= work[m, 0]
+        f[j, 1] -= work[m, 1]
+        f[j, 2] -= work[m, 2]
+        torque[i, 0] += work[m, 3]
+        torque[i, 1] += work[m, 4]
+        torque[i, 2] += work[m, 5]
+        torque[j, 0] += work[m, 6]
+        torque[j, 1] += work[m, 7]
+        torque[j, 2] += work[m, 8]
