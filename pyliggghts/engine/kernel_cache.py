@@ -57,7 +57,10 @@ def refresh():
             pass
         try:
             for path in glob.glob(os.path.join(d, "*.nbi")) + glob.glob(os.path.join(d, "*.nbc")):
-                os.remove(path)
+                try:
+                    os.remove(path)
+                except FileNotFoundError:
+                    pass  # another process starting at the same time removed it
             if os.path.isdir(d):
                 with open(stamp, "w") as f:
                     f.write(digest + "\n")
