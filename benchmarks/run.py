@@ -625,11 +625,14 @@ def table_rows(results: list[SceneResult]):
 
 
 def _public_argv(argv):
-    """The command line as RESULTS.md shows it: folders of this machine left out."""
-    out, hide = [], False
-    for word in argv:
-        out.append("DIR" if hide else word)
-        hide = word in ("--pyliggghts-path", "--scratch", "--scene-root")
+    """The command line as RESULTS.md shows it: folders of this machine left out (an absolute
+    --results or --plot path is one too)."""
+    out = []
+    for k, word in enumerate(argv):
+        prev = argv[k - 1] if k else ""
+        machine = prev in ("--pyliggghts-path", "--scratch", "--scene-root") or (
+            prev in ("--results", "--plot") and Path(word).is_absolute())
+        out.append("DIR" if machine else word)
     return out
 
 
