@@ -274,22 +274,26 @@ def multicontact_delta_rows(offsets, row, cpos, normal, fn, radius, youngs, pois
     return delta
 
 
+@njit(cache=True, inline="always")
+def outward_normal(s0, s1, s2, floor):
+    """LIGGGHTS' contact normal of a point s: s / max(|s|, floor), zero for a zero s."""
+    mag = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+    den = max(mag, floor)
+    if den <= 0.0:
+        return 0.0, 0.0, 0.0
+    inv = 1.0 / den
+    return s0 * inv, s1 * inv, s2 * inv
+
+
 @njit(cache=True)
 def surface_normals(offsets, cpos, radius):
-    """LIGGGHTS' contact normals: cpos / max(|cpos|, 1e-6 r_i), outward, zero for a zero cpos."""
+    """The outward normals of a CSR contact list (floor 1e-6 r_i, ``outward_normal``)."""
     n = offsets.shape[0] - 1
     out = np.zeros_like(cpos)
     for i in range(n):
         floor = NORMAL_FLOOR * radius[i]
         for m in range(offsets[i], offsets[i + 1]):
-            mag = math.sqrt(cpos[m, 0] * cpos[m, 0] + cpos[m, 1] * cpos[m, 1] + cpos[m, 2] * cpos[m, 2])
-            den = max(mag, floor)
-            if den <= 0.0:
-                continue
-            inv = 1.0 / den
-            out[m, 0] = cpos[m, 0] * inv
-            out[m, 1] = cpos[m, 1] * inv
-            out[m, 2] = cpos[m, 2] * inv
+            out[m, 0], out[m, 1], out[m, 2] = outward_normal(cpos[m, 0], cpos[m, 1], cpos[m, 2], floor)
     return out
 
 

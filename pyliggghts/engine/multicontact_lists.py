@@ -28,7 +28,7 @@ from . import multicontact as mc
 from .pair_contact import MC_FN as PAIR_FN
 from .pair_contact import MC_RAD_I, MC_RAD_J
 from .wall_primitive import MC_FN as WALL_FN
-from .wall_primitive import MC_S, PLANE
+from .wall_primitive import MC_S, primitive_gap
 
 RECORD_EPS = 1e-14  # wall records with |s|^2 below this carry no contact point (LIGGGHTS 3.8)
 
@@ -36,21 +36,11 @@ RECORD_EPS = 1e-14  # wall records with |s|^2 below this carry no contact point 
 
 @njit(cache=True, inline="always")
 def _place(k, s0, s1, s2, floor, cpos, normal):
-    """Contact point k and its outward normal (``multicontact.surface_normals``)."""
+    """Contact point k and its outward normal."""
     cpos[k, 0] = s0
     cpos[k, 1] = s1
     cpos[k, 2] = s2
-    mag = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
-    den = max(mag, floor)
-    if den <= 0.0:
-        normal[k, 0] = 0.0
-        normal[k, 1] = 0.0
-        normal[k, 2] = 0.0
-    else:
-        inv = 1.0 / den
-        normal[k, 0] = s0 * inv
-        normal[k, 1] = s1 * inv
-        normal[k, 2] = s2 * inv
+    normal[k, 0], normal[k, 1], normal[k, 2] = mc.outward_normal(s0, s1, s2, floor)
 
 
 @njit(cache=True)
@@ -122,16 +112,6 @@ def _place_pairs(x, radius, youngs, pi, pj, hist, plen, scaled, slot, cpos, norm
         ratio[kj] = overlap / rj if scaled else overlap
 
 
-@njit(cache=True)
-def _primitive_gap(kind, axis, param, x, i, r):
-    """Current gap of atom i to a primitive wall (distance minus base radius)."""
-    if kind == PLANE:
-        return abs(x[i, axis] - param[0]) - r
-    ay = (axis + 1) % 3
-    az = (axis + 2) % 3
-    return abs(math.hypot(x[i, ay] - param[1], x[i, az] - param[2]) - param[0]) - r
-
-
 @njit(cache=True, inline="always")
 def _has_point(s0, s1, s2):
     return s0 * s0 + s1 * s1 + s2 * s2 > RECORD_EPS
@@ -156,7 +136,7 @@ def _primitive_entries(place, scaled, kind, axis, param, hist, x, radius, slot, 
         dest[i] = k
         _place(k, s0, s1, s2, mc.NORMAL_FLOOR * radius[i], cpos, normal)
         fn[k] = hist[i, WALL_FN]
-        overlap = -_primitive_gap(kind, axis, param, x, i, radius[i])
+        overlap = -primitive_gap(kind, axis, param, x, i, radius[i])
         ratio[k] = overlap / radius[i] if scaled else overlap
 
 

@@ -34,6 +34,17 @@ def _bin_atoms(x, n, lo, cell, nbins):
 
 
 @njit(cache=True)
+def append_row(row, nrow, value):
+    """row[nrow] = value, doubling the row when it is full; returns the (possibly new) row."""
+    if nrow == row.shape[0]:
+        bigger = np.empty(2 * max(nrow, 1), dtype=row.dtype)
+        bigger[:nrow] = row[:nrow]
+        row = bigger
+    row[nrow] = value
+    return row
+
+
+@njit(cache=True)
 def _insertion_sort(a, n):
     """Sort a[:n] in place (a row of a few dozen partners: no allocation, no recursion)."""
     for k in range(1, n):
@@ -107,11 +118,7 @@ def build_half_list(x, radius, n, skin, factor, extra):
                             radsum = (radius[i] + radius[j]) * factor
                             cut = radsum + extra + skin
                             if rsq <= cut * cut:
-                                if nrow == row.shape[0]:
-                                    bigger = np.empty(2 * nrow, dtype=np.int64)
-                                    bigger[:nrow] = row[:nrow]
-                                    row = bigger
-                                row[nrow] = j
+                                row = append_row(row, nrow, j)
                                 nrow += 1
                         j = nxt[j]
         _insertion_sort(row, nrow)

@@ -14,6 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .neighbor import append_row
 from .wall_primitive import MC_SHEAR, record_close_wall, record_wall_contact, wall_contact
 
 SMALL = 1.0e-10
@@ -341,11 +342,7 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
                         p[2] = x[i, 2]
                         gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t, p, radius[i])[0]
                         if gap <= skin + radius[i] * close[0] + close[1]:
-                            if nrow == row.shape[0]:
-                                bigger = np.empty(2 * nrow, dtype=np.int64)
-                                bigger[:nrow] = row[:nrow]
-                                row = bigger
-                            row[nrow] = i
+                            row = append_row(row, nrow, i)
                             nrow += 1
                         i = nxt[i]
         # atoms of one triangle in increasing index order, as a full scan would list them

@@ -82,7 +82,8 @@ def record_close_wall(hist, row, ddx, ddy, ddz, radi):
 
 
 @njit(cache=True)
-def _gap(kind, axis, param, x, i, r):
+def primitive_gap(kind, axis, param, x, i, r):
+    """Gap of atom i (radius r) to a primitive wall: distance minus r."""
     if kind == PLANE:
         return resolve_plane(axis, param[0], x[i, axis], r)[0]
     return resolve_cylinder(axis, param, x, i, r)[0]
@@ -98,7 +99,7 @@ def near_atoms(kind, axis, param, x, radius, n, close, skin, hist):
     near = np.empty(n, dtype=np.int64)
     k = 0
     for i in range(n):
-        if _gap(kind, axis, param, x, i, radius[i]) < radius[i] * close[0] + close[1] + skin:
+        if primitive_gap(kind, axis, param, x, i, radius[i]) < radius[i] * close[0] + close[1] + skin:
             near[k] = i
             k += 1
         else:
