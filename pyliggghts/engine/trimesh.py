@@ -9,6 +9,7 @@ colinear.  That is what makes a sphere resting on the seam of a flat mesh feel o
 """
 
 import numpy as np
+from numba import njit
 
 CURVATURE = 1.0 - 0.00001  # |n_a . n_b| above this: coplanar
 PRECISION = 1e-8  # barycentric tolerance of a face contact, relative to the bounding diameter
@@ -41,69 +42,134 @@ def topology(nodes, normal, edge_vec):
     """Edge and corner activity, and for each triangle the coplanar triangles it shares a node with.
 
     Returns (edge_active (ntri,3) bool, corner_active (ntri,3) bool, coplanar_ptr, coplanar_idx).
+    Nodes are matched by position (to 1e-10 of the mesh's extent); where more than two triangles
+    share an edge, the first two in file order decide it.
     """
     ntri = len(nodes)
-    keys = _node_keys(nodes, 1e-10)
-    node_of = {}
-    node_id = np.empty((ntri, 3), dtype=np.int64)
-    for t in range(ntri):
-        for k in range(3):
-            node_id[t, k] = node_of.setdefault(tuple(keys[t, k]), len(node_of))
-    tris_at = [[] for _ in range(len(node_of))]
-    for t in range(ntri):
-        for k in range(3):
-            tris_at[node_id[t, k]].append((t, k))
-
-    def coplanar(a, b):
-        return abs(float(normal[a] @ normal[b])) > CURVATURE
-
-    edge_active = np.ones((ntri, 3), dtype=bool)
-    edges = {}
-    for t in range(ntri):
-        for k in range(3):
-            key = tuple(sorted((node_id[t, k], node_id[t, (k + 1) % 3])))
-            edges.setdefault(key, []).append((t, k))
-    for shared in edges.values():
-        if len(shared) < 2:
-            continue
-        (a, ka), (b, kb) = shared[0], shared[1]
-        if coplanar(a, b):
-            edge_active[a, ka] = edge_active[b, kb] = False
-        else:
-            lo, hi = ((a, ka), (b, kb)) if a < b else ((b, kb), (a, ka))
-            edge_active[lo] = False
-            edge_active[hi] = True
-
-    corner_active = np.zeros((ntri, 3), dtype=bool)
-    for members in tris_at:
-        vecs, ends = [], []
-        any_active = False
-        for t, k in members:
-            # the two edges at node k: outgoing k->k+1 and incoming k-1->k (reversed)
-            vecs += [edge_vec[t, k], -edge_vec[t, (k + 2) % 3]]
-            ends += [node_id[t, (k + 1) % 3], node_id[t, (k + 2) % 3]]
-            any_active |= bool(edge_active[t, k] or edge_active[t, (k + 2) % 3])
-        colinear = False
-        for i in range(len(vecs)):
-            for j in range(i + 1, len(vecs)):
-                if abs(float(vecs[i] @ vecs[j])) > CURVATURE and ends[i] != ends[j]:
-                    colinear = True
-        if colinear or not any_active:
-            continue
-        t_max, k_max = max(members)
-        corner_active[t_max, k_max] = True
-
-    neigh = [set() for _ in range(ntri)]
-    for members in tris_at:
-        for a, _ in members:
-            for b, _ in members:
-                if a != b and coplanar(a, b):
-                    neigh[a].add(b)
+    keys = _node_keys(nodes, 1e-10).reshape(-1, 3)
+    node_id = np.unique(keys, axis=0, return_inverse=True)[1].reshape(ntri, 3).astype(np.int64)
+    # corners k of triangle t as entries 3t+k; an edge k runs from corner k to corner k+1
+    ends = np.stack([node_id, np.roll(node_id, -1, axis=1)], axis=2).reshape(-1, 2)
+    lo, hi = ends.min(axis=1), ends.max(axis=1)
+    entry = np.arange(3 * ntri)
+    by_edge = np.lexsort((entry, hi, lo))
+    by_node = np.argsort(node_id.ravel(), kind="stable")
+    edge_active = _edge_activity(lo, hi, by_edge, normal)
+    corner_active = _corner_activity(node_id, by_node, edge_vec, edge_active)
+    pairs = _coplanar_pairs(node_id.ravel(), by_node, normal)
+    pairs = np.unique(pairs[:, 0] * ntri + pairs[:, 1])
     ptr = np.zeros(ntri + 1, dtype=np.int64)
-    for t in range(ntri):
-        ptr[t + 1] = ptr[t] + len(neigh[t])
-    idx = np.array([b for t in range(ntri) for b in sorted(neigh[t])], dtype=np.int64)
-    return edge_active, corner_active, ptr, idx
+    ptr[1:] = np.cumsum(np.bincount(pairs // ntri, minlength=ntri)) if ntri else 0
+    return edge_active, corner_active, ptr, (pairs % max(ntri, 1)).astype(np.int64)
+
+
+@njit(cache=True)
+def _coplanar(normal, a, b):
+    return abs(normal[a, 0] * normal[b, 0] + normal[a, 1] * normal[b, 1] + normal[a, 2] * normal[b, 2]) > CURVATURE
+
+
+@njit(cache=True)
+def _edge_activity(lo, hi, by_edge, normal):
+    """An edge shared with a coplanar neighbour takes no contact on either; one shared by two
+    non-coplanar triangles only on the later of them."""
+    edge_active = np.ones((len(lo) // 3, 3), dtype=np.bool_)
+    start = 0
+    while start < len(by_edge):
+        e = by_edge[start]
+        end = start + 1
+        while end < len(by_edge) and lo[by_edge[end]] == lo[e] and hi[by_edge[end]] == hi[e]:
+            end += 1
+        if end - start >= 2:
+            f = by_edge[start + 1]
+            a, ka, b, kb = e // 3, e % 3, f // 3, f % 3
+            if _coplanar(normal, a, b):
+                edge_active[a, ka] = False
+                edge_active[b, kb] = False
+            elif a < b:
+                edge_active[a, ka] = False
+                edge_active[b, kb] = True
+            else:
+                edge_active[b, kb] = False
+                edge_active[a, ka] = True
+        start = end
+    return edge_active
+
+
+@njit(cache=True)
+def _corner_activity(node_id, by_node, edge_vec, edge_active):
+    """A node takes corner contacts on the last triangle meeting there, unless two of its edges
+    are colinear (the node lies inside a straight edge) or none of its edges is active."""
+    ntri = node_id.shape[0]
+    flat_id = node_id.ravel()
+    corner_active = np.zeros((ntri, 3), dtype=np.bool_)
+    start = 0
+    while start < len(by_node):
+        end = _node_group_end(flat_id, by_node, start)
+        any_active = False
+        colinear = False
+        last = -1
+        # the two edges at each member corner: outgoing k->k+1, incoming k-1->k reversed
+        for i in range(2 * (end - start)):
+            ei = by_node[start + i // 2]
+            ti, ki = ei // 3, ei % 3
+            last = max(last, ei)
+            if i % 2 == 0:
+                any_active |= edge_active[ti, ki] or edge_active[ti, (ki + 2) % 3]
+            ki_edge = ki if i % 2 == 0 else (ki + 2) % 3
+            ki_end = (ki + 1) % 3 if i % 2 == 0 else (ki + 2) % 3
+            for j in range(i + 1, 2 * (end - start)):
+                ej = by_node[start + j // 2]
+                tj, kj = ej // 3, ej % 3
+                kj_edge = kj if j % 2 == 0 else (kj + 2) % 3
+                kj_end = (kj + 1) % 3 if j % 2 == 0 else (kj + 2) % 3
+                dot = (edge_vec[ti, ki_edge, 0] * edge_vec[tj, kj_edge, 0]
+                       + edge_vec[ti, ki_edge, 1] * edge_vec[tj, kj_edge, 1]
+                       + edge_vec[ti, ki_edge, 2] * edge_vec[tj, kj_edge, 2])
+                if abs(dot) > CURVATURE and node_id[ti, ki_end] != node_id[tj, kj_end]:
+                    colinear = True
+        if any_active and not colinear:
+            corner_active[last // 3, last % 3] = True
+        start = end
+    return corner_active
+
+
+@njit(cache=True)
+def _node_group_end(flat_id, by_node, start):
+    """End of the run of entries in ``by_node`` (sorted by node) that starts at ``start``."""
+    end = start + 1
+    while end < len(by_node) and flat_id[by_node[end]] == flat_id[by_node[start]]:
+        end += 1
+    return end
+
+
+@njit(cache=True)
+def _walk_coplanar(flat_id, by_node, normal, pairs):
+    """Count the (a, b) of distinct coplanar triangles sharing a node, written into ``pairs``
+    where it has rows."""
+    count = 0
+    start = 0
+    while start < len(by_node):
+        end = _node_group_end(flat_id, by_node, start)
+        for i in range(start, end):
+            a = by_node[i] // 3
+            for j in range(start, end):
+                b = by_node[j] // 3
+                if a != b and _coplanar(normal, a, b):
+                    if pairs.shape[0]:
+                        pairs[count, 0] = a
+                        pairs[count, 1] = b
+                    count += 1
+        start = end
+    return count
+
+
+@njit(cache=True)
+def _coplanar_pairs(flat_id, by_node, normal):
+    """(a, b) for every two distinct coplanar triangles that share a node (with repeats)."""
+    pairs = np.empty((_walk_coplanar(flat_id, by_node, normal, np.empty((0, 2), dtype=np.int64)), 2),
+                     dtype=np.int64)
+    _walk_coplanar(flat_id, by_node, normal, pairs)
+    return pairs
 
 
 class TriMesh:

@@ -29,101 +29,79 @@ def _dist(px, py, pz, qx, qy, qz):
     return math.sqrt(dx * dx + dy * dy + dz * dz), dx, dy, dz
 
 
+# The helpers below take numbers, not arrays: a call that passes arrays costs a reference count
+# taken and dropped per array, which at a few thousand candidates per step outweighed the geometry.
+
 @njit(cache=True)
-def _edge(nodes, ev, el, ea, ca, t, k, p):
-    """Closest point on edge k (or its end corners); returns (dist, dx, dy, dz, b0, b1, b2)."""
-    ip = (k + 1) % 3
-    ipp = (k + 2) % 3
-    b = np.zeros(3)
-    n = nodes[t, k]
-    s = (p[0] - n[0]) * ev[t, k, 0] + (p[1] - n[1]) * ev[t, k, 1] + (p[2] - n[2]) * ev[t, k, 2]
+def _node(active, px, py, pz, nx, ny, nz):
+    """Contact with a corner, or none where the corner is not active: (dist, dx, dy, dz)."""
+    if not active:
+        return LARGE, 0.0, 0.0, 0.0
+    return _dist(px, py, pz, nx, ny, nz)
+
+
+@njit(cache=True)
+def _on_edge(active, px, py, pz, nx, ny, nz, ex, ey, ez, s):
+    """Contact with the point at s along the edge from n in direction e, or none where the edge
+    is not active."""
+    if not active:
+        return LARGE, 0.0, 0.0, 0.0
+    return _dist(px, py, pz, nx + s * ex, ny + s * ey, nz + s * ez)
+
+
+@njit(cache=True)
+def _edge(px, py, pz, n0x, n0y, n0z, n1x, n1y, n1z, ex, ey, ez, length, edge_on, c0_on, c1_on):
+    """Closest point on the edge from node 0 to node 1 (or its end corners):
+    (dist, dx, dy, dz, w0, w1, w2), weights on the edge's first, second and opposite node."""
+    s = (px - n0x) * ex + (py - n0y) * ey + (pz - n0z) * ez
     if s < -SMALL:
-        if not ca[t, k]:
-            return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
-        d, dx, dy, dz = _dist(p[0], p[1], p[2], n[0], n[1], n[2])
-        b[k] = 1.0
-    elif s > el[t, k] + SMALL:
-        if not ca[t, ip]:
-            return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
-        m = nodes[t, ip]
-        d, dx, dy, dz = _dist(p[0], p[1], p[2], m[0], m[1], m[2])
-        b[ip] = 1.0
-    else:
-        if not ea[t, k]:
-            return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
-        cx = n[0] + s * ev[t, k, 0]
-        cy = n[1] + s * ev[t, k, 1]
-        cz = n[2] + s * ev[t, k, 2]
-        d, dx, dy, dz = _dist(p[0], p[1], p[2], cx, cy, cz)
-        b[ipp] = 0.0
-        b[k] = 1.0 - s / el[t, k]
-        b[ip] = 1.0 - b[k]
-    return d, dx, dy, dz, b[0], b[1], b[2]
+        d, dx, dy, dz = _node(c0_on, px, py, pz, n0x, n0y, n0z)
+        return d, dx, dy, dz, 1.0, 0.0, 0.0
+    if s > length + SMALL:
+        d, dx, dy, dz = _node(c1_on, px, py, pz, n1x, n1y, n1z)
+        return d, dx, dy, dz, 0.0, 1.0, 0.0
+    d, dx, dy, dz = _on_edge(edge_on, px, py, pz, n0x, n0y, n0z, ex, ey, ez, s)
+    w0 = 1.0 - s / length
+    return d, dx, dy, dz, w0, 1.0 - w0, 0.0
 
 
 @njit(cache=True)
-def _corner(nodes, ev, el, ea, ca, t, k, obtuse, p):
-    ip = (k + 1) % 3
-    ipp = (k + 2) % 3
-    b = np.zeros(3)
-    n = nodes[t, k]
+def _corner(px, py, pz, n0x, n0y, n0z, n1x, n1y, n1z, n2x, n2y, n2z, e0x, e0y, e0z, e2x, e2y, e2z,
+            len0, len2, edge0_on, edge2_on, c0_on, c1_on, c2_on, obtuse):
+    """Closest point near corner 0 of a triangle seen from that corner (nodes 0, 1, 2; edge 0 from
+    node 0 to 1, edge 2 from node 2 to 0): (dist, dx, dy, dz, w0, w1, w2).  At an obtuse corner
+    the closest point may lie on either edge that meets there."""
     if obtuse:
-        tp0 = p[0] - n[0]
-        tp1 = p[1] - n[1]
-        tp2 = p[2] - n[2]
-        s = tp0 * ev[t, ipp, 0] + tp1 * ev[t, ipp, 1] + tp2 * ev[t, ipp, 2]
+        tp0 = px - n0x
+        tp1 = py - n0y
+        tp2 = pz - n0z
+        s = tp0 * e2x + tp1 * e2y + tp2 * e2z
         if s < SMALL:
-            if s > -el[t, ipp]:
-                if not ea[t, ipp]:
-                    return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
-                cx = n[0] + s * ev[t, ipp, 0]
-                cy = n[1] + s * ev[t, ipp, 1]
-                cz = n[2] + s * ev[t, ipp, 2]
-                b[ip] = 0.0
-                b[k] = 1.0 + s / el[t, ipp]
-                b[ipp] = 1.0 - b[k]
-                d, dx, dy, dz = _dist(p[0], p[1], p[2], cx, cy, cz)
-                return d, dx, dy, dz, b[0], b[1], b[2]
-            if not ca[t, ipp]:
-                return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
-            b[ipp] = 1.0
-            m = nodes[t, ipp]
-            d, dx, dy, dz = _dist(p[0], p[1], p[2], m[0], m[1], m[2])
-            return d, dx, dy, dz, b[0], b[1], b[2]
-        s = tp0 * ev[t, k, 0] + tp1 * ev[t, k, 1] + tp2 * ev[t, k, 2]
+            if s > -len2:
+                d, dx, dy, dz = _on_edge(edge2_on, px, py, pz, n0x, n0y, n0z, e2x, e2y, e2z, s)
+                w0 = 1.0 + s / len2
+                return d, dx, dy, dz, w0, 0.0, 1.0 - w0
+            d, dx, dy, dz = _node(c2_on, px, py, pz, n2x, n2y, n2z)
+            return d, dx, dy, dz, 0.0, 0.0, 1.0
+        s = tp0 * e0x + tp1 * e0y + tp2 * e0z
         if s > -SMALL:
-            if s < el[t, k]:
-                if not ea[t, k]:
-                    return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
-                cx = n[0] + s * ev[t, k, 0]
-                cy = n[1] + s * ev[t, k, 1]
-                cz = n[2] + s * ev[t, k, 2]
-                b[ipp] = 0.0
-                b[k] = 1.0 - s / el[t, k]
-                b[ip] = 1.0 - b[k]
-                d, dx, dy, dz = _dist(p[0], p[1], p[2], cx, cy, cz)
-                return d, dx, dy, dz, b[0], b[1], b[2]
-            if not ca[t, ip]:
-                return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
-            b[ip] = 1.0
-            m = nodes[t, ip]
-            d, dx, dy, dz = _dist(p[0], p[1], p[2], m[0], m[1], m[2])
-            return d, dx, dy, dz, b[0], b[1], b[2]
-    if not ca[t, k]:
-        return LARGE, 0.0, 0.0, 0.0, b[0], b[1], b[2]
-    b[k] = 1.0
-    d, dx, dy, dz = _dist(p[0], p[1], p[2], n[0], n[1], n[2])
-    return d, dx, dy, dz, b[0], b[1], b[2]
+            if s < len0:
+                d, dx, dy, dz = _on_edge(edge0_on, px, py, pz, n0x, n0y, n0z, e0x, e0y, e0z, s)
+                w0 = 1.0 - s / len0
+                return d, dx, dy, dz, w0, 1.0 - w0, 0.0
+            d, dx, dy, dz = _node(c1_on, px, py, pz, n1x, n1y, n1z)
+            return d, dx, dy, dz, 0.0, 1.0, 0.0
+    d, dx, dy, dz = _node(c0_on, px, py, pz, n0x, n0y, n0z)
+    return d, dx, dy, dz, 1.0, 0.0, 0.0
 
 
 @njit(cache=True)
-def resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ca, t, p, r):
+def resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ca, t, px, py, pz, r):
     """Gap between sphere (p, r) and triangle t, the vector from the centre to the closest point,
     barycentric weights of that point, and whether it lies on the face (bary sign 7)."""
-    n0 = nodes[t, 0]
-    a0 = p[0] - n0[0]
-    a1 = p[1] - n0[1]
-    a2 = p[2] - n0[2]
+    a0 = px - nodes[t, 0, 0]
+    a1 = py - nodes[t, 0, 1]
+    a2 = pz - nodes[t, 0, 2]
     a = a0 * ev[t, 0, 0] + a1 * ev[t, 0, 1] + a2 * ev[t, 0, 2]
     bb = a0 * ev[t, 2, 0] + a1 * ev[t, 2, 1] + a2 * ev[t, 2, 2]
     c = ev[t, 0, 0] * ev[t, 2, 0] + ev[t, 0, 1] * ev[t, 2, 1] + ev[t, 0, 2] * ev[t, 2, 2]
@@ -133,29 +111,53 @@ def resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ca, t, p, r):
     b0 = 1.0 - b1 - b2
     tol = -1e-8 / (2.0 * rbound[t])
     sign = int(b0 > tol) + 2 * int(b1 > tol) + 4 * int(b2 > tol)
-    ob = obtuse[t]
     if sign == 7:
         dnorm = normal[t, 0] * a0 + normal[t, 1] * a1 + normal[t, 2] * a2
-        cx = p[0] - normal[t, 0] * dnorm
-        cy = p[1] - normal[t, 1] * dnorm
-        cz = p[2] - normal[t, 2] * dnorm
-        d, dx, dy, dz = _dist(p[0], p[1], p[2], cx, cy, cz)
+        cx = px - normal[t, 0] * dnorm
+        cy = py - normal[t, 1] * dnorm
+        cz = pz - normal[t, 2] * dnorm
+        d, dx, dy, dz = _dist(px, py, pz, cx, cy, cz)
         return d - r, dx, dy, dz, b0, b1, b2, True
-    if sign == 1:
-        d, dx, dy, dz, b0, b1, b2 = _corner(nodes, ev, el, ea, ca, t, 0, ob == 0, p)
-    elif sign == 2:
-        d, dx, dy, dz, b0, b1, b2 = _corner(nodes, ev, el, ea, ca, t, 1, ob == 1, p)
-    elif sign == 4:
-        d, dx, dy, dz, b0, b1, b2 = _corner(nodes, ev, el, ea, ca, t, 2, ob == 2, p)
-    elif sign == 3:
-        d, dx, dy, dz, b0, b1, b2 = _edge(nodes, ev, el, ea, ca, t, 0, p)
-    elif sign == 5:
-        d, dx, dy, dz, b0, b1, b2 = _edge(nodes, ev, el, ea, ca, t, 2, p)
-    elif sign == 6:
-        d, dx, dy, dz, b0, b1, b2 = _edge(nodes, ev, el, ea, ca, t, 1, p)
+    if sign == 0:
+        return LARGE - r, 0.0, 0.0, 0.0, b0, b1, b2, False
+    # the corner (signs 1, 2, 4) or the edge (3: edge 0, 6: edge 1, 5: edge 2) nearest the atom,
+    # seen from its node k
+    if sign == 1 or sign == 3:
+        k = 0
+    elif sign == 2 or sign == 6:
+        k = 1
     else:
-        d, dx, dy, dz = LARGE, 0.0, 0.0, 0.0
-    return d - r, dx, dy, dz, b0, b1, b2, False
+        k = 2
+    k1 = (k + 1) % 3
+    k2 = (k + 2) % 3
+    if sign == 3 or sign == 5 or sign == 6:
+        d, dx, dy, dz, wk, wk1, wk2 = _edge(
+            px, py, pz, nodes[t, k, 0], nodes[t, k, 1], nodes[t, k, 2],
+            nodes[t, k1, 0], nodes[t, k1, 1], nodes[t, k1, 2], ev[t, k, 0], ev[t, k, 1], ev[t, k, 2],
+            el[t, k], ea[t, k], ca[t, k], ca[t, k1])
+    else:
+        d, dx, dy, dz, wk, wk1, wk2 = _corner(
+            px, py, pz, nodes[t, k, 0], nodes[t, k, 1], nodes[t, k, 2],
+            nodes[t, k1, 0], nodes[t, k1, 1], nodes[t, k1, 2],
+            nodes[t, k2, 0], nodes[t, k2, 1], nodes[t, k2, 2], ev[t, k, 0], ev[t, k, 1], ev[t, k, 2],
+            ev[t, k2, 0], ev[t, k2, 1], ev[t, k2, 2], el[t, k], el[t, k2], ea[t, k], ea[t, k2],
+            ca[t, k], ca[t, k1], ca[t, k2], obtuse[t] == k)
+    if k == 0:
+        return d - r, dx, dy, dz, wk, wk1, wk2, False
+    if k == 1:
+        return d - r, dx, dy, dz, wk2, wk, wk1, False
+    return d - r, dx, dy, dz, wk1, wk2, wk, False
+
+
+@njit(cache=True)
+def _clear_of_plane(px, py, pz, n0x, n0y, n0z, nx, ny, nz, r, within):
+    """Whether a sphere lies farther from the plane of a triangle (node n0, unit normal n) than
+    contact or ``within`` of it, by more than rounding could hide.  Every point a contact can be
+    resolved to lies in that plane, so such a sphere needs no resolution: the cheap test that
+    spares it for most candidates."""
+    plane = abs(nx * (px - n0x) + ny * (py - n0y) + nz * (pz - n0z))
+    margin = 1e-9 * (abs(px) + abs(py) + abs(pz) + r + abs(within))
+    return plane - r > max(within, 0.0) + margin
 
 
 @njit(cache=True)
@@ -179,10 +181,12 @@ def _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx):
 
 @njit(cache=True)
 def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
-                      cand_ptr, cand_idx, x, v, omega, radius, rmass, atype, mask, groupbit,
+                      cand_ptr, cand_idx, sweep, x, v, omega, radius, rmass, atype, mask, groupbit,
                       f, torque, partner, keep, hist, flags, mat, char_vel, wall_type, dt,
                       update_history, f_tri, f_total, torque_total, p_ref, radius_add, close):
-    """Forces of one mesh on the atoms listed per triangle in ``cand_ptr``/``cand_idx``.
+    """Forces of one mesh on the atoms listed per triangle in ``cand_ptr``/``cand_idx``; ``sweep``
+    lists every atom that may hold a slot (the candidates and the atoms left with a slot when
+    they stopped being candidates).
 
     Returns -1 on success, or the index of an atom that needed more contact slots than
     ``partner`` has.  ``close = (factor, extra)``: a triangle within ``r*factor + extra`` of the
@@ -192,25 +196,31 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
     """
     nslot = partner.shape[1]
     mc = radius_add.shape[0] > 0
-    keep[:, :] = False
-    p = np.empty(3)
+    for i in sweep:
+        keep[i, :] = False
     vw = np.empty(3)
     for t in range(nodes.shape[0]):
+        n0x, n0y, n0z = nodes[t, 0, 0], nodes[t, 0, 1], nodes[t, 0, 2]
+        nx, ny, nz = normal[t, 0], normal[t, 1], normal[t, 2]
         for q in range(cand_ptr[t], cand_ptr[t + 1]):
             i = cand_idx[q]
             if (mask[i] & groupbit) == 0:
                 continue
-            p[0] = x[i, 0]
-            p[1] = x[i, 1]
-            p[2] = x[i, 2]
-            s = _find_slot(partner, i, t)
             radi = radius[i]
-            if mc and s >= 0:
-                radi += radius_add[i, s]
+            s = -1
+            if mc:
+                s = _find_slot(partner, i, t)
+                if s >= 0:
+                    radi += radius_add[i, s]
+            within = radius[i] * close[0] + close[1]
+            if _clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz, radi, within):
+                continue
+            if not mc:
+                s = _find_slot(partner, i, t)
             gap, dx, dy, dz, b0, b1, b2, face = resolve_tri_sphere(
-                nodes, ev, el, normal, rbound, obtuse, ea, ca, t, p, radi)
+                nodes, ev, el, normal, rbound, obtuse, ea, ca, t, x[i, 0], x[i, 1], x[i, 2], radi)
             touching = gap <= 0.0
-            if not touching and not gap < radius[i] * close[0] + close[1]:
+            if not touching and not gap < within:
                 continue
             if s < 0:
                 if face and _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx):
@@ -274,7 +284,7 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
                 rinv = 1.0 / (radi + gap)
                 record_wall_contact(row, s, dx, dy, dz,
                                     abs(Fx * (-dx * rinv) + Fy * (-dy * rinv) + Fz * (-dz * rinv)))
-    for i in range(partner.shape[0]):
+    for i in sweep:
         for s in range(nslot):
             if not keep[i, s]:
                 partner[i, s] = -1
@@ -321,11 +331,12 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
         b = (cz * nb[1] + cy) * nb[0] + cx
         nxt[i] = head[b]
         head[b] = i
-    p = np.empty(3)
     row = np.empty(64, dtype=np.int64)
+    tlo = np.empty(3, dtype=np.int64)
+    thi = np.empty(3, dtype=np.int64)
     for t in range(ntri):
-        tlo = np.empty(3, dtype=np.int64)
-        thi = np.empty(3, dtype=np.int64)
+        n0x, n0y, n0z = nodes[t, 0, 0], nodes[t, 0, 1], nodes[t, 0, 2]
+        nx, ny, nz = normal[t, 0], normal[t, 1], normal[t, 2]
         for d in range(3):
             a = min(nodes[t, 0, d], nodes[t, 1, d], nodes[t, 2, d]) - rmax
             b = max(nodes[t, 0, d], nodes[t, 1, d], nodes[t, 2, d]) + rmax
@@ -337,13 +348,14 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
                 for cx in range(tlo[0], thi[0] + 1):
                     i = head[(cz * nb[1] + cy) * nb[0] + cx]
                     while i >= 0:
-                        p[0] = x[i, 0]
-                        p[1] = x[i, 1]
-                        p[2] = x[i, 2]
-                        gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t, p, radius[i])[0]
-                        if gap <= skin + radius[i] * close[0] + close[1]:
-                            row = append_row(row, nrow, i)
-                            nrow += 1
+                        within = skin + radius[i] * close[0] + close[1]
+                        if not _clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz,
+                                               radius[i], within):
+                            gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t,
+                                                     x[i, 0], x[i, 1], x[i, 2], radius[i])[0]
+                            if gap <= within:
+                                row = append_row(row, nrow, i)
+                                nrow += 1
                         i = nxt[i]
         # atoms of one triangle in increasing index order, as a full scan would list them
         ordered = np.sort(row[:nrow])

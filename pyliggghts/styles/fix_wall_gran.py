@@ -36,6 +36,9 @@ class MeshContacts:
         self.hist = np.zeros((natoms, nslot, self.dnum))
         self.cand_ptr = np.zeros(self.mesh.ntri + 1, dtype=np.int64)
         self.cand_idx = np.zeros(0, dtype=np.int64)
+        # the atoms whose slots a step marks and frees: the candidates and any atom still holding a
+        # slot from before the last rebuild (every other atom has none)
+        self.sweep = np.zeros(0, dtype=np.int64)
         # surface multicontact: per-slot radius corrections, empty when the model is off
         self.radius_add = _EMPTY2
 
@@ -50,6 +53,7 @@ class MeshContacts:
     def resize_atoms(self, keep_rows):
         """Follow an atom removal (``keep_rows`` boolean) or an append (longer state)."""
         self.partner = self.partner[keep_rows]
+        self.sweep = np.arange(len(self.partner), dtype=np.int64)
         self.keep = self.keep[keep_rows]
         self.hist = self.hist[keep_rows]
         if self.radius_add.shape[0]:
@@ -193,6 +197,8 @@ class FixWallGran(Fix):
                                                      m.obtuse, a.x, a.radius, a.n, self.sim.neighbor_skin,
                                                      self.close)
             m.nodes_last_rebuild = m.nodes.copy()
+            held = np.flatnonzero((c.partner[:a.n] >= 0).any(axis=1))
+            c.sweep = np.union1d(c.cand_idx, held).astype(np.int64)
             # an atom can touch at most the triangles it is a candidate of: size the slots for that
             if len(c.cand_idx):
                 most = int(np.bincount(c.cand_idx, minlength=a.n).max())
@@ -221,7 +227,7 @@ class FixWallGran(Fix):
                                      f"than the number of atom types")
             bad = wall_mesh_compute(m.nodes, m.node_velocity, m.edge_vec, m.edge_len, m.normal, m.rbound,
                                     m.obtuse, m.edge_active, m.corner_active, m.coplanar_ptr,
-                                    m.coplanar_idx, c.cand_ptr, c.cand_idx, a.x, a.v, a.omega, a.radius,
+                                    m.coplanar_idx, c.cand_ptr, c.cand_idx, c.sweep, a.x, a.v, a.omega, a.radius,
                                     a.rmass, a.type, a.mask, self.groupbit, a.f, a.torque, c.partner,
                                     c.keep, c.hist, self.flags, self.mat, self.char_vel, wall_type,
                                     sim.dt, update, m.f_tri, m.f_total, m.torque_total,

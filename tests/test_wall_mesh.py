@@ -1,0 +1,78 @@
+"""The sphere-triangle resolution of fix wall/gran mesh against an independent closest-point
+construction, and the candidate lists against a scan of every atom and triangle."""
+
+import numpy as np
+import pytest
+
+from pyliggghts.engine.trimesh import surface_properties
+from pyliggghts.engine.wall_mesh import LARGE, mesh_candidates, resolve_tri_sphere
+
+
+def closest_point_on_triangle(p, a, b, c):
+    """Closest point of triangle abc to p: the nearest of the face projection (when it falls
+    inside) and the nearest points of the three edge segments."""
+    n = np.cross(b - a, c - a)
+    n /= np.linalg.norm(n)
+    q = p - np.dot(p - a, n) * n
+    best = []
+    # inside test with the signs of the sub-triangle normals
+    inside = all(np.dot(np.cross(v1 - v0, q - v0), n) >= 0.0 for v0, v1 in ((a, b), (b, c), (c, a)))
+    if inside:
+        best.append(q)
+    for v0, v1 in ((a, b), (b, c), (c, a)):
+        e = v1 - v0
+        s = np.clip(np.dot(p - v0, e) / np.dot(e, e), 0.0, 1.0)
+        best.append(v0 + s * e)
+    return min(best, key=lambda y: np.linalg.norm(p - y))
+
+
+@pytest.fixture(scope="module")
+def triangles():
+    rng = np.random.default_rng(7)
+    nodes = rng.normal(size=(60, 3, 3))
+    return nodes, surface_properties(nodes)
+
+
+def test_resolution_finds_the_closest_point_of_every_triangle(triangles):
+    nodes, (ev, el, normal, rbound, obtuse, _area) = triangles
+    assert (obtuse >= 0).sum() > 10  # obtuse corners take their own branch
+    active = np.ones((len(nodes), 3), dtype=np.bool_)
+    rng = np.random.default_rng(8)
+    r = 0.05
+    for t in range(len(nodes)):
+        for p in rng.normal(size=(40, 3)) * 1.5:
+            gap, dx, dy, dz, b0, b1, b2, face = resolve_tri_sphere(
+                nodes, ev, el, normal, rbound, obtuse, active, active, t, p[0], p[1], p[2], r)
+            y = closest_point_on_triangle(p, *nodes[t])
+            assert gap == pytest.approx(np.linalg.norm(p - y) - r, abs=1e-9)
+            assert np.allclose(p + [dx, dy, dz], y, atol=1e-9)
+            assert np.allclose(b0 * nodes[t, 0] + b1 * nodes[t, 1] + b2 * nodes[t, 2], y, atol=1e-9)
+
+
+def test_inactive_edges_and_corners_take_no_contact(triangles):
+    nodes, (ev, el, normal, rbound, obtuse, _area) = triangles
+    inactive = np.zeros((len(nodes), 3), dtype=np.bool_)
+    rng = np.random.default_rng(9)
+    for t in range(len(nodes)):
+        for p in rng.normal(size=(40, 3)) * 1.5:
+            gap, *_rest, face = resolve_tri_sphere(
+                nodes, ev, el, normal, rbound, obtuse, inactive, inactive, t, p[0], p[1], p[2], 0.0)
+            assert face or gap >= LARGE / 2
+
+
+def test_candidates_are_every_atom_within_the_skin_of_a_triangle(triangles):
+    nodes, (ev, el, normal, rbound, obtuse, _area) = triangles
+    rng = np.random.default_rng(10)
+    n = 400
+    x = rng.normal(size=(n, 3)) * 1.2
+    radius = rng.uniform(0.02, 0.08, n)
+    skin = 0.05
+    close = np.array([0.0, 0.0])
+    ptr, idx = mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, close)
+    active = np.ones((len(nodes), 3), dtype=np.bool_)
+    for t in range(len(nodes)):
+        want = [i for i in range(n)
+                if resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, active, active, t,
+                                      x[i, 0], x[i, 1], x[i, 2], radius[i])[0] <= skin]
+        assert list(idx[ptr[t]:ptr[t + 1]]) == want
+    assert len(idx) > 50
