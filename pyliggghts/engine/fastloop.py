@@ -19,6 +19,7 @@ and calls ``advance`` again.  Each step records the mesh's total force and torqu
 import numpy as np
 from numba import njit
 
+from . import thread_chunks
 from .integrate import add_gravity, nve_sphere_final, nve_sphere_initial
 from .multicontact_lists import TO_MESH, TO_PRIMITIVE, multicontact_update, runaway_error
 from .neighbor import max_displacement_exceeds
@@ -51,7 +52,7 @@ def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
 
 
 @njit(cache=True, nogil=True)
-def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
+def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
                 has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel,
                 ops, grav,
                 pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
@@ -72,7 +73,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
             x, radius, atype, youngs_t, poisson_t, gamma, mpr, pair_close[0], pair_close[1], pi, pj, hist,
             pair_add, mc_walls, pw_kind, pw_axis, pw_param, pw_hist, pw_add,
             partner.reshape((1, partner.shape[0], ns)), m_hist.reshape((1, m_hist.shape[0], ns, m_hist.shape[2])),
-            m_add.reshape((1, m_add.shape[0], m_add.shape[1])))
+            m_add.reshape((1, m_add.shape[0], m_add.shape[1])), chunks)
         if owner >= 0 and not worst < 1.0:
             return worst, owner
     f[:, :] = 0.0
@@ -83,7 +84,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         torque_total[:] = 0.0
     if has_pair:
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                          pair_flags, pair_mat, char_vel, dt, True, pair_add, pair_close, pair_work)
+                          pair_flags, pair_mat, char_vel, dt, True, pair_add, pair_close, pair_work, chunks)
     for k in range(ops.shape[0]):
         kind = ops[k, 0]
         w = ops[k, 1]
@@ -121,7 +122,7 @@ def mesh_moved(nodes, last, dist):
 
 @njit(cache=True, nogil=True)
 def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check,
-            x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
+            x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
             has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel, ops, grav,
             pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
             has_mesh, mesh_first_mover, mesh_vel, mesh_moving, nodes, nodes_last, node_vel, ev, el, normal,
@@ -155,7 +156,7 @@ def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check
             if next_reneighbor < step or step + 1 < next_reneighbor:
                 next_reneighbor = step + 1
         worst, owner = second_half(
-            x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt,
+            x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
             has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel, ops, grav,
             pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
             has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
@@ -367,6 +368,7 @@ class FastRunner:
     def run(self, nsteps, next_output):
         """Run ``nsteps`` steps, returning to Python at each step ``next_output()`` names."""
         sim, integ = self.sim, self.integ
+        writer = getattr(sim, "writer", None)
         done = 0
         while done < nsteps:
             target = min(nsteps - done, max(next_output() - sim.ntimestep, 1))
@@ -379,14 +381,18 @@ class FastRunner:
             while k0 < target:
                 a = sim.atoms
                 mesh = self._mesh_args()
+                if writer is not None:
+                    writer.release()
                 status, k, step, nre, ago = advance(
                     target - k0, sim.ntimestep, sim.next_reneighbor, integ.ago, integ.xhold, sim.neighbor_skin,
                     sim.neigh_delay, sim.neigh_every, sim.neigh_check, a.x, a.v, a.omega, a.f, a.torque,
-                    a.radius, a.rmass, a.type, a.mask, self.nve_bits, sim.dt, self.has_pair,
+                    a.radius, a.rmass, a.type, a.mask, self.nve_bits, sim.dt, thread_chunks(), self.has_pair,
                     *self._pair_list(), self.pair_flags, self.pair_mat, self.char_vel,
                     self.ops, self.grav, self.pw_kind, self.pw_axis, self.pw_param, self.pw_type, self.pw_bit,
                     self.pw_flags, self.pw_mat, pw_hist, *self._pw_near(), *mesh, self.pair_close, self.wall_close,
                     *self._mc(), pw_add, self._mesh_add(), rec, k0, runaway)
+                if writer is not None:
+                    writer.hold()
                 sim.ntimestep, sim.next_reneighbor, integ.ago = step, nre, ago
                 if status == RUNAWAY:
                     k0 += k
@@ -412,7 +418,7 @@ class FastRunner:
                 m = mesh
                 worst, owner = second_half(
                     a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask, self.nve_bits,
-                    sim.dt, self.has_pair, *self._pair_list(),
+                    sim.dt, thread_chunks(), self.has_pair, *self._pair_list(),
                     self.pair_flags, self.pair_mat, self.char_vel, self.ops, self.grav, self.pw_kind,
                     self.pw_axis, self.pw_param, self.pw_type, self.pw_bit, self.pw_flags, self.pw_mat,
                     pw_hist, *self._pw_near(), m[0], m[4], m[6], *m[7:], self.pair_close, self.wall_close, *self._mc(),

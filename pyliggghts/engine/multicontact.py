@@ -186,17 +186,41 @@ def _particle_sums_sources(start, end, cpos, normal, fn, radius_i, y, nu, gamma,
         out[start + r] = acc[r]
 
 
-@njit(cache=True, parallel=True)
-def multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, overlap_ratio, mpr):
+@njit(cache=True)
+def multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, overlap_ratio, mpr,
+                              chunks):
     """``multicontact_delta`` computed by ``_particle_sums_sources``: the same numbers.
 
-    Particles are independent (each writes only its own contacts), so they are spread over the
-    threads without changing a bit of the result.
+    Particles are independent (each writes only its own contacts), so they are cut into
+    ``chunks`` parts spread over the threads without changing a bit of the result (one chunk:
+    a plain loop, see ``pair_contact.pair_gran_compute``).
     """
     n = offsets.shape[0] - 1
     delta = np.zeros(cpos.shape[0])
     scratch = np.empty((7, cpos.shape[0]))
-    for i in prange(n):
+    if chunks > 1:
+        _particle_chunks(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, overlap_ratio, mpr,
+                         delta, scratch, chunks)
+    else:
+        _particle_range(0, n, offsets, cpos, normal, fn, radius, youngs, poisson, gamma, overlap_ratio, mpr,
+                        delta, scratch)
+    return delta
+
+
+@njit(cache=True, parallel=True)
+def _particle_chunks(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, overlap_ratio, mpr,
+                     delta, scratch, chunks):
+    n = offsets.shape[0] - 1
+    size = (n + chunks - 1) // chunks
+    for c in prange(chunks):
+        _particle_range(c * size, min(n, (c + 1) * size), offsets, cpos, normal, fn, radius, youngs, poisson,
+                        gamma, overlap_ratio, mpr, delta, scratch)
+
+
+@njit(cache=True, error_model="numpy")  # as in the parallel loop (see pair_contact._resolve_rows)
+def _particle_range(lo, hi, offsets, cpos, normal, fn, radius, youngs, poisson, gamma, overlap_ratio, mpr,
+                    delta, scratch):
+    for i in range(lo, hi):
         start = offsets[i]
         end = offsets[i + 1]
         if end - start < 2:
@@ -204,7 +228,6 @@ def multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson
         _particle_sums_sources(start, end, cpos, normal, fn, radius[i], youngs[i], poisson[i], gamma, delta,
                                scratch)
         _cutoff(start, end, overlap_ratio, mpr, delta)
-    return delta
 
 
 @njit(cache=True)

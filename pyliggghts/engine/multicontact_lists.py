@@ -25,6 +25,7 @@ from numba import njit
 
 from ..errors import SimulationError
 from . import multicontact as mc
+from . import thread_chunks
 from .pair_contact import MC_FN as PAIR_FN
 from .pair_contact import MC_RAD_I, MC_RAD_J
 from .wall_primitive import MC_FN as WALL_FN
@@ -221,7 +222,7 @@ TO_PRIMITIVE, TO_MESH = 1, 2
 @njit(cache=True)
 def multicontact_update(x, radius, atype, youngs_type, poisson_type, gamma, mpr, pfactor, pextra,
                         pi, pj, phist, pair_add, walls, pw_kind, pw_axis, pw_param, pw_hist, pw_add,
-                        m_partner, m_hist, m_add):
+                        m_partner, m_hist, m_add, chunks):
     """Set every correction from the last step's records.
 
     ``walls[k] = (TO_PRIMITIVE, w)`` or ``(TO_MESH, w)`` in deck order: primitive wall w reads
@@ -262,7 +263,8 @@ def multicontact_update(x, radius, atype, youngs_type, poisson_type, gamma, mpr,
     _wall_entries(True, scaled, x, radius, walls, pw_kind, pw_axis, pw_param, pw_hist, m_partner, m_hist,
                   slot, cpos, normal, fn, ratio, pw_dest, m_dest)
 
-    delta = mc.multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, ratio, mpr)
+    delta = mc.multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, ratio, mpr,
+                                         chunks)
     _gather(pair_dest, delta, pair_add)
     _gather(pw_dest, delta, pw_add)
     _gather(m_dest, delta, m_add)
@@ -323,7 +325,7 @@ class MulticontactLists:
         worst, owner = multicontact_update(
             a.x, a.radius, a.type, fix.youngs, fix.poisson, fix.gamma, fix.mpr, pfactor, pextra,
             lst.pi, lst.pj, lst.hist, pair.radius_add, np.array(order, dtype=np.int64).reshape(-1, 2),
-            kinds, axes, params, pw_hist, pw_add, m_partner, m_hist, m_add)
+            kinds, axes, params, pw_hist, pw_add, m_partner, m_hist, m_add, thread_chunks())
         for k, w in enumerate(prims):
             w.radius_add[:n] = pw_add[k]
         for k, c in enumerate(meshes):

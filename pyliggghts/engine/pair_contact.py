@@ -11,15 +11,17 @@ from .models.granular_model import resolve_contact
 MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = 0, 1, 2, 3
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
 def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                      flags, mat, char_vel, dt, update_history, radius_add, close, work):
+                      flags, mat, char_vel, dt, update_history, radius_add, close, work, chunks):
     """Add contact forces and torques of all touching pairs to ``f`` and ``torque``.
 
-    The contacts are resolved in parallel, each into its row of ``work`` (npair x 10: force,
-    torque on i, torque on j, touching); the sums then run in list order on one thread, so every
-    atom adds its contacts in the same order as a serial loop (and as LIGGGHTS): the same bits
-    with any number of threads.
+    The contacts are resolved each into its row of ``work`` (npair x 10: force, torque on i,
+    torque on j, touching), the list cut into ``chunks`` parts resolved in parallel; the sums
+    then run in list order on one thread, so every atom adds its contacts in the same order as a
+    serial loop (and as LIGGGHTS): the same bits with any number of threads.  With one chunk no
+    parallel region is entered: numba enters each by taking the interpreter lock for a moment,
+    and a one-thread run would wait there at every step while the dump writer formats.
 
     ``close = (factor, extra)``: a pair whose centre distance is below ``radsum*factor + extra``
     but that does not touch is "close": its shear spring is released (LIGGGHTS' surfacesClose);
@@ -30,9 +32,34 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
     and j's enlarged one (as LIGGGHTS 3.8 does), and each step leaves its record in
     ``hist[m, 0:3]`` for the next step's multicontact sums.
     """
+    if chunks > 1:
+        _resolve_chunks(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
+                        update_history, radius_add, close, work, chunks)
+    else:
+        _resolve_rows(0, pi.shape[0], x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel,
+                      dt, update_history, radius_add, close, work)
+    _add_pair_forces(pi, pj, work, f, torque)
+
+
+@njit(cache=True, parallel=True)
+def _resolve_chunks(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
+                    update_history, radius_add, close, work, chunks):
+    n = pi.shape[0]
+    size = (n + chunks - 1) // chunks
+    for c in prange(chunks):
+        _resolve_rows(c * size, min(n, (c + 1) * size), x, v, omega, radius, rmass, atype, pi, pj, hist,
+                      flags, mat, char_vel, dt, update_history, radius_add, close, work)
+
+
+# numpy's error model, as in the parallel loops: a division by zero gives inf (caught by the
+# non-finite check with a deck-level message) instead of raising, and the loop runs faster
+@njit(cache=True, error_model="numpy")
+def _resolve_rows(lo, hi, x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
+                  update_history, radius_add, close, work):
+    """Contacts lo..hi-1 of the list, each into its row of ``work`` (column 9: 1 where it touches)."""
     mc = radius_add.shape[0] > 0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
-    for m in prange(pi.shape[0]):
+    for m in range(lo, hi):
         work[m, 9] = 0.0
         i = pi[m]
         j = pj[m]
@@ -83,7 +110,6 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
             hist[m, MC_RAD_I] = radi
             hist[m, MC_RAD_J] = radj
             hist[m, MC_FN] = abs(Fx * (delx * rinv) + Fy * (dely * rinv) + Fz * (delz * rinv))
-    _add_pair_forces(pi, pj, work, f, torque)
 
 
 @njit(cache=True)

@@ -8,16 +8,20 @@ same characters.  It rejects C's length modifiers except a single ``l``/``h``/``
 
 Bulk output is formatted with one ``%`` operation per chunk of rows: the line format repeated for
 the rows of the chunk, applied to the flattened tuple of values.  The loop over values then runs in
-C inside ``str.__mod__``.
+C inside ``str.__mod__``.  A chunk holds about ``CHUNK_VALUES`` values: one ``%`` operation holds
+the interpreter lock from start to end, and dumps are formatted on a second thread while the time
+loop runs, so the loop waits at most one chunk (a fraction of a millisecond) when it returns.
 """
 
 import itertools
 import re
 
+from .writer import pause_point
+
 # conversion specification: flags, width, precision, length modifier, conversion
 _SPEC = re.compile(r"%([-+ #0]*)(\*|\d+)?(\.(?:\*|\d*))?(hh|h|ll|l|L|q|j|z|t)?([diouxXeEfFgGcsaA%])")
 
-CHUNK_ROWS = 4096
+CHUNK_VALUES = 64
 
 
 def to_python(fmt):
@@ -64,16 +68,18 @@ def format_rows(line_format, columns, nrows):
         yield line_format * nrows
         return
     full = None
-    for start in range(0, nrows, CHUNK_ROWS):
-        stop = min(start + CHUNK_ROWS, nrows)
+    rows = max(1, CHUNK_VALUES // ncols)
+    for start in range(0, nrows, rows):
+        stop = min(start + rows, nrows)
         count = stop - start
-        if count == CHUNK_ROWS:
+        if count == rows:
             if full is None:
-                full = line_format * CHUNK_ROWS
+                full = line_format * rows
             fmt = full
         else:
             fmt = line_format * count
         values = tuple(itertools.chain.from_iterable(zip(*(col[start:stop] for col in columns), strict=True)))
+        pause_point()
         yield fmt % values
 
 
@@ -82,7 +88,7 @@ def format_wrapped(value_format, values, per_line=9):
     included), a newline after every ``per_line`` values, and one more newline at the end."""
     n = len(values)
     chunks = []
-    block = per_line * max(1, CHUNK_ROWS // per_line)
+    block = per_line * max(1, CHUNK_VALUES // per_line)
     block_fmt = None
     for start in range(0, n, block):
         stop = min(start + block, n)
@@ -94,6 +100,7 @@ def format_wrapped(value_format, values, per_line=9):
         else:
             nfull, rest = divmod(count, per_line)
             fmt = (value_format * per_line + "\n") * nfull + value_format * rest
+        pause_point()
         chunks.append(fmt % tuple(values[start:stop]))
     chunks.append("\n")
     return "".join(chunks)

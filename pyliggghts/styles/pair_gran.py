@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ..engine import materials
+from ..engine import materials, thread_chunks
 from ..engine.models.granular_args import parse_model_words
 from ..engine.neighbor import PairList
 from ..engine.pair_contact import MC_SHEAR, pair_gran_compute
@@ -65,7 +65,7 @@ class PairGran:
         lst = self.list
         pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, a.f, a.torque,
                           lst.pi, lst.pj, lst.hist, self.flags, self.mat, self.char_vel,
-                          self.sim.dt, update_history, self.radius_add, self.close, lst.work)
+                          self.sim.dt, update_history, self.radius_add, self.close, lst.work, thread_chunks())
 
 
 @command("pair_coeff")
