@@ -45,7 +45,7 @@ def append_row(row, nrow, value):
 
 
 @njit(cache=True)
-def _insertion_sort(a, n):
+def insertion_sort(a, n):
     """Sort a[:n] in place (a row of a few dozen partners: no allocation, no recursion)."""
     for k in range(1, n):
         v = a[k]
@@ -121,7 +121,7 @@ def build_half_list(x, radius, n, skin, factor, extra):
                                 row = append_row(row, nrow, j)
                                 nrow += 1
                         j = nxt[j]
-        _insertion_sort(row, nrow)
+        insertion_sort(row, nrow)
         if npair + nrow > cap:
             cap = max(2 * cap, npair + nrow)
             pi2 = np.empty(cap, dtype=np.int64)

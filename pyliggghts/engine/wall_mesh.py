@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .neighbor import append_row
+from .neighbor import append_row, insertion_sort
 from .wall_primitive import MC_SHEAR, record_close_wall, record_wall_contact, wall_contact
 
 SMALL = 1.0e-10
@@ -161,6 +161,26 @@ def _clear_of_plane(px, py, pz, n0x, n0y, n0z, nx, ny, nz, r, within):
 
 
 @njit(cache=True)
+def _clear_of_bound(px, py, pz, cx, cy, cz, rb, r, within):
+    """Whether a sphere lies farther from a triangle's bounding sphere (centre c, radius rb) than
+    contact or ``within`` of it, by more than rounding could hide: then it is clear of every point
+    of the triangle (the test that spares the resolution of atoms beside a triangle's plane)."""
+    dx = px - cx
+    dy = py - cy
+    dz = pz - cz
+    reach = rb + r + max(within, 0.0)
+    reach += 1e-9 * (abs(px) + abs(py) + abs(pz) + reach)
+    return dx * dx + dy * dy + dz * dz > reach * reach
+
+
+@njit(cache=True)
+def _centroid(nodes, t):
+    return ((nodes[t, 0, 0] + nodes[t, 1, 0] + nodes[t, 2, 0]) / 3.0,
+            (nodes[t, 0, 1] + nodes[t, 1, 1] + nodes[t, 2, 1]) / 3.0,
+            (nodes[t, 0, 2] + nodes[t, 1, 2] + nodes[t, 2, 2]) / 3.0)
+
+
+@njit(cache=True)
 def _find_slot(partner, i, t):
     for s in range(partner.shape[1]):
         if partner[i, s] == t:
@@ -202,6 +222,7 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
     for t in range(nodes.shape[0]):
         n0x, n0y, n0z = nodes[t, 0, 0], nodes[t, 0, 1], nodes[t, 0, 2]
         nx, ny, nz = normal[t, 0], normal[t, 1], normal[t, 2]
+        gx, gy, gz = _centroid(nodes, t)
         for q in range(cand_ptr[t], cand_ptr[t + 1]):
             i = cand_idx[q]
             if (mask[i] & groupbit) == 0:
@@ -213,7 +234,8 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
                 if s >= 0:
                     radi += radius_add[i, s]
             within = radius[i] * close[0] + close[1]
-            if _clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz, radi, within):
+            if (_clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz, radi, within)
+                    or _clear_of_bound(x[i, 0], x[i, 1], x[i, 2], gx, gy, gz, rbound[t], radi, within)):
                 continue
             if not mc:
                 s = _find_slot(partner, i, t)
@@ -337,6 +359,7 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
     for t in range(ntri):
         n0x, n0y, n0z = nodes[t, 0, 0], nodes[t, 0, 1], nodes[t, 0, 2]
         nx, ny, nz = normal[t, 0], normal[t, 1], normal[t, 2]
+        gx, gy, gz = _centroid(nodes, t)
         for d in range(3):
             a = min(nodes[t, 0, d], nodes[t, 1, d], nodes[t, 2, d]) - rmax
             b = max(nodes[t, 0, d], nodes[t, 1, d], nodes[t, 2, d]) + rmax
@@ -349,8 +372,10 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
                     i = head[(cz * nb[1] + cy) * nb[0] + cx]
                     while i >= 0:
                         within = skin + radius[i] * close[0] + close[1]
-                        if not _clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz,
-                                               radius[i], within):
+                        if not (_clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz,
+                                                radius[i], within)
+                                or _clear_of_bound(x[i, 0], x[i, 1], x[i, 2], gx, gy, gz, rbound[t],
+                                                   radius[i], within)):
                             gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t,
                                                      x[i, 0], x[i, 1], x[i, 2], radius[i])[0]
                             if gap <= within:
@@ -358,12 +383,12 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
                                 nrow += 1
                         i = nxt[i]
         # atoms of one triangle in increasing index order, as a full scan would list them
-        ordered = np.sort(row[:nrow])
+        insertion_sort(row, nrow)
         if m + nrow > cand.shape[0]:
             bigger = np.empty(max(2 * cand.shape[0], m + nrow), dtype=np.int64)
             bigger[:m] = cand[:m]
             cand = bigger
-        cand[m:m + nrow] = ordered
+        cand[m:m + nrow] = row[:nrow]
         m += nrow
         counts[t + 1] = nrow
     return np.cumsum(counts), cand[:m].copy()
