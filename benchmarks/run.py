@@ -689,6 +689,11 @@ def write_results(path: Path, results: list[SceneResult], args, info: dict, vers
         out += ["", "¹ pyliggghts run with NUMBA_NUM_THREADS=2: " + threads + ". The LIGGGHTS "
                 "`mpirun -np 2` row's state check compares it with LIGGGHTS on one process: LIGGGHTS' "
                 "own spread, the floor of each tolerance. Peak RSS of an mpirun run is its largest process."]
+    one = [r for r in rows if r["engine"] == "pyliggghts" and r["wall"] > 0 and r["cpu"] / r["wall"] > 1.05]
+    if one:
+        out += ["", "On one thread, pyliggghts' time loop runs on one core; the CPU time of a row above its wall "
+                "time (" + ", ".join(f"{r['scene']} {r['cpu'] / r['wall']:.2f}" for r in one) + ") is the dump "
+                "writer formatting the deck's dumps on a second thread while the loop goes on."]
     startup = [res for res in results if res.scene.kind == "startup"]
     for res in startup:
         lig, py = res.runs.get("liggghts", []), res.runs.get("pyliggghts", [])
