@@ -13,12 +13,13 @@ from numba import njit
 
 @njit(cache=True)
 def _bin_atoms(x, n, lo, cell, nbins):
+    """Atoms sorted by bin (in increasing index order within a bin): returns (order, bin_start,
+    cell_of), the atoms of bin b being ``order[bin_start[b]:bin_start[b + 1]]``.  Bins are numbered
+    x fastest, so the three bins of a stencil row are one contiguous range."""
     nb = nbins[0] * nbins[1] * nbins[2]
-    head = -np.ones(nb, dtype=np.int64)
-    nxt = -np.ones(n, dtype=np.int64)
     cell_of = np.empty(n, dtype=np.int64)
-    # insert in reverse so that each bin lists its atoms in increasing index order
-    for i in range(n - 1, -1, -1):
+    bin_start = np.zeros(nb + 1, dtype=np.int64)
+    for i in range(n):
         b = 0
         for d in range(2, -1, -1):
             k = int(np.floor((x[i, d] - lo[d]) / cell))
@@ -28,20 +29,15 @@ def _bin_atoms(x, n, lo, cell, nbins):
                 k = nbins[d] - 1
             b = b * nbins[d] + k
         cell_of[i] = b
-        nxt[i] = head[b]
-        head[b] = i
-    return head, nxt, cell_of
-
-
-@njit(cache=True)
-def append_row(row, nrow, value):
-    """row[nrow] = value, doubling the row when it is full; returns the (possibly new) row."""
-    if nrow == row.shape[0]:
-        bigger = np.empty(2 * max(nrow, 1), dtype=row.dtype)
-        bigger[:nrow] = row[:nrow]
-        row = bigger
-    row[nrow] = value
-    return row
+        bin_start[b + 1] += 1
+    for b in range(nb):
+        bin_start[b + 1] += bin_start[b]
+    fill = bin_start[:nb].copy()
+    order = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        order[fill[cell_of[i]]] = i
+        fill[cell_of[i]] += 1
+    return order, bin_start, cell_of
 
 
 @njit(cache=True)
@@ -83,7 +79,16 @@ def build_half_list(x, radius, n, skin, factor, extra):
     nbins = np.empty(3, dtype=np.int64)
     for d in range(3):
         nbins[d] = int(extent[d] / cell) + 1
-    head, nxt, cell_of = _bin_atoms(x, n, blo, cell, nbins)
+    order, bin_start, cell_of = _bin_atoms(x, n, blo, cell, nbins)
+    # positions and radii in bin order: each stencil row is read as one contiguous run
+    xs = np.empty((n, 3))
+    rs = np.empty(n)
+    for k in range(n):
+        j = order[k]
+        xs[k, 0] = x[j, 0]
+        xs[k, 1] = x[j, 1]
+        xs[k, 2] = x[j, 2]
+        rs[k] = radius[j]
 
     cap = 16 * n
     pi = np.empty(cap, dtype=np.int64)
@@ -95,32 +100,35 @@ def build_half_list(x, radius, n, skin, factor, extra):
         cx = b % nbins[0]
         cy = (b // nbins[0]) % nbins[1]
         cz = b // (nbins[0] * nbins[1])
-        nrow = 0
-        for dz in range(-1, 2):
-            z = cz + dz
-            if z < 0 or z >= nbins[2]:
-                continue
-            for dy in range(-1, 2):
-                y = cy + dy
-                if y < 0 or y >= nbins[1]:
-                    continue
-                for dx in range(-1, 2):
-                    xx = cx + dx
-                    if xx < 0 or xx >= nbins[0]:
-                        continue
-                    j = head[(z * nbins[1] + y) * nbins[0] + xx]
-                    while j >= 0:
+        x0 = max(cx - 1, 0)
+        x1 = min(cx + 1, nbins[0] - 1)
+        xi0 = x[i, 0]
+        xi1 = x[i, 1]
+        xi2 = x[i, 2]
+        ri = radius[i]
+        while True:
+            nrow = 0
+            for z in range(max(cz - 1, 0), min(cz + 1, nbins[2] - 1) + 1):
+                for y in range(max(cy - 1, 0), min(cy + 1, nbins[1] - 1) + 1):
+                    base = (z * nbins[1] + y) * nbins[0]
+                    for k in range(bin_start[base + x0], bin_start[base + x1 + 1]):
+                        j = order[k]
                         if j > i:
-                            ddx = x[i, 0] - x[j, 0]
-                            ddy = x[i, 1] - x[j, 1]
-                            ddz = x[i, 2] - x[j, 2]
+                            ddx = xi0 - xs[k, 0]
+                            ddy = xi1 - xs[k, 1]
+                            ddz = xi2 - xs[k, 2]
                             rsq = ddx * ddx + ddy * ddy + ddz * ddz
-                            radsum = (radius[i] + radius[j]) * factor
+                            radsum = (ri + rs[k]) * factor
                             cut = radsum + extra + skin
                             if rsq <= cut * cut:
-                                row = append_row(row, nrow, j)
+                                if nrow < row.shape[0]:
+                                    row[nrow] = j
                                 nrow += 1
-                        j = nxt[j]
+            if nrow <= row.shape[0]:
+                break
+            # (rare) more partners than the row holds: a longer row, and the atom scanned again;
+            # the row is never replaced inside the scan, which would cost a reference count there
+            row = np.empty(2 * nrow, dtype=np.int64)
         insertion_sort(row, nrow)
         if npair + nrow > cap:
             cap = max(2 * cap, npair + nrow)

@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .neighbor import append_row, insertion_sort
+from .neighbor import insertion_sort
 from .wall_primitive import MC_SHEAR, record_close_wall, record_wall_contact, wall_contact
 
 SMALL = 1.0e-10
@@ -365,23 +365,28 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
             b = max(nodes[t, 0, d], nodes[t, 1, d], nodes[t, 2, d]) + rmax
             tlo[d] = max(int(np.floor((a - lo[d]) / cell)), 0)
             thi[d] = min(int(np.floor((b - lo[d]) / cell)), nb[d] - 1)
-        nrow = 0
-        for cz in range(tlo[2], thi[2] + 1):
-            for cy in range(tlo[1], thi[1] + 1):
-                for cx in range(tlo[0], thi[0] + 1):
-                    i = head[(cz * nb[1] + cy) * nb[0] + cx]
-                    while i >= 0:
-                        within = skin + radius[i] * close[0] + close[1]
-                        if not (_clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz,
-                                                radius[i], within)
-                                or _clear_of_bound(x[i, 0], x[i, 1], x[i, 2], gx, gy, gz, rbound[t],
-                                                   radius[i], within)):
-                            gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t,
-                                                     x[i, 0], x[i, 1], x[i, 2], radius[i])[0]
-                            if gap <= within:
-                                row = append_row(row, nrow, i)
-                                nrow += 1
-                        i = nxt[i]
+        while True:
+            nrow = 0
+            for cz in range(tlo[2], thi[2] + 1):
+                for cy in range(tlo[1], thi[1] + 1):
+                    for cx in range(tlo[0], thi[0] + 1):
+                        i = head[(cz * nb[1] + cy) * nb[0] + cx]
+                        while i >= 0:
+                            within = skin + radius[i] * close[0] + close[1]
+                            if not (_clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz,
+                                                    radius[i], within)
+                                    or _clear_of_bound(x[i, 0], x[i, 1], x[i, 2], gx, gy, gz, rbound[t],
+                                                       radius[i], within)):
+                                gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t,
+                                                         x[i, 0], x[i, 1], x[i, 2], radius[i])[0]
+                                if gap <= within:
+                                    if nrow < row.shape[0]:
+                                        row[nrow] = i
+                                    nrow += 1
+                            i = nxt[i]
+            if nrow <= row.shape[0]:
+                break
+            row = np.empty(2 * nrow, dtype=np.int64)  # (rare) a longer row, the triangle scanned again
         # atoms of one triangle in increasing index order, as a full scan would list them
         insertion_sort(row, nrow)
         if m + nrow > cand.shape[0]:
