@@ -76,3 +76,13 @@ def test_candidates_are_every_atom_within_the_skin_of_a_triangle(triangles):
                                       x[i, 0], x[i, 1], x[i, 2], radius[i])[0] <= skin]
         assert list(idx[ptr[t]:ptr[t + 1]]) == want
     assert len(idx) > 50
+
+
+def test_triangles_beyond_the_atoms_have_no_candidates(triangles):
+    nodes, (ev, el, normal, rbound, obtuse, _area) = triangles
+    x = np.array([[0.0, 0.0, 0.0], [0.1, 0.0, 0.0]])
+    radius = np.array([0.01, 0.01])
+    for shift in ([50.0, 0, 0], [-50.0, 0, 0], [0, 50.0, 0], [0, 0, -50.0]):
+        far = nodes + np.array(shift)
+        ptr, idx = mesh_candidates(far, ev, el, normal, rbound, obtuse, x, radius, 2, 0.05, np.zeros(2))
+        assert len(idx) == 0 and ptr[-1] == 0

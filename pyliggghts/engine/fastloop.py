@@ -19,12 +19,12 @@ and calls ``advance`` again.  Each step records the mesh's total force and torqu
 import numpy as np
 from numba import njit
 
-from . import thread_chunks
 from .integrate import add_gravity, nve_sphere_final, nve_sphere_initial
 from .multicontact_lists import TO_MESH, TO_PRIMITIVE, multicontact_update, runaway_error
 from .neighbor import max_displacement_exceeds
 from .pair_contact import pair_gran_compute
 from .stability import first_non_finite
+from .threads import thread_chunks
 from .wall_mesh import wall_mesh_compute
 from .wall_primitive import wall_primitive_compute
 

@@ -28,6 +28,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .threads import chunk_bounds
+
 # thresholds of LIGGGHTS 3.8's fix multicontact/halfspace
 FORCE_EPS_FACTOR = 1e-14  # loads below Y_i r_i^2 times this are "no load"
 NORMAL_FLOOR = 1e-6  # |cpos| floor, relative to r_i, when normalising
@@ -210,10 +212,9 @@ def multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson
 @njit(cache=True, parallel=True)
 def _particle_chunks(offsets, cpos, normal, fn, radius, youngs, poisson, gamma, overlap_ratio, mpr,
                      delta, scratch, chunks):
-    n = offsets.shape[0] - 1
-    size = (n + chunks - 1) // chunks
     for c in prange(chunks):
-        _particle_range(c * size, min(n, (c + 1) * size), offsets, cpos, normal, fn, radius, youngs, poisson,
+        lo, hi = chunk_bounds(offsets.shape[0] - 1, chunks, c)
+        _particle_range(lo, hi, offsets, cpos, normal, fn, radius, youngs, poisson,
                         gamma, overlap_ratio, mpr, delta, scratch)
 
 

@@ -25,9 +25,9 @@ from numba import njit
 
 from ..errors import SimulationError
 from . import multicontact as mc
-from . import thread_chunks
 from .pair_contact import MC_FN as PAIR_FN
 from .pair_contact import MC_RAD_I, MC_RAD_J
+from .threads import thread_chunks
 from .wall_primitive import MC_FN as WALL_FN
 from .wall_primitive import MC_S, primitive_gap
 

@@ -12,7 +12,7 @@ from numba import njit
 
 
 @njit(cache=True)
-def _bin_atoms(x, n, lo, cell, nbins):
+def bin_atoms(x, n, lo, cell, nbins):
     """Atoms sorted by bin (in increasing index order within a bin): returns (order, bin_start,
     cell_of), the atoms of bin b being ``order[bin_start[b]:bin_start[b + 1]]``.  Bins are numbered
     x fastest, so the three bins of a stencil row are one contiguous range."""
@@ -79,7 +79,7 @@ def build_half_list(x, radius, n, skin, factor, extra):
     nbins = np.empty(3, dtype=np.int64)
     for d in range(3):
         nbins[d] = int(extent[d] / cell) + 1
-    order, bin_start, cell_of = _bin_atoms(x, n, blo, cell, nbins)
+    order, bin_start, cell_of = bin_atoms(x, n, blo, cell, nbins)
     # positions and radii in bin order: each stencil row is read as one contiguous run
     xs = np.empty((n, 3))
     rs = np.empty(n)

@@ -5,6 +5,7 @@ import math
 from numba import njit, prange
 
 from .models.granular_model import resolve_contact
+from .threads import chunk_bounds
 
 # history columns of a pair with ``surface multicontact``: the surface model's record comes first
 # (radius of i, corrected radius of j, |F.n|), then the tangential model's shear
@@ -44,10 +45,9 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
 @njit(cache=True, parallel=True)
 def _resolve_chunks(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
                     update_history, radius_add, close, work, chunks):
-    n = pi.shape[0]
-    size = (n + chunks - 1) // chunks
     for c in prange(chunks):
-        _resolve_rows(c * size, min(n, (c + 1) * size), x, v, omega, radius, rmass, atype, pi, pj, hist,
+        lo, hi = chunk_bounds(pi.shape[0], chunks, c)
+        _resolve_rows(lo, hi, x, v, omega, radius, rmass, atype, pi, pj, hist,
                       flags, mat, char_vel, dt, update_history, radius_add, close, work)
 
 

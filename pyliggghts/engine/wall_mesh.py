@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .neighbor import insertion_sort
+from .neighbor import bin_atoms, insertion_sort
 from .wall_primitive import MC_SHEAR, record_close_wall, record_wall_contact, wall_contact
 
 SMALL = 1.0e-10
@@ -344,15 +344,7 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
     nb = np.empty(3, dtype=np.int64)
     for d in range(3):
         nb[d] = int((hi[d] - lo[d]) / cell) + 1
-    head = -np.ones(nb[0] * nb[1] * nb[2], dtype=np.int64)
-    nxt = -np.ones(n, dtype=np.int64)
-    for i in range(n - 1, -1, -1):
-        cx = min(int((x[i, 0] - lo[0]) / cell), nb[0] - 1)
-        cy = min(int((x[i, 1] - lo[1]) / cell), nb[1] - 1)
-        cz = min(int((x[i, 2] - lo[2]) / cell), nb[2] - 1)
-        b = (cz * nb[1] + cy) * nb[0] + cx
-        nxt[i] = head[b]
-        head[b] = i
+    order, bin_start, _cell_of = bin_atoms(x, n, lo, cell, nb)
     row = np.empty(64, dtype=np.int64)
     tlo = np.empty(3, dtype=np.int64)
     thi = np.empty(3, dtype=np.int64)
@@ -365,25 +357,26 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
             b = max(nodes[t, 0, d], nodes[t, 1, d], nodes[t, 2, d]) + rmax
             tlo[d] = max(int(np.floor((a - lo[d]) / cell)), 0)
             thi[d] = min(int(np.floor((b - lo[d]) / cell)), nb[d] - 1)
+        if tlo[0] > thi[0]:  # beside the atoms in x: no bin row to read (the z, y loops are empty)
+            thi[1] = tlo[1] - 1
         while True:
             nrow = 0
             for cz in range(tlo[2], thi[2] + 1):
                 for cy in range(tlo[1], thi[1] + 1):
-                    for cx in range(tlo[0], thi[0] + 1):
-                        i = head[(cz * nb[1] + cy) * nb[0] + cx]
-                        while i >= 0:
-                            within = skin + radius[i] * close[0] + close[1]
-                            if not (_clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz,
-                                                    radius[i], within)
-                                    or _clear_of_bound(x[i, 0], x[i, 1], x[i, 2], gx, gy, gz, rbound[t],
-                                                       radius[i], within)):
-                                gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t,
-                                                         x[i, 0], x[i, 1], x[i, 2], radius[i])[0]
-                                if gap <= within:
-                                    if nrow < row.shape[0]:
-                                        row[nrow] = i
-                                    nrow += 1
-                            i = nxt[i]
+                    base = (cz * nb[1] + cy) * nb[0]
+                    for k in range(bin_start[base + tlo[0]], bin_start[base + thi[0] + 1]):
+                        i = order[k]
+                        within = skin + radius[i] * close[0] + close[1]
+                        if not (_clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz,
+                                                radius[i], within)
+                                or _clear_of_bound(x[i, 0], x[i, 1], x[i, 2], gx, gy, gz, rbound[t],
+                                                   radius[i], within)):
+                            gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t,
+                                                     x[i, 0], x[i, 1], x[i, 2], radius[i])[0]
+                            if gap <= within:
+                                if nrow < row.shape[0]:
+                                    row[nrow] = i
+                                nrow += 1
             if nrow <= row.shape[0]:
                 break
             row = np.empty(2 * nrow, dtype=np.int64)  # (rare) a longer row, the triangle scanned again

@@ -2,10 +2,11 @@
 
 import numpy as np
 
-from ..engine import materials, thread_chunks
+from ..engine import materials
 from ..engine.models.granular_args import parse_model_words
 from ..engine.neighbor import PairList
 from ..engine.pair_contact import MC_SHEAR, pair_gran_compute
+from ..engine.threads import thread_chunks
 from ..registry import command, style
 
 _EMPTY_ADD = np.zeros((0, 2))

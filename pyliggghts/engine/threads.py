@@ -1,0 +1,19 @@
+"""How the kernels share their loops among numba's threads."""
+
+import numba
+from numba import njit
+
+
+def thread_chunks():
+    """How many parts a kernel cuts its loop into for the threads: 1, a plain loop entering no
+    parallel region, on one thread.  numba enters every parallel region by taking the interpreter
+    lock for a moment, so a one-thread run would wait there whenever the dump writer formats."""
+    n = numba.get_num_threads()
+    return 1 if n <= 1 else 4 * n
+
+
+@njit(cache=True)
+def chunk_bounds(n, chunks, c):
+    """Items lo..hi-1 of chunk c when n items are cut into ``chunks`` contiguous parts."""
+    size = (n + chunks - 1) // chunks
+    return c * size, min(n, (c + 1) * size)
