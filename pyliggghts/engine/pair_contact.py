@@ -4,7 +4,7 @@ import math
 
 from numba import njit, prange
 
-from .models.granular_model import resolve_contact
+from .models.granular_model import contact_law, load_shear, resolve_contact, store_shear
 from .threads import chunk_bounds
 
 # history columns of a pair with ``surface multicontact``: the surface model's record comes first
@@ -91,11 +91,14 @@ def _resolve_rows(lo, hi, x, v, omega, radius, rmass, atype, pi, pj, hist, flags
         mj = rmass[j]
         meff = mi * mj / (mi + mj)
         deltan = radsum - r
-        Fx, Fy, Fz, ti1, ti2, ti3, tj1, tj2, tj3, Fn = resolve_contact(
-            flags, mat, char_vel, atype[i], atype[j], radi, radj, deltan, deltan, r, rinv,
+        s0, s1, s2 = load_shear(shear, m)
+        Fx, Fy, Fz, ti1, ti2, ti3, tj1, tj2, tj3, Fn, s0, s1, s2 = resolve_contact(
+            contact_law(flags, mat, atype[i], atype[j]), char_vel, radi, radj, deltan, deltan, r, rinv,
             delx, dely, delz, v[i, 0] - v[j, 0], v[i, 1] - v[j, 1], v[i, 2] - v[j, 2],
             omega[i, 0], omega[i, 1], omega[i, 2], omega[j, 0], omega[j, 1], omega[j, 2],
-            meff, shear, m, dt, update_history, False)
+            meff, s0, s1, s2, dt, update_history, False)
+        if update_history:
+            store_shear(shear, m, s0, s1, s2)
         work[m, 0] = Fx
         work[m, 1] = Fy
         work[m, 2] = Fz

@@ -14,6 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .models.granular_model import contact_law, load_shear, store_shear
 from .neighbor import bin_atoms, insertion_sort
 from .wall_primitive import MC_SHEAR, record_close_wall, record_wall_contact, wall_contact
 
@@ -218,7 +219,9 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
     mc = radius_add.shape[0] > 0
     for i in sweep:
         keep[i, :] = False
-    vw = np.empty(3)
+    # one row per (atom, slot), the shear columns a view: both taken once, outside the loops
+    rows = hist.reshape((hist.shape[0] * nslot, hist.shape[2]))
+    shear = rows[:, MC_SHEAR:] if mc else rows[:, 0:]
     for t in range(nodes.shape[0]):
         n0x, n0y, n0z = nodes[t, 0, 0], nodes[t, 0, 1], nodes[t, 0, 2]
         nx, ny, nz = normal[t, 0], normal[t, 1], normal[t, 2]
@@ -263,19 +266,23 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
                                     for d in range(hist.shape[2]):
                                         hist[i, s, d] = hist[i, s2, d]
             keep[i, s] = True
-            row = hist[i]
-            shear = row[:, MC_SHEAR:] if mc else row[:, 0:]
+            k = i * nslot + s
             if not touching:
                 for d in range(shear.shape[1]):
-                    shear[s, d] = 0.0
+                    shear[k, d] = 0.0
                 if mc and update_history:
-                    record_close_wall(row, s, dx, dy, dz, radi)
+                    record_close_wall(rows, k, dx, dy, dz, radi)
                 continue
-            for d in range(3):
-                vw[d] = b0 * node_vel[t, 0, d] + b1 * node_vel[t, 1, d] + b2 * node_vel[t, 2, d]
-            Fx, Fy, Fz, t1, t2, t3, _a, _b, _c, Fn = wall_contact(
-                flags, mat, char_vel, atype[i], wall_type, radi, -gap, -dx, -dy, -dz,
-                v[i], omega[i], vw, rmass[i], shear, s, dt, update_history)
+            vw0 = b0 * node_vel[t, 0, 0] + b1 * node_vel[t, 1, 0] + b2 * node_vel[t, 2, 0]
+            vw1 = b0 * node_vel[t, 0, 1] + b1 * node_vel[t, 1, 1] + b2 * node_vel[t, 2, 1]
+            vw2 = b0 * node_vel[t, 0, 2] + b1 * node_vel[t, 1, 2] + b2 * node_vel[t, 2, 2]
+            s0, s1, s2 = load_shear(shear, k)
+            Fx, Fy, Fz, t1, t2, t3, _a, _b, _c, Fn, s0, s1, s2 = wall_contact(
+                contact_law(flags, mat, atype[i], wall_type), char_vel, radi, -gap, -dx, -dy, -dz,
+                v[i, 0] - vw0, v[i, 1] - vw1, v[i, 2] - vw2, omega[i, 0], omega[i, 1], omega[i, 2], rmass[i],
+                s0, s1, s2, dt, update_history)
+            if update_history:
+                store_shear(shear, k, s0, s1, s2)
             # the force on the mesh is what the atom's force changed by, as LIGGGHTS measures it
             f0 = f[i, 0]
             f1 = f[i, 1]
@@ -304,7 +311,7 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
             torque_total[2] += rx * fm1 - ry * fm0
             if mc and update_history:
                 rinv = 1.0 / (radi + gap)
-                record_wall_contact(row, s, dx, dy, dz,
+                record_wall_contact(rows, k, dx, dy, dz,
                                     abs(Fx * (-dx * rinv) + Fy * (-dy * rinv) + Fz * (-dz * rinv)))
     for i in sweep:
         for s in range(nslot):

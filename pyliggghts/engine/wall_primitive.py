@@ -5,7 +5,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .models.granular_model import resolve_contact
+from .models.granular_model import contact_law, load_shear, resolve_contact, store_shear
 
 PLANE, CYLINDER = 0, 1
 
@@ -45,9 +45,10 @@ def resolve_cylinder(axis, param, x, i, r):
 
 
 @njit(cache=True, inline="always")
-def wall_contact(flags, mat, char_vel, itype, wall_type, radi, overlap, dx, dy, dz,
-                 vi, wi, vwall, mass, hist, row, dt, update_history):
-    """One sphere-wall contact; (dx, dy, dz) points from the wall to the centre, ``overlap`` > 0.
+def wall_contact(law, char_vel, radi, overlap, dx, dy, dz, v0, v1, v2, w0, w1, w2, mass, s0, s1, s2, dt,
+                 update_history):
+    """One sphere-wall contact; (dx, dy, dz) points from the wall to the centre, ``overlap`` > 0,
+    (v0, v1, v2) the velocity relative to the wall, (w0, w1, w2) the angular velocity.
 
     LIGGGHTS forms the centre distance as radius minus overlap and the model's overlap as radius
     minus that distance; the same arithmetic is kept here so that the results agree bit for bit.
@@ -55,9 +56,8 @@ def wall_contact(flags, mat, char_vel, itype, wall_type, radi, overlap, dx, dy, 
     r = radi - overlap
     rinv = 1.0 / r
     deltan = radi - r
-    return resolve_contact(flags, mat, char_vel, itype, wall_type, radi, 0.0, deltan, overlap, r, rinv,
-                           dx, dy, dz, vi[0] - vwall[0], vi[1] - vwall[1], vi[2] - vwall[2],
-                           wi[0], wi[1], wi[2], 0.0, 0.0, 0.0, mass, hist, row, dt, update_history, True)
+    return resolve_contact(law, char_vel, radi, 0.0, deltan, overlap, r, rinv, dx, dy, dz, v0, v1, v2,
+                           w0, w1, w2, 0.0, 0.0, 0.0, mass, s0, s1, s2, dt, update_history, True)
 
 
 # history columns of a wall contact with ``surface multicontact``: the vector from the centre to
@@ -122,7 +122,6 @@ def wall_primitive_compute(kind, axis, param, x, v, omega, radius, rmass, atype,
     """
     mc = radius_add.shape[0] > 0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
-    vwall = np.zeros(3)
     for i in near:
         if (mask[i] & groupbit) == 0:
             continue
@@ -141,9 +140,13 @@ def wall_primitive_compute(kind, axis, param, x, v, omega, radius, rmass, atype,
                 for d in range(hist.shape[1]):
                     hist[i, d] = 0.0
             continue
-        Fx, Fy, Fz, t1, t2, t3, _a, _b, _c, Fn = wall_contact(
-            flags, mat, char_vel, atype[i], wall_type, radi, -gap, -ddx, -ddy, -ddz,
-            v[i], omega[i], vwall, rmass[i], shear, i, dt, update_history)
+        s0, s1, s2 = load_shear(shear, i)
+        Fx, Fy, Fz, t1, t2, t3, _a, _b, _c, Fn, s0, s1, s2 = wall_contact(
+            contact_law(flags, mat, atype[i], wall_type), char_vel, radi, -gap, -ddx, -ddy, -ddz,
+            v[i, 0], v[i, 1], v[i, 2], omega[i, 0], omega[i, 1], omega[i, 2], rmass[i], s0, s1, s2, dt,
+            update_history)
+        if update_history:
+            store_shear(shear, i, s0, s1, s2)
         f[i, 0] += Fx
         f[i, 1] += Fy
         f[i, 2] += Fz

@@ -7,24 +7,27 @@ from numba import njit
 
 
 @njit(cache=True, inline="always")
-def tangential_history(shear, m, vtr1, vtr2, vtr3, enx, eny, enz, kt, gammat, xmu, Fn, dt, update_history):
-    """Tangential force on i for history row ``shear[m]``; updates the row when ``update_history``.
+def tangential_history(s0, s1, s2, vtr1, vtr2, vtr3, enx, eny, enz, kt, gammat, xmu, Fn, dt, update_history):
+    """Tangential force on i for the shear history (s0, s1, s2); returns (Ft1, Ft2, Ft3) and the
+    history to keep (the same values unless ``update_history``).
 
     The displacement is rotated into the current tangent plane each step (the normal component is
     dropped), and rescaled to the Coulomb limit when sliding so that sticking resumes smoothly.
+    Numbers in and out, no arrays: an array handed to an inlined function costs numba a reference
+    count taken and dropped around each contact.
     """
     if update_history:
-        shear[m, 0] += vtr1 * dt
-        shear[m, 1] += vtr2 * dt
-        shear[m, 2] += vtr3 * dt
-        rsht = shear[m, 0] * enx + shear[m, 1] * eny + shear[m, 2] * enz
-        shear[m, 0] -= rsht * enx
-        shear[m, 1] -= rsht * eny
-        shear[m, 2] -= rsht * enz
-    shrmag = math.sqrt(shear[m, 0] * shear[m, 0] + shear[m, 1] * shear[m, 1] + shear[m, 2] * shear[m, 2])
-    Ft1 = -(kt * shear[m, 0])
-    Ft2 = -(kt * shear[m, 1])
-    Ft3 = -(kt * shear[m, 2])
+        s0 += vtr1 * dt
+        s1 += vtr2 * dt
+        s2 += vtr3 * dt
+        rsht = s0 * enx + s1 * eny + s2 * enz
+        s0 -= rsht * enx
+        s1 -= rsht * eny
+        s2 -= rsht * enz
+    shrmag = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)
+    Ft1 = -(kt * s0)
+    Ft2 = -(kt * s1)
+    Ft3 = -(kt * s2)
     Ft_shear = kt * shrmag
     Ft_friction = xmu * abs(Fn)
     if Ft_shear > Ft_friction:
@@ -34,9 +37,9 @@ def tangential_history(shear, m, vtr1, vtr2, vtr3, enx, eny, enz, kt, gammat, xm
             Ft2 *= ratio
             Ft3 *= ratio
             if update_history:
-                shear[m, 0] = -Ft1 / kt
-                shear[m, 1] = -Ft2 / kt
-                shear[m, 2] = -Ft3 / kt
+                s0 = -Ft1 / kt
+                s1 = -Ft2 / kt
+                s2 = -Ft3 / kt
         else:
             Ft1 = 0.0
             Ft2 = 0.0
@@ -45,4 +48,4 @@ def tangential_history(shear, m, vtr1, vtr2, vtr3, enx, eny, enz, kt, gammat, xm
         Ft1 -= gammat * vtr1
         Ft2 -= gammat * vtr2
         Ft3 -= gammat * vtr3
-    return Ft1, Ft2, Ft3
+    return Ft1, Ft2, Ft3, s0, s1, s2
