@@ -50,6 +50,33 @@ def test_compiled_loop_equals_python_step_with_multicontact(tmp_path, monkeypatc
     assert (fast.pair.radius_add == slow.pair.radius_add).all() and fast.pair.radius_add.any()
 
 
+@pytest.mark.parametrize("nums, extra, keywords", [
+    ("7 4 28", "", ""),  # windows cut by the outputs every 100 steps (91 98 | 105 112)
+    ("2 5 10", " f_piston_m[4]", " ave running off 2"),
+    ("3 3 9", "", " ave window 2"),
+])
+def test_compiled_loop_ave_time_blocks_equal_python_step(tmp_path, monkeypatch, nums, extra, keywords):
+    # the compiled loop hands fix ave/time its recorded samples a block at a time
+    old = "ave/time 1 100 100 f_piston_m[1] f_piston_m[2] f_piston_m[3]"
+    line = f"ave/time {nums} f_piston_m[1] f_piston_m[2] f_piston_m[3]{extra}{keywords}"
+    runs = []
+    for name, python_loop in (("fast", False), ("slow", True)):
+        work = copy_example("hydrogel", tmp_path / name)
+        deck = (work / "in.hydrogel_default").read_text()
+        assert old in deck
+        deck = deck.replace(old, line).replace("run             ${ts_move} upto", "run 700 upto\nquit")
+        (work / "in.short").write_text(deck)
+        monkeypatch.chdir(work)
+        if python_loop:
+            monkeypatch.setenv("PYLIGGGHTS_PYTHON_LOOP", "1")
+        else:
+            monkeypatch.delenv("PYLIGGGHTS_PYTHON_LOOP", raising=False)
+        run_deck(str(work / "in.short"), screen=False)
+        runs.append((work / "post" / "piston_force_default.txt").read_text())
+    assert len(runs[0].splitlines()) > 20
+    assert runs[0] == runs[1]
+
+
 @pytest.mark.parametrize("line, reason", [
     ("fix ts all check/timestep/gran 1000 0.1 0.1", "fix check/timestep/gran"),
 ])

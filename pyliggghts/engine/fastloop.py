@@ -360,10 +360,14 @@ class FastRunner:
         return ptr, (np.concatenate(near).astype(np.int64) if near else np.zeros(0, np.int64))
 
     def _pw_hist(self):
+        """The primitive walls' history rows, one (n, width) block per wall, zero-padded."""
         w = self.plan.walls
         n = self.sim.atoms.n
         width = max((f.hist.shape[1] for f in w), default=1)
-        return _stack([np.pad(f.hist[:n], ((0, 0), (0, width - f.hist.shape[1]))) for f in w], (n, width))
+        out = np.zeros((len(w), n, width))
+        for k, f in enumerate(w):
+            out[k, :, : f.hist.shape[1]] = f.hist[:n]
+        return out
 
     def run(self, nsteps, next_output):
         """Run ``nsteps`` steps, returning to Python at each step ``next_output()`` names."""
@@ -449,14 +453,5 @@ class FastRunner:
         values are f_ of the stress mesh, 1-3 force and 4-6 torque: columns of ``rec``)."""
         if not self.plan.ave_fixes or rec.shape[0] == 0:
             return
-        sim = self.sim
-        final_step = sim.ntimestep
-        columns = [(av, [index - 1 for index in av.argindex]) for av in self.plan.ave_fixes]
-        for k in range(rec.shape[0]):
-            step = step0 + 1 + k
-            for av, cols in columns:
-                if av.nvalid == step:
-                    sim.ntimestep = step
-                    row = rec[k]
-                    av.end_of_step([float(row[c]) for c in cols])
-        sim.ntimestep = final_step
+        for av in self.plan.ave_fixes:
+            av.end_of_steps(step0 + 1, rec[:, [index - 1 for index in av.argindex]])

@@ -304,6 +304,40 @@ class FixAveTime(Fix):
         if self.irepeat < self.nrepeat:
             self.nvalid += self.nevery
             return
+        self._close_block(step)
+
+    def end_of_steps(self, first_step, samples):
+        """``end_of_step`` on each of the steps first_step, first_step+1, ... with the scalar
+        values ``samples[k]`` of step first_step+k (mode scalar; the compiled loop's records).
+
+        The same additions in the same order as one call per step, a window's samples summed
+        by one running accumulation (``np.add.accumulate`` adds left to right) instead of a
+        Python call per step.
+        """
+        last = first_step + samples.shape[0] - 1
+        sim = self.sim
+        now = sim.ntimestep
+        while first_step <= self.nvalid <= last:
+            take = min(self.nrepeat - self.irepeat, (last - self.nvalid) // self.nevery + 1)
+            rows = samples[self.nvalid - first_step + self.nevery * np.arange(take)]
+            if self.irepeat == 0:
+                self.values[...] = 0.0
+            for j in range(self.nvalues):
+                if self.offcol[j]:
+                    self.values[j] = rows[-1, j]
+                else:
+                    self.values[j] = np.add.accumulate(np.concatenate(([self.values[j]], rows[:, j])))[-1]
+            self.irepeat += take
+            step = self.nvalid + self.nevery * (take - 1)
+            if self.irepeat < self.nrepeat:
+                self.nvalid = step + self.nevery
+                continue
+            sim.ntimestep = step
+            self._close_block(step)
+        sim.ntimestep = now
+
+    def _close_block(self, step):
+        """The last sample of a repeat window is in: average, combine, write."""
         self.irepeat = 0
         self.nvalid = step + self.nfreq - (self.nrepeat - 1) * self.nevery
 
