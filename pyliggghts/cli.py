@@ -166,7 +166,25 @@ def main(argv=None):
     return run(opts)
 
 
+def _load_numba_without_scipy():
+    """Import numba's array functions with SciPy out of sight, when neither is loaded yet.
+
+    That module of numba (loaded before the first kernel runs) imports SciPy, when it is
+    installed, only to find BLAS for ``np.dot`` and ``np.linalg`` inside compiled code: 0.3 s of
+    a run's start-up here.  No kernel of the engine calls them, so the command line hides SciPy
+    for that one import; SciPy can be imported normally afterwards.
+    """
+    if "numba" in sys.modules or "scipy" in sys.modules:
+        return
+    sys.modules["scipy"] = None  # makes "import scipy" fail at once
+    try:
+        import numba.np.arraymath  # noqa: F401
+    finally:
+        del sys.modules["scipy"]
+
+
 def run(opts):
+    _load_numba_without_scipy()
     from .deck.interpreter import BANNER, Interpreter
 
     interp = None

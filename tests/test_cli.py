@@ -164,3 +164,27 @@ def test_wheel_ships_the_grammar_and_works_outside_the_checkout(tmp_path):
     assert proc.returncode == 0, proc.stderr
     where, words, tree = proc.stdout.splitlines()
     assert where.startswith(str(site)) and words == "['a', 'b c']" and tree == "add"
+
+
+def test_command_line_keeps_scipy_out_of_numba_start_up(tmp_path):
+    # a stand-in SciPy that announces its import: numba's array functions import it when present
+    fake = tmp_path / "site" / "scipy"
+    fake.mkdir(parents=True)
+    (fake / "__init__.py").write_text("import sys\nsys.stderr.write('SCIPY-IMPORTED\\n')\n")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tmp_path / "site"), os.environ.get("PYTHONPATH", "")])}
+    control = subprocess.run([sys.executable, "-c", "import numba.np.arraymath"], env=env, capture_output=True,
+                             text=True, timeout=120)
+    assert "SCIPY-IMPORTED" in control.stderr
+    (tmp_path / "in.deck").write_text(
+        "atom_style sphere\nunits si\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
+        "create_atoms 1 single 0.5 0.5 0.5\nfix i all nve/sphere\nrun 3\n"
+        "python_scipy_check\n")
+    code = ("import sys\nfrom pyliggghts.cli import main\nrc = main(['-in', 'in.deck', '-log', 'none'])\n"
+            "import scipy\nprint('numba loaded:', 'numba.np.arraymath' in sys.modules)\nsys.exit(rc)\n")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
+                          timeout=300)
+    # the deck's last line is an unknown command: the run went through the engine and stopped there
+    assert proc.returncode == 1 and "Unknown command: python_scipy_check" in proc.stderr
+    # SciPy is imported once, by the script afterwards, not by numba during the run
+    assert proc.stderr.count("SCIPY-IMPORTED") == 1 and "numba loaded: True" in proc.stdout
+    assert proc.stderr.index("ERROR") < proc.stderr.index("SCIPY-IMPORTED")
