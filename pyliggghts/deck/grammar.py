@@ -13,9 +13,9 @@ def grammar_text(name):
 
 @cache
 def deck_parser():
-    return lark.Lark(grammar_text("liggghts"), parser="lalr", start=["strip", "words"])
+    return lark.Lark(grammar_text("liggghts"), parser="lalr", start=["strip", "words"], cache=True)
 
 
 @cache
 def expression_parser():
-    return lark.Lark(grammar_text("expression"), parser="lalr", propagate_positions=False)
+    return lark.Lark(grammar_text("expression"), parser="lalr", propagate_positions=False, cache=True)
