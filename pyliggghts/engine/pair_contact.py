@@ -17,12 +17,13 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
                       flags, mat, char_vel, dt, update_history, radius_add, close, work, chunks):
     """Add contact forces and torques of all touching pairs to ``f`` and ``torque``.
 
-    The contacts are resolved each into its row of ``work`` (npair x 10: force, torque on i,
-    torque on j, touching), the list cut into ``chunks`` parts resolved in parallel; the sums
-    then run in list order on one thread, so every atom adds its contacts in the same order as a
-    serial loop (and as LIGGGHTS): the same bits with any number of threads.  With one chunk no
-    parallel region is entered: numba enters each by taking the interpreter lock for a moment,
-    and a one-thread run would wait there at every step while the dump writer formats.
+    With several ``chunks`` the contacts are resolved each into its row of ``work`` (npair x 10:
+    force, torque on i, torque on j, touching), the chunks in parallel; the sums then run in list
+    order on one thread, so every atom adds its contacts in the same order as a serial loop (and
+    as LIGGGHTS): the same bits with any number of threads.  With one chunk each contact is added
+    as it is resolved, in that same order, and no parallel region is entered: numba enters each by
+    taking the interpreter lock for a moment, and a one-thread run would wait there at every step
+    while the dump writer formats.
 
     ``close = (factor, extra)``: a pair whose centre distance is below ``radsum*factor + extra``
     but that does not touch is "close": its shear spring is released (LIGGGHTS' surfacesClose);
@@ -35,32 +36,34 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
     """
     if chunks > 1:
         _resolve_chunks(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                        update_history, radius_add, close, work, chunks)
+                        update_history, radius_add, close, work, f, torque, chunks)
+        _add_pair_forces(pi, pj, work, f, torque)
     else:
         _resolve_rows(0, pi.shape[0], x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel,
-                      dt, update_history, radius_add, close, work)
-    _add_pair_forces(pi, pj, work, f, torque)
+                      dt, update_history, radius_add, close, work, f, torque, True)
 
 
 @njit(cache=True, parallel=True)
 def _resolve_chunks(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                    update_history, radius_add, close, work, chunks):
+                    update_history, radius_add, close, work, f, torque, chunks):
     for c in prange(chunks):
         lo, hi = chunk_bounds(pi.shape[0], chunks, c)
         _resolve_rows(lo, hi, x, v, omega, radius, rmass, atype, pi, pj, hist,
-                      flags, mat, char_vel, dt, update_history, radius_add, close, work)
+                      flags, mat, char_vel, dt, update_history, radius_add, close, work, f, torque, False)
 
 
 # numpy's error model, as in the parallel loops: a division by zero gives inf (caught by the
 # non-finite check with a deck-level message) instead of raising, and the loop runs faster
 @njit(cache=True, error_model="numpy")
 def _resolve_rows(lo, hi, x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                  update_history, radius_add, close, work):
-    """Contacts lo..hi-1 of the list, each into its row of ``work`` (column 9: 1 where it touches)."""
+                  update_history, radius_add, close, work, f, torque, direct):
+    """Contacts lo..hi-1 of the list, each added to ``f`` and ``torque`` (``direct``) or written
+    into its row of ``work`` (column 9: 1 where it touches)."""
     mc = radius_add.shape[0] > 0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
     for m in range(lo, hi):
-        work[m, 9] = 0.0
+        if not direct:
+            work[m, 9] = 0.0
         i = pi[m]
         j = pj[m]
         delx = x[i, 0] - x[j, 0]
@@ -99,16 +102,30 @@ def _resolve_rows(lo, hi, x, v, omega, radius, rmass, atype, pi, pj, hist, flags
             meff, s0, s1, s2, dt, update_history, False)
         if update_history:
             store_shear(shear, m, s0, s1, s2)
-        work[m, 0] = Fx
-        work[m, 1] = Fy
-        work[m, 2] = Fz
-        work[m, 3] = ti1
-        work[m, 4] = ti2
-        work[m, 5] = ti3
-        work[m, 6] = tj1
-        work[m, 7] = tj2
-        work[m, 8] = tj3
-        work[m, 9] = 1.0
+        if direct:
+            f[i, 0] += Fx
+            f[i, 1] += Fy
+            f[i, 2] += Fz
+            f[j, 0] -= Fx
+            f[j, 1] -= Fy
+            f[j, 2] -= Fz
+            torque[i, 0] += ti1
+            torque[i, 1] += ti2
+            torque[i, 2] += ti3
+            torque[j, 0] += tj1
+            torque[j, 1] += tj2
+            torque[j, 2] += tj3
+        else:
+            work[m, 0] = Fx
+            work[m, 1] = Fy
+            work[m, 2] = Fz
+            work[m, 3] = ti1
+            work[m, 4] = ti2
+            work[m, 5] = ti3
+            work[m, 6] = tj1
+            work[m, 7] = tj2
+            work[m, 8] = tj3
+            work[m, 9] = 1.0
         if mc and update_history:
             hist[m, MC_RAD_I] = radi
             hist[m, MC_RAD_J] = radj
