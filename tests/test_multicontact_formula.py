@@ -318,3 +318,26 @@ def test_primitive_wall_rows_and_last_writers():
     np.testing.assert_array_equal(mc.last_writers(row, writes, nrow), [1, 2, 5])
     row, nrow = mc.primitive_wall_rows(np.zeros(0, dtype=bool))
     assert row.shape == (0,) and nrow == 1
+
+
+@pytest.mark.parametrize("nu", [0.5, 0.3, 0.4999999])
+@pytest.mark.parametrize("chunks", [1, 3])
+def test_sparse_sums_equal_the_reference_loop(nu, chunks):
+    # the compiled loop's sums (loaded sources only, one loop per receiver set, without the
+    # (1 - 2 nu) term when it vanishes) give the reference double loop's numbers to the last bit
+    rng = np.random.default_rng(7)
+    counts = rng.integers(0, 12, size=9)
+    offsets = np.concatenate(([0], np.cumsum(counts))).astype(np.int64)
+    m = int(offsets[-1])
+    cpos = rng.normal(size=(m, 3)) * 0.004
+    cpos[3] = cpos[2]  # two coincident contact points act on nothing
+    normal = cpos / np.linalg.norm(cpos, axis=1)[:, None]
+    fn = np.where(rng.random(m) < 0.4, rng.random(m), 0.0)
+    radius = np.full(len(counts), 0.005)
+    youngs = np.full(len(counts), 5e6)
+    poisson = np.full(len(counts), nu)
+    ratio = rng.normal(size=m)
+    want = mc.multicontact_delta(offsets, cpos, normal, fn, radius, youngs, poisson, 1.125, ratio, 1.0)
+    got = mc.multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson, 1.125, ratio, 1.0, chunks)
+    assert np.count_nonzero(want) > m // 2
+    assert np.array_equal(got, want)

@@ -118,6 +118,17 @@ def _particle_sums(start, end, row, cpos, normal, fn, radius_i, y, nu, gamma, ou
                 out[q] += c1 * fp * to_q * inv_d
 
 
+@njit(cache=True, inline="always")
+def _receiver_terms(wx, wy, wz, rnx, rny, rnz, snx, sny, snz):
+    """For w from a source to a receiver: |w|^2, 1/|w|, n_receiver.n_source, A and B (see below)."""
+    d2 = wx * wx + wy * wy + wz * wz
+    inv_d = 1.0 / math.sqrt(d2)
+    nn = rnx * snx + rny * sny + rnz * snz
+    a = -(wx * rnx + wy * rny + wz * rnz) * inv_d
+    b = -(wx * snx + wy * sny + wz * snz) * inv_d
+    return d2, inv_d, nn, a, b
+
+
 @njit(cache=True, error_model="numpy")
 def _particle_sums_sources(start, end, cpos, normal, fn, radius_i, y, nu, gamma, out, scratch):
     """The same sums as ``_particle_sums`` (same terms, same order per receiver), visiting only
@@ -169,21 +180,23 @@ def _particle_sums_sources(start, end, cpos, normal, fn, radius_i, y, nu, gamma,
         snx = normal[m, 0]
         sny = normal[m, 1]
         snz = normal[m, 2]
-        for r in range(cnt):
-            wx = rx[r] - sx
-            wy = ry[r] - sy
-            wz = rz[r] - sz
-            d2 = wx * wx + wy * wy + wz * wz
-            inv_d = 1.0 / math.sqrt(d2)
-            nn = rnx[r] * snx + rny[r] * sny + rnz[r] * snz
-            a = -(wx * rnx[r] + wy * rny[r] + wz * rnz[r]) * inv_d
-            b = -(wx * snx + wy * sny + wz * snz) * inv_d
-            term = c2 * nn + b * a
-            t3 = -c3 * (nn + a) / (1.0 + b)
-            if keep_c3 and 1.0 + b > DIVISOR_EPS:
-                term = term + t3
-            # coincident points (the source itself among the receivers) do not act
-            acc[r] += load * term * inv_d if d2 > 0.0 and inv_d < floor else 0.0
+        # the (1 - 2 nu) term in its own loop: without it (nu = 0.5) no division is left to it
+        if keep_c3:
+            for r in range(cnt):
+                d2, inv_d, nn, a, b = _receiver_terms(rx[r] - sx, ry[r] - sy, rz[r] - sz, rnx[r], rny[r], rnz[r],
+                                                      snx, sny, snz)
+                term = c2 * nn + b * a
+                t3 = -c3 * (nn + a) / (1.0 + b)
+                if 1.0 + b > DIVISOR_EPS:
+                    term = term + t3
+                # coincident points (the source itself among the receivers) do not act
+                acc[r] += load * term * inv_d if d2 > 0.0 and inv_d < floor else 0.0
+        else:
+            for r in range(cnt):
+                d2, inv_d, nn, a, b = _receiver_terms(rx[r] - sx, ry[r] - sy, rz[r] - sz, rnx[r], rny[r], rnz[r],
+                                                      snx, sny, snz)
+                term = c2 * nn + b * a
+                acc[r] += load * term * inv_d if d2 > 0.0 and inv_d < floor else 0.0
     for r in range(cnt):
         out[start + r] = acc[r]
 
