@@ -99,13 +99,16 @@ def _place_pairs(x, radius, youngs, pi, pj, hist, plen, scaled, slot, cpos, norm
             tx = dx * shift
             ty = dy * shift
             tz = dz * shift
-            _place(ki, tx + 0.5 * dx, ty + 0.5 * dy, tz + 0.5 * dz, mc.NORMAL_FLOOR * ri, cpos, normal)
-            _place(kj, tx - 0.5 * dx, ty - 0.5 * dy, tz - 0.5 * dz, mc.NORMAL_FLOOR * rj, cpos, normal)
+            si0, si1, si2 = tx + 0.5 * dx, ty + 0.5 * dy, tz + 0.5 * dz
+            sj0, sj1, sj2 = tx - 0.5 * dx, ty - 0.5 * dy, tz - 0.5 * dz
         else:
             a = r0 / length
             b = -r1 / length
-            _place(ki, dx * a, dy * a, dz * a, mc.NORMAL_FLOOR * ri, cpos, normal)
-            _place(kj, dx * b, dy * b, dz * b, mc.NORMAL_FLOOR * rj, cpos, normal)
+            si0, si1, si2 = dx * a, dy * a, dz * a
+            sj0, sj1, sj2 = dx * b, dy * b, dz * b
+        # (placed after the branch: inside it each call would take a reference count)
+        _place(ki, si0, si1, si2, mc.NORMAL_FLOOR * ri, cpos, normal)
+        _place(kj, sj0, sj1, sj2, mc.NORMAL_FLOOR * rj, cpos, normal)
         overlap = ri + rj - length
         fn[ki] = f
         fn[kj] = f
