@@ -106,29 +106,35 @@ def build_half_list(x, radius, n, skin, factor, extra):
         xi1 = x[i, 1]
         xi2 = x[i, 2]
         ri = radius[i]
-        while True:
-            nrow = 0
-            for z in range(max(cz - 1, 0), min(cz + 1, nbins[2] - 1) + 1):
-                for y in range(max(cy - 1, 0), min(cy + 1, nbins[1] - 1) + 1):
-                    base = (z * nbins[1] + y) * nbins[0]
-                    for k in range(bin_start[base + x0], bin_start[base + x1 + 1]):
-                        j = order[k]
-                        if j > i:
-                            ddx = xi0 - xs[k, 0]
-                            ddy = xi1 - xs[k, 1]
-                            ddz = xi2 - xs[k, 2]
-                            rsq = ddx * ddx + ddy * ddy + ddz * ddz
-                            radsum = (ri + rs[k]) * factor
-                            cut = radsum + extra + skin
-                            if rsq <= cut * cut:
-                                if nrow < row.shape[0]:
-                                    row[nrow] = j
-                                nrow += 1
-            if nrow <= row.shape[0]:
-                break
-            # (rare) more partners than the row holds: a longer row, and the atom scanned again;
-            # the row is never replaced inside the scan, which would cost a reference count there
-            row = np.empty(2 * nrow, dtype=np.int64)
+        z0 = max(cz - 1, 0)
+        z1 = min(cz + 1, nbins[2] - 1)
+        y0 = max(cy - 1, 0)
+        y1 = min(cy + 1, nbins[1] - 1)
+        seen = 0
+        for z in range(z0, z1 + 1):
+            for y in range(y0, y1 + 1):
+                base = (z * nbins[1] + y) * nbins[0]
+                seen += bin_start[base + x1 + 1] - bin_start[base + x0]
+        if seen > row.shape[0]:
+            # (rare) more atoms in the stencil than the row holds; the row is replaced here, never
+            # inside the scan, where it would cost a reference count
+            row = np.empty(2 * seen, dtype=np.int64)
+        # every atom of the stencil is written to the row and kept (nrow advanced) only when it
+        # is a partner: no branch in the scan, whose outcome is too irregular to predict
+        nrow = 0
+        for z in range(z0, z1 + 1):
+            for y in range(y0, y1 + 1):
+                base = (z * nbins[1] + y) * nbins[0]
+                for k in range(bin_start[base + x0], bin_start[base + x1 + 1]):
+                    j = order[k]
+                    ddx = xi0 - xs[k, 0]
+                    ddy = xi1 - xs[k, 1]
+                    ddz = xi2 - xs[k, 2]
+                    rsq = ddx * ddx + ddy * ddy + ddz * ddz
+                    radsum = (ri + rs[k]) * factor
+                    cut = radsum + extra + skin
+                    row[nrow] = j
+                    nrow += (j > i) & (rsq <= cut * cut)
         insertion_sort(row, nrow)
         if npair + nrow > cap:
             cap = max(2 * cap, npair + nrow)
@@ -145,15 +151,21 @@ def build_half_list(x, radius, n, skin, factor, extra):
 
 
 @njit(cache=True)
-def transfer_history(old_keys, old_hist, new_keys, overlapping, new_hist):
+def transfer_history(old_keys, old_order, old_hist, new_keys, new_order, overlapping, new_hist):
     """Copy the history row of each new pair that overlaps now from the old pair of the same
-    (tag, tag) key; every other new row starts at zero.  ``old_keys`` is sorted."""
+    (tag, tag) key; every other new row starts at zero.  ``old_order`` and ``new_order`` sort the
+    keys (each key is one pair, so no two are equal): one merge of the two sorted sequences."""
     nold = old_keys.shape[0]
-    for m in range(new_keys.shape[0]):
-        if not overlapping[m] or nold == 0:
-            continue
-        k = np.searchsorted(old_keys, new_keys[m])
-        if k < nold and old_keys[k] == new_keys[m]:
+    a = 0
+    for q in range(new_keys.shape[0]):
+        m = new_order[q]
+        key = new_keys[m]
+        while a < nold and old_keys[old_order[a]] < key:
+            a += 1
+        if a == nold:
+            break
+        k = old_order[a]
+        if old_keys[k] == key and overlapping[m]:
             for d in range(old_hist.shape[1]):
                 new_hist[m, d] = old_hist[k, d]
 
@@ -213,7 +225,9 @@ class PairList:
         keys = pair_keys(atoms.tag, pi, pj)
         hist = np.zeros((pi.shape[0], self.hist.shape[1]))
         if self.dnum > 0 and self.keys.shape[0] > 0:
-            order = np.argsort(self.keys, kind="stable")
-            transfer_history(self.keys[order], self.hist[order], keys, overlaps(x, r, pi, pj, factor, extra), hist)
+            # keys come out sorted when tags grow with the index (the usual case), where the stable
+            # sort is a single pass
+            transfer_history(self.keys, np.argsort(self.keys, kind="stable"), self.hist, keys,
+                             np.argsort(keys, kind="stable"), overlaps(x, r, pi, pj, factor, extra), hist)
         self.pi, self.pj, self.keys, self.hist = pi, pj, keys, hist
         self.work = np.empty((pi.shape[0], 10))
