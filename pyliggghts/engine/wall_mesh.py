@@ -96,7 +96,7 @@ def _corner(px, py, pz, n0x, n0y, n0z, n1x, n1y, n1z, n2x, n2y, n2z, e0x, e0y, e
     return d, dx, dy, dz, 1.0, 0.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ca, t, px, py, pz, r):
     """Gap between sphere (p, r) and triangle t, the vector from the centre to the closest point,
     barycentric weights of that point, and whether it lies on the face (bary sign 7)."""
