@@ -1,6 +1,8 @@
 """The engine empties its numba cache folders when the engine's sources change (a kernel compiled
 into a caller in another file would otherwise stay stale in the caller's cache)."""
 
+import os
+
 from pyliggghts.engine import kernel_cache
 
 
@@ -34,3 +36,17 @@ def test_numba_cache_dir_folders_are_named_as_numba_names_them(tmp_path, monkeyp
     expected = {str(tmp_path / UserProvidedCacheLocator.get_suitable_cache_subpath(d + "/f.py"))
                 for d in kernel_cache._kernel_dirs()}
     assert expected <= set(kernel_cache.cache_dirs())
+
+
+def test_a_fresh_numba_cache_dir_is_kept_by_the_second_run(tmp_path, monkeypatch):
+    # first run: the folders numba will fill do not exist yet; the second run must keep what
+    # the first one compiled into them
+    monkeypatch.setattr(kernel_cache.config, "CACHE_DIR", str(tmp_path / "cache"))
+    kernel_cache.refresh()
+    folder = next(d for d in kernel_cache.cache_dirs() if d.startswith(str(tmp_path)))
+    compiled = os.path.join(folder, "fastloop.advance-1.py311.nbi")
+    with open(compiled, "wb") as f:
+        f.write(b"compiled by the first run")
+    kernel_cache.refresh()
+    with open(compiled, "rb") as f:
+        assert f.read() == b"compiled by the first run"

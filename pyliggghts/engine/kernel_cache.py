@@ -61,8 +61,10 @@ def refresh():
                     os.remove(path)
                 except FileNotFoundError:
                     pass  # another process starting at the same time removed it
-            if os.path.isdir(d):
-                with open(stamp, "w") as f:
-                    f.write(digest + "\n")
+            # a folder numba has not made yet gets its stamp now: otherwise the run that fills it
+            # leaves it unstamped, and the next run would empty it and compile everything again
+            os.makedirs(d, exist_ok=True)
+            with open(stamp, "w") as f:
+                f.write(digest + "\n")
         except OSError:
             pass  # a read-only install: numba then caches elsewhere or not at all
