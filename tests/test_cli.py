@@ -166,7 +166,7 @@ def test_wheel_ships_the_grammar_and_works_outside_the_checkout(tmp_path):
     assert where.startswith(str(site)) and words == "['a', 'b c']" and tree == "add"
 
 
-def test_command_line_keeps_scipy_out_of_numba_start_up(tmp_path):
+def test_command_line_keeps_scipy_and_meshio_out_of_start_up(tmp_path):
     # a stand-in SciPy that announces its import: numba's array functions import it when present
     fake = tmp_path / "site" / "scipy"
     fake.mkdir(parents=True)
@@ -180,6 +180,7 @@ def test_command_line_keeps_scipy_out_of_numba_start_up(tmp_path):
         "create_atoms 1 single 0.5 0.5 0.5\nfix i all nve/sphere\nrun 3\n"
         "python_scipy_check\n")
     code = ("import sys\nfrom pyliggghts.cli import main\nrc = main(['-in', 'in.deck', '-log', 'none'])\n"
+            "print('meshio loaded:', 'meshio' in sys.modules)\n"
             "import scipy\nprint('numba loaded:', 'numba.np.arraymath' in sys.modules)\nsys.exit(rc)\n")
     proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
                           timeout=300)
@@ -188,3 +189,5 @@ def test_command_line_keeps_scipy_out_of_numba_start_up(tmp_path):
     # SciPy is imported once, by the script afterwards, not by numba during the run
     assert proc.stderr.count("SCIPY-IMPORTED") == 1 and "numba loaded: True" in proc.stdout
     assert proc.stderr.index("ERROR") < proc.stderr.index("SCIPY-IMPORTED")
+    # nor is meshio (0.1 s) imported by a deck that reads no mesh
+    assert "meshio loaded: False" in proc.stdout

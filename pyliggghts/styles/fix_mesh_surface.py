@@ -8,7 +8,6 @@ import math
 import os
 import warnings
 
-import meshio
 import numpy as np
 
 from ..engine.trimesh import TriMesh
@@ -17,6 +16,9 @@ from .base import Fix
 
 
 def read_stl(path, cmd):
+    # imported here: meshio takes 0.1 s to import, which a deck without a mesh need not spend
+    import meshio
+
     if not os.path.exists(path):
         raise cmd.error(f"Cannot open mesh file {path}")
     try:
