@@ -220,7 +220,7 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
     for i in sweep:
         keep[i, :] = False
     # one row per (atom, slot), the shear columns a view: both taken once, outside the loops
-    rows = hist.reshape((hist.shape[0] * nslot, hist.shape[2]))
+    rows = hist.reshape((hist.shape[0] * hist.shape[1], hist.shape[2]))
     shear = rows[:, MC_SHEAR:] if mc else rows[:, 0:]
     for t in range(nodes.shape[0]):
         n0x, n0y, n0z = nodes[t, 0, 0], nodes[t, 0, 1], nodes[t, 0, 2]
@@ -266,7 +266,7 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
                                     for d in range(hist.shape[2]):
                                         hist[i, s, d] = hist[i, s2, d]
             keep[i, s] = True
-            k = i * nslot + s
+            k = i * hist.shape[1] + s
             if not touching:
                 for d in range(shear.shape[1]):
                     shear[k, d] = 0.0
