@@ -9,9 +9,13 @@ from pyliggghts import run_deck
 from pyliggghts.engine.fastloop import FastPlan
 
 
-def run_short_hydrogel(tmp_path, monkeypatch, name, python_loop, steps=2500, deck="in.hydrogel_default"):
+def run_short_hydrogel(tmp_path, monkeypatch, name, python_loop, steps=2500, deck="in.hydrogel_default",
+                       replace=None):
     work = copy_example("hydrogel", tmp_path / name)
     deck = (work / deck).read_text().replace("run             ${ts_move} upto", f"run {steps} upto\nquit")
+    if replace is not None:
+        assert replace[0] in deck
+        deck = deck.replace(*replace)
     (work / "in.short").write_text(deck)
     monkeypatch.chdir(work)
     if python_loop:
@@ -61,17 +65,7 @@ def test_compiled_loop_ave_time_blocks_equal_python_step(tmp_path, monkeypatch, 
     line = f"ave/time {nums} f_piston_m[1] f_piston_m[2] f_piston_m[3]{extra}{keywords}"
     runs = []
     for name, python_loop in (("fast", False), ("slow", True)):
-        work = copy_example("hydrogel", tmp_path / name)
-        deck = (work / "in.hydrogel_default").read_text()
-        assert old in deck
-        deck = deck.replace(old, line).replace("run             ${ts_move} upto", "run 700 upto\nquit")
-        (work / "in.short").write_text(deck)
-        monkeypatch.chdir(work)
-        if python_loop:
-            monkeypatch.setenv("PYLIGGGHTS_PYTHON_LOOP", "1")
-        else:
-            monkeypatch.delenv("PYLIGGGHTS_PYTHON_LOOP", raising=False)
-        run_deck(str(work / "in.short"), screen=False)
+        work, _ = run_short_hydrogel(tmp_path, monkeypatch, name, python_loop, steps=700, replace=(old, line))
         runs.append((work / "post" / "piston_force_default.txt").read_text())
     assert len(runs[0].splitlines()) > 20
     assert runs[0] == runs[1]
