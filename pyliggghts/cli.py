@@ -8,6 +8,7 @@ Without ``-in`` the deck is read from standard input.  ``-suffix``, ``-partition
 ``-package`` and ``-cuda`` are accepted and ignored with a warning.
 """
 
+import ctypes
 import os
 import sys
 
@@ -167,23 +168,44 @@ def main(argv=None):
 
 
 def _load_numba_without_scipy():
-    """Import numba's array functions with SciPy out of sight, when neither is loaded yet.
+    """Import numba's array functions and its cffi typing with SciPy and cffi out of sight, when
+    numba is not loaded yet.
 
-    That module of numba (loaded before the first kernel runs) imports SciPy, when it is
-    installed, only to find BLAS for ``np.dot`` and ``np.linalg`` inside compiled code: 0.3 s of
-    a run's start-up here.  No kernel of the engine calls them, so the command line hides SciPy
-    for that one import; SciPy can be imported normally afterwards.
+    numba imports SciPy, when it is installed, only to find BLAS for ``np.dot`` and
+    ``np.linalg`` inside compiled code (0.3 s of a run's start-up here), and cffi with its C
+    parser to type cffi functions (25 ms and 1.5 MB before the first kernel loads).  No kernel of
+    the engine calls either, so the command line hides them for those imports; both can be
+    imported normally afterwards.
     """
-    if "numba" in sys.modules or "scipy" in sys.modules:
+    if "numba" in sys.modules:
         return
-    sys.modules["scipy"] = None  # makes "import scipy" fail at once
+    hidden = [name for name in ("scipy", "cffi") if name not in sys.modules]
+    for name in hidden:
+        sys.modules[name] = None  # makes "import scipy" fail at once
     try:
+        import numba.core.typing.cffi_utils  # noqa: F401
         import numba.np.arraymath  # noqa: F401
     finally:
-        del sys.modules["scipy"]
+        for name in hidden:
+            del sys.modules[name]
+
+
+def _pin_mmap_threshold():
+    """Keep glibc's mmap threshold at its initial 128 KiB.
+
+    glibc raises the threshold to the size of each large block freed, up to 32 MB; numpy's
+    arrays of that size then come from the heap, whose freed pages stay resident between the
+    pieces still in use: box_100000's peak grew from 254 to 289 MB that way, in 2 000 steps.
+    """
+    try:
+        libc = ctypes.CDLL("libc.so.6")
+        libc.mallopt(-3, 128 * 1024)  # M_MMAP_THRESHOLD
+    except (OSError, AttributeError):
+        pass  # not glibc
 
 
 def run(opts):
+    _pin_mmap_threshold()
     _load_numba_without_scipy()
     from .deck.interpreter import BANNER, Interpreter
 

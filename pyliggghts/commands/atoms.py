@@ -69,17 +69,25 @@ def parse_data_file(path, cmd):
             count = int(header.get("atom types", [0])[0])
         else:
             raise cmd.error(f"Data file section '{name}' is not supported by pyliggghts")
-        i += 1
-        rows = []
-        while i < len(lines) and len(rows) < count:
-            t = _strip(lines[i])
+        start = i = i + 1
+        found = 0
+        while i < len(lines) and found < count:
+            found += bool(_strip(lines[i]))
             i += 1
-            if t:
-                rows.append(t.split())
-        if len(rows) < count:
+        if found < count:
             raise DeckError("Unexpected end of data file")
-        sections[name] = rows
+        sections[name] = _table(lines[start:i], name) if count else np.zeros((0, 0))
     return header, sections
+
+
+def _table(lines, name):
+    """A section's rows as one float array (rows x columns), parsed in numpy's C reader: a Python
+    object per value would cost a 100 000-atom file about 60 MB on the way in."""
+    try:
+        return np.loadtxt(lines, comments="#", ndmin=2)
+    except ValueError:
+        what = "velocity" if name == "Velocities" else "atom"
+        raise DeckError(f"Incorrect {what} format in data file") from None
 
 
 @command("read_data")
@@ -104,16 +112,12 @@ def read_data(ctx, cmd):
     sim.ntypes = ntypes
     ctx.message(f"  orthogonal box = ({lo[0]:g} {lo[1]:g} {lo[2]:g}) to ({hi[0]:g} {hi[1]:g} {hi[2]:g})")
     ctx.message("  1 by 1 by 1 MPI processor grid")
-    rows = sections.get("Atoms", [])
-    if natoms and not rows:
+    arr = sections.get("Atoms")
+    if natoms and arr is None:
         raise cmd.error("No Atoms section in data file")
-    if rows:
-        if any(len(r) not in (7, 10) for r in rows):
+    if arr is not None and len(arr):
+        if arr.shape[1] not in (7, 10):
             raise DeckError("Incorrect atom format in data file")
-        try:
-            arr = np.array([[float(v) for v in r[:7]] for r in rows])
-        except ValueError:
-            raise DeckError("Incorrect atom format in data file") from None
         tag = arr[:, 0].astype(np.int64)
         atype = arr[:, 1].astype(np.int32)
         if np.any(atype < 1) or np.any(atype > ntypes):
@@ -124,24 +128,24 @@ def read_data(ctx, cmd):
         density = arr[:, 3]
         if np.any(density <= 0.0):
             raise DeckError("Invalid density in Atoms section of data file")
-        image = np.array([[int(v) for v in r[7:10]] for r in rows], dtype=np.int32) if len(rows[0]) == 10 \
-            else np.zeros((len(rows), 3), dtype=np.int32)
+        image = arr[:, 7:10].astype(np.int32) if arr.shape[1] == 10 else np.zeros((len(arr), 3), dtype=np.int32)
         sim.atoms.add(x=arr[:, 4:7], tag=tag, type=atype, radius=radius, density=density,
-                      rmass=sphere_mass(radius, density), mask=np.ones(len(rows), dtype=np.int64),
+                      rmass=sphere_mass(radius, density), mask=np.ones(len(arr), dtype=np.int64),
                       image=image)
-        ctx.message(f"  {len(rows)} atoms")
+        ctx.message(f"  {len(arr)} atoms")
     vel = sections.get("Velocities")
-    if vel:
-        if any(len(r) != 7 for r in vel):
+    if vel is not None and len(vel):
+        if vel.shape[1] != 7:
             raise DeckError("Incorrect velocity format in data file")
-        arr = np.array([[float(v) for v in r] for r in vel])
-        index = {int(t): k for k, t in enumerate(sim.atoms.tag)}
-        try:
-            rows_idx = np.array([index[int(t)] for t in arr[:, 0]])
-        except KeyError:
-            raise DeckError("Invalid atom ID in Velocities section of data file") from None
-        sim.atoms.v[rows_idx] = arr[:, 1:4]
-        sim.atoms.omega[rows_idx] = arr[:, 4:7]
+        tag = sim.atoms.tag[: sim.atoms.n]
+        by_tag = np.argsort(tag, kind="stable")
+        ids = vel[:, 0].astype(np.int64)
+        at = np.minimum(np.searchsorted(tag[by_tag], ids), max(len(tag) - 1, 0))
+        if len(tag) == 0 or np.any(tag[by_tag[at]] != ids):
+            raise DeckError("Invalid atom ID in Velocities section of data file")
+        rows_idx = by_tag[at]
+        sim.atoms.v[rows_idx] = vel[:, 1:4]
+        sim.atoms.omega[rows_idx] = vel[:, 4:7]
         ctx.message(f"  {len(vel)} velocities")
     sim.natoms_original = sim.atoms.n
 

@@ -272,6 +272,7 @@ class FastRunner:
         self.sim = sim
         self.integ = integrator
         self.plan = plan
+        self._hist_block = None
         p = plan
         self.nve_bits = np.array(p.nve_bits, dtype=np.int64)
         self.ops = np.array(p.ops, dtype=np.int64).reshape(-1, 2)
@@ -360,14 +361,22 @@ class FastRunner:
         return ptr, (np.concatenate(near).astype(np.int64) if near else np.zeros(0, np.int64))
 
     def _pw_hist(self):
-        """The primitive walls' history rows, one (n, width) block per wall, zero-padded."""
+        """The primitive walls' history rows, one (n, width) block per wall, zero-padded.  A wall
+        whose rows fit its block keeps them there (its ``hist`` becomes a view of it), so the
+        block is made again only after a wall replaced its rows (atoms added or removed)."""
         w = self.plan.walls
         n = self.sim.atoms.n
+        block = self._hist_block
+        if block is not None and block.shape[1] == n and all(f.hist.base is block for f in w):
+            return block
         width = max((f.hist.shape[1] for f in w), default=1)
-        out = np.zeros((len(w), n, width))
+        block = np.zeros((len(w), n, width))
         for k, f in enumerate(w):
-            out[k, :, : f.hist.shape[1]] = f.hist[:n]
-        return out
+            block[k, :, : f.hist.shape[1]] = f.hist[:n]
+            if f.hist.shape == (n, width):
+                f.hist = block[k]
+        self._hist_block = block
+        return block
 
     def run(self, nsteps, next_output):
         """Run ``nsteps`` steps, returning to Python at each step ``next_output()`` names."""
@@ -444,7 +453,8 @@ class FastRunner:
 
     def _store_wall_hist(self, pw_hist, pw_add):
         for k, fix in enumerate(self.plan.walls):
-            fix.hist[: pw_hist.shape[1]] = pw_hist[k][:, : fix.hist.shape[1]]
+            if fix.hist.base is not pw_hist:
+                fix.hist[: pw_hist.shape[1]] = pw_hist[k][:, : fix.hist.shape[1]]
             if self.mc_on:
                 fix.radius_add[: pw_add.shape[1]] = pw_add[k]
 

@@ -147,7 +147,9 @@ def build_half_list(x, radius, n, skin, factor, extra):
             pi[npair] = i
             pj[npair] = row[k]
             npair += 1
-    return pi[:npair].copy(), pj[:npair].copy()
+    # the prefixes, not copies: the pages of the buffer past them are never touched, so they take
+    # no memory, and a copy would hold both at once
+    return pi[:npair], pj[:npair]
 
 
 @njit(cache=True)
@@ -216,6 +218,7 @@ class PairList:
         self.pi = np.empty(0, np.int64)
         self.pj = np.empty(0, np.int64)
         self.keys = np.empty(0, np.int64)
+        self.order = np.empty(0, np.int64)  # sorts ``keys``
         self.hist = np.zeros((0, max(dnum, 1)))
         self.work = np.zeros((0, 10))  # per-pair results of the force routine
 
@@ -224,10 +227,11 @@ class PairList:
         pi, pj = build_half_list(x, r, n, skin, factor, extra)
         keys = pair_keys(atoms.tag, pi, pj)
         hist = np.zeros((pi.shape[0], self.hist.shape[1]))
+        # keys come out sorted when tags grow with the index (the usual case), where the stable
+        # sort is a single pass; the order is kept for the next rebuild's transfer
+        order = np.argsort(keys, kind="stable")
         if self.dnum > 0 and self.keys.shape[0] > 0:
-            # keys come out sorted when tags grow with the index (the usual case), where the stable
-            # sort is a single pass
-            transfer_history(self.keys, np.argsort(self.keys, kind="stable"), self.hist, keys,
-                             np.argsort(keys, kind="stable"), overlaps(x, r, pi, pj, factor, extra), hist)
-        self.pi, self.pj, self.keys, self.hist = pi, pj, keys, hist
+            transfer_history(self.keys, self.order, self.hist, keys, order, overlaps(x, r, pi, pj, factor, extra),
+                             hist)
+        self.pi, self.pj, self.keys, self.order, self.hist = pi, pj, keys, order, hist
         self.work = np.empty((pi.shape[0], 10))

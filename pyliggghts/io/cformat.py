@@ -48,15 +48,19 @@ def cformat(fmt, *values):
     return to_python(fmt) % values
 
 
-def as_python_values(column, integer):
-    """A numpy column as Python ints (C's truncating cast, as ``static_cast<int>``) or floats."""
-    if integer:
-        return column.astype("int64").tolist()
-    return column.astype("float64").tolist()
+def typed_column(column, integer):
+    """A numpy column as the values C would print: int64 (C's truncating cast, as
+    ``static_cast<int>``) or float64."""
+    return column.astype("int64" if integer else "float64", copy=False)
+
+
+# rows turned into Python values at a time: a whole 100 000-atom snapshot as Python objects would
+# hold about 30 MB at once
+BLOCK_ROWS = 4096
 
 
 def format_rows(line_format, columns, nrows):
-    """Format ``nrows`` rows; ``columns`` are lists of Python values, one list per column.
+    """Format ``nrows`` rows; ``columns`` are numpy arrays or lists, one per column.
 
     ``line_format`` is the Python format of one whole row, newline included.
     Returns an iterator of text chunks (join or write them in order).
@@ -67,20 +71,18 @@ def format_rows(line_format, columns, nrows):
     if ncols == 0:
         yield line_format * nrows
         return
-    full = None
     rows = max(1, CHUNK_VALUES // ncols)
-    for start in range(0, nrows, rows):
-        stop = min(start + rows, nrows)
-        count = stop - start
-        if count == rows:
-            if full is None:
-                full = line_format * rows
-            fmt = full
-        else:
-            fmt = line_format * count
-        values = tuple(itertools.chain.from_iterable(zip(*(col[start:stop] for col in columns), strict=True)))
-        pause_point()
-        yield fmt % values
+    block = rows * max(1, BLOCK_ROWS // rows)
+    full = line_format * rows
+    for b0 in range(0, nrows, block):
+        b1 = min(b0 + block, nrows)
+        cols = [c[b0:b1].tolist() if hasattr(c, "tolist") else c[b0:b1] for c in columns]
+        for start in range(0, b1 - b0, rows):
+            stop = min(start + rows, b1 - b0)
+            fmt = full if stop - start == rows else line_format * (stop - start)
+            values = tuple(itertools.chain.from_iterable(zip(*(col[start:stop] for col in cols), strict=True)))
+            pause_point()
+            yield fmt % values
 
 
 def format_wrapped(value_format, values, per_line=9):

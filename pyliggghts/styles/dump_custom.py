@@ -13,7 +13,7 @@ A file name ending in ``.bin`` gives LIGGGHTS' binary layout, ``.gz`` a gzipped 
 
 import numpy as np
 
-from ..io.cformat import as_python_values, format_rows, inumeric, to_python
+from ..io.cformat import format_rows, inumeric, to_python, typed_column
 from ..registry import style
 from .dump_base import AtomDump, boundary_string, box_bounds
 
@@ -124,7 +124,7 @@ class DumpCustom(AtomDump):
             if kind == "string":
                 values.append(self.element_names(col))
             else:
-                values.append(as_python_values(col, kind == "int"))
+                values.append(typed_column(col, kind == "int"))
         for chunk in format_rows(line, values, len(idx)):
             fp.write(chunk.encode())
 
