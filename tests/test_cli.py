@@ -177,8 +177,9 @@ def test_command_line_keeps_scipy_cffi_and_meshio_out_of_start_up(tmp_path):
     control = subprocess.run([sys.executable, "-c", "import numba.np.arraymath"], env=env, capture_output=True,
                              text=True, timeout=120)
     assert "SCIPY-IMPORTED" in control.stderr
-    control = subprocess.run([sys.executable, "-c", "import numba.core.typing.cffi_utils"], env=env,
-                             capture_output=True, text=True, timeout=120)
+    control = subprocess.run([sys.executable, "-c", "import sys; sys.modules['scipy'] = None; "
+                              "import numba.core.typing.cffi_utils"], env=env, capture_output=True, text=True,
+                             timeout=120)
     assert "CFFI-IMPORTED" in control.stderr
     (tmp_path / "in.deck").write_text(
         "atom_style sphere\nunits si\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
