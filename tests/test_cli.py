@@ -1,6 +1,7 @@
 """The pyliggghts command line: liggghts' flags, exit status, error lines, packaging."""
 
 import os
+import platform
 import subprocess
 import sys
 import zipfile
@@ -200,3 +201,36 @@ def test_command_line_keeps_scipy_cffi_and_meshio_out_of_start_up(tmp_path):
     # that reads no mesh)
     assert "cffi loaded: False" in proc.stdout and "CFFI-IMPORTED" not in proc.stderr
     assert "meshio loaded: False" in proc.stdout
+
+
+RETAINED = """
+import sys
+import numpy as np
+from pyliggghts.cli import _pin_mmap_threshold
+
+def rss_mb():
+    with open("/proc/self/status") as fh:
+        return next(int(line.split()[1]) for line in fh if line.startswith("VmRSS")) / 1024
+
+if sys.argv[1] == "pinned":
+    _pin_mmap_threshold()
+a = np.ones((24 << 20) // 8)  # freeing it raises glibc's threshold to 24 MB (its limit is 32)
+del a
+before = rss_mb()
+b = np.ones((16 << 20) // 8)
+del b
+print(rss_mb() - before)
+"""
+
+
+@pytest.mark.skipif(platform.libc_ver()[0] != "glibc", reason="glibc's malloc")
+def test_command_line_returns_freed_arrays_to_the_system():
+    # a 16 MB array freed after a 24 MB one: with glibc's moving threshold it came from the heap
+    # and stays resident; with the threshold pinned it is unmapped when freed
+    def retained(mode):
+        proc = subprocess.run([sys.executable, "-c", RETAINED, mode], capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 0, proc.stderr
+        return float(proc.stdout)
+
+    assert retained("moving") > 12.0
+    assert retained("pinned") < 4.0
