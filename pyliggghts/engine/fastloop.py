@@ -11,8 +11,8 @@ Every other deck uses the Python step (``Verlet.step``); both call the same kern
 order, so they give the same numbers to the last bit (tests/test_fastloop.py).
 
 The compiled ``advance`` returns early when a step needs a neighbour rebuild (which reallocates
-the list) or an atom went non-finite; Python rebuilds, completes that step with ``second_half``,
-and calls ``advance`` again.  Each step records the mesh's total force and torque, so that
+the list) or an atom went non-finite; Python rebuilds and calls ``advance`` again, which completes
+that step from its forces (``resume``).  Each step records the mesh's total force and torque, so that
 ``fix ave/time`` can sample them afterwards as if it had run at every step.
 """
 
@@ -121,7 +121,7 @@ def mesh_moved(nodes, last, dist):
 
 
 @njit(cache=True, nogil=True)
-def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check,
+def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, every, check,
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
             has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel, ops, grav,
             pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
@@ -131,30 +131,32 @@ def advance(nsteps, step, next_reneighbor, ago, xhold, skin, delay, every, check
             mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add, rec, rec0, runaway):
     """Up to ``nsteps`` whole steps.  Returns (status, steps done, step, next_reneighbor, ago).
 
-    With NEED_REBUILD the last step stopped after its first half; Python rebuilds and finishes it.
+    With NEED_REBUILD the last step stopped after its first half; Python rebuilds and calls again
+    with ``resume``, and the first step of that call starts at its forces.
     With RUNAWAY the last step stopped in its pre_force; ``runaway`` holds (worst, owner).
     """
     triggersq = 0.25 * skin * skin
     for k in range(nsteps):
-        step += 1
-        first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
-                   has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref)
-        rebuild = False
-        if step == next_reneighbor:
-            rebuild = True
-        else:
-            ago += 1
-            if ago >= delay and ago % every == 0:
-                if not check:
-                    rebuild = True
-                else:
-                    rebuild = max_displacement_exceeds(x, xhold, x.shape[0], triggersq)
-        if rebuild:
-            return NEED_REBUILD, k, step, next_reneighbor, ago
-        # pre_force: a mesh that moved half the skin asks for a rebuild on the next step
-        if has_mesh and mesh_moving and mesh_moved(nodes, nodes_last, 0.5 * skin):
-            if next_reneighbor < step or step + 1 < next_reneighbor:
-                next_reneighbor = step + 1
+        if k > 0 or not resume:
+            step += 1
+            first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
+                       has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref)
+            rebuild = False
+            if step == next_reneighbor:
+                rebuild = True
+            else:
+                ago += 1
+                if ago >= delay and ago % every == 0:
+                    if not check:
+                        rebuild = True
+                    else:
+                        rebuild = max_displacement_exceeds(x, xhold, x.shape[0], triggersq)
+            if rebuild:
+                return NEED_REBUILD, k, step, next_reneighbor, ago
+            # pre_force: a mesh that moved half the skin asks for a rebuild on the next step
+            if has_mesh and mesh_moving and mesh_moved(nodes, nodes_last, 0.5 * skin):
+                if next_reneighbor < step or step + 1 < next_reneighbor:
+                    next_reneighbor = step + 1
         worst, owner = second_half(
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
             has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel, ops, grav,
@@ -323,14 +325,6 @@ class FastRunner:
                 fix.mat, c.partner, c.keep, c.hist, m.f_tri, m.f_total, m.torque_total,
                 c.fix_mesh.reference_point, p.stress is not None and p.stress.mesh is m)
 
-    def _mesh_totals(self):
-        """(force, torque) the mesh wall felt in the last step (zeros without one)."""
-        p = self.plan
-        if p.mesh_wall is None:
-            return np.zeros(3), np.zeros(3)
-        m = p.mesh_wall[1].mesh
-        return m.f_total, m.torque_total
-
     def _pair_list(self):
         """(pi, pj, hist, work) of the pair style's current list."""
         pair = self.sim.pair
@@ -348,7 +342,7 @@ class FastRunner:
         return _stack([f.radius_add[:n] for f in self.plan.walls], (n if self.mc_on else 0,))
 
     def _mc(self):
-        """The multicontact arguments of ``advance`` and ``second_half`` after the mesh ones."""
+        """The multicontact arguments of ``advance`` after the mesh ones."""
         pair = self.sim.pair
         pair_add = pair.radius_add if pair is not None else np.zeros((0, 2))
         return (self.mc_on, self.mc_walls, *self.mc_args, pair_add)
@@ -391,59 +385,40 @@ class FastRunner:
             runaway = np.zeros(2)
             k0 = 0
             step0 = sim.ntimestep
+            resume = False
             while k0 < target:
                 a = sim.atoms
                 mesh = self._mesh_args()
                 if writer is not None:
                     writer.release()
                 status, k, step, nre, ago = advance(
-                    target - k0, sim.ntimestep, sim.next_reneighbor, integ.ago, integ.xhold, sim.neighbor_skin,
-                    sim.neigh_delay, sim.neigh_every, sim.neigh_check, a.x, a.v, a.omega, a.f, a.torque,
-                    a.radius, a.rmass, a.type, a.mask, self.nve_bits, sim.dt, thread_chunks(), self.has_pair,
-                    *self._pair_list(), self.pair_flags, self.pair_mat, self.char_vel,
+                    target - k0, resume, sim.ntimestep, sim.next_reneighbor, integ.ago, integ.xhold,
+                    sim.neighbor_skin, sim.neigh_delay, sim.neigh_every, sim.neigh_check, a.x, a.v, a.omega, a.f,
+                    a.torque, a.radius, a.rmass, a.type, a.mask, self.nve_bits, sim.dt, thread_chunks(),
+                    self.has_pair, *self._pair_list(), self.pair_flags, self.pair_mat, self.char_vel,
                     self.ops, self.grav, self.pw_kind, self.pw_axis, self.pw_param, self.pw_type, self.pw_bit,
                     self.pw_flags, self.pw_mat, pw_hist, *self._pw_near(), *mesh, self.pair_close, self.wall_close,
                     *self._mc(), pw_add, self._mesh_add(), rec, k0, runaway)
                 if writer is not None:
                     writer.hold()
                 sim.ntimestep, sim.next_reneighbor, integ.ago = step, nre, ago
+                k0 += k
                 if status == RUNAWAY:
-                    k0 += k
                     self._store_wall_hist(pw_hist, pw_add)
                     self._replay(rec[:k0], step0)
                     runaway_error(sim, runaway[0], int(runaway[1]))
                 if status == NON_FINITE:
-                    k0 += k
                     self._store_wall_hist(pw_hist, pw_add)
                     self._replay(rec[:k0], step0)
                     sim.stability_check(integ)
                 if status == DONE:
-                    k0 += k
                     break
-                # the step stopped before its forces: rebuild, then finish it here
-                k0 += k
+                # the step stopped before its forces: rebuild; the next call finishes it
                 self._store_wall_hist(pw_hist, pw_add)
                 integ.rebuild_neighbors()
                 pw_hist = self._pw_hist()
                 pw_add = self._pw_add()
-                a = sim.atoms
-                mesh = self._mesh_args()
-                m = mesh
-                worst, owner = second_half(
-                    a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask, self.nve_bits,
-                    sim.dt, thread_chunks(), self.has_pair, *self._pair_list(),
-                    self.pair_flags, self.pair_mat, self.char_vel, self.ops, self.grav, self.pw_kind,
-                    self.pw_axis, self.pw_param, self.pw_type, self.pw_bit, self.pw_flags, self.pw_mat,
-                    pw_hist, *self._pw_near(), m[0], m[4], m[6], *m[7:], self.pair_close, self.wall_close, *self._mc(),
-                    pw_add, self._mesh_add())
-                if owner >= 0 and not worst < 1.0:
-                    self._store_wall_hist(pw_hist, pw_add)
-                    self._replay(rec[:k0], step0)
-                    runaway_error(sim, worst, owner)
-                if self.rec_width:
-                    rec[k0, :3], rec[k0, 3:] = self._mesh_totals()
-                k0 += 1
-                sim.stability_check(integ)
+                resume = True
             self._store_wall_hist(pw_hist, pw_add)
             self._replay(rec[:k0], step0)
             done += k0
