@@ -167,7 +167,7 @@ def main(argv=None):
     return run(opts)
 
 
-def _load_numba_without_scipy():
+def _load_numba_without_scipy_or_cffi():
     """Import numba's array functions and its cffi typing with SciPy and cffi out of sight, when
     numba is not loaded yet.
 
@@ -191,22 +191,25 @@ def _load_numba_without_scipy():
 
 
 def _pin_mmap_threshold():
-    """Keep glibc's mmap threshold at its initial 128 KiB.
+    """Keep glibc's mmap threshold at 1 MiB.
 
     glibc raises the threshold to the size of each large block freed, up to 32 MB; numpy's
     arrays of that size then come from the heap, whose freed pages stay resident between the
-    pieces still in use: box_100000's peak grew from 254 to 289 MB that way, in 2 000 steps.
+    pieces still in use: box_100000's peak grew from 222 to 289 MB that way, in 2 000 steps.
+    Blocks below 1 MiB stay on the heap: the multicontact sums allocate a few of 0.1-0.5 MB at
+    every step, and mapping them afresh each time (glibc's initial 128 KiB) cost the multicontact
+    tutorial a fifth of its time.
     """
     try:
         libc = ctypes.CDLL("libc.so.6")
-        libc.mallopt(-3, 128 * 1024)  # M_MMAP_THRESHOLD
+        libc.mallopt(-3, 1024 * 1024)  # M_MMAP_THRESHOLD
     except (OSError, AttributeError):
         pass  # not glibc
 
 
 def run(opts):
     _pin_mmap_threshold()
-    _load_numba_without_scipy()
+    _load_numba_without_scipy_or_cffi()
     from .deck.interpreter import BANNER, Interpreter
 
     interp = None

@@ -229,7 +229,7 @@ class PairList:
         hist = np.zeros((pi.shape[0], self.hist.shape[1]))
         # keys come out sorted when tags grow with the index (the usual case), where the stable
         # sort is a single pass; the order is kept for the next rebuild's transfer
-        order = np.argsort(keys, kind="stable")
+        order = np.argsort(keys, kind="stable") if self.dnum > 0 else self.order[:0]
         if self.dnum > 0 and self.keys.shape[0] > 0:
             transfer_history(self.keys, self.order, self.hist, keys, order, overlaps(x, r, pi, pj, factor, extra),
                              hist)
