@@ -191,18 +191,21 @@ def _load_numba_without_scipy_or_cffi():
 
 
 def _pin_mmap_threshold():
-    """Keep glibc's mmap threshold at 1 MiB.
+    """Keep glibc's mmap threshold at 1 MiB and its trim threshold at 4 MiB.
 
-    glibc raises the threshold to the size of each large block freed, up to 32 MB; numpy's
+    glibc raises the mmap threshold to the size of each large block freed, up to 32 MB; numpy's
     arrays of that size then come from the heap, whose freed pages stay resident between the
     pieces still in use: box_100000's peak grew from 222 to 289 MB that way, in 2 000 steps.
     Blocks below 1 MiB stay on the heap: the multicontact sums allocate a few of 0.1-0.5 MB at
     every step, and mapping them afresh each time (glibc's initial 128 KiB) cost the multicontact
-    tutorial a fifth of its time.
+    tutorial a fifth of its time.  A pinned mmap threshold also pins the trim threshold, at
+    128 KiB: the heap then shrank and grew again at every step of that deck (2 s of system time in
+    8 000 steps); 4 MiB of free heap are kept instead.
     """
     try:
         libc = ctypes.CDLL("libc.so.6")
         libc.mallopt(-3, 1024 * 1024)  # M_MMAP_THRESHOLD
+        libc.mallopt(-1, 4 * 1024 * 1024)  # M_TRIM_THRESHOLD
     except (OSError, AttributeError):
         pass  # not glibc
 
