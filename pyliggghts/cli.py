@@ -195,7 +195,7 @@ def _pin_mmap_threshold():
 
     glibc raises the mmap threshold to the size of each large block freed, up to 32 MB; numpy's
     arrays of that size then come from the heap, whose freed pages stay resident between the
-    pieces still in use: box_100000's peak grew from 222 to 289 MB that way, in 2 000 steps.
+    pieces still in use: box_100000's peak is 289 MB that way, 225 MB with these settings (2 000 steps).
     Blocks below 1 MiB stay on the heap: the multicontact sums allocate a few of 0.1-0.5 MB at
     every step, and mapping them afresh each time (glibc's initial 128 KiB) cost the multicontact
     tutorial a fifth of its time.  A pinned mmap threshold also pins the trim threshold, at
