@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from pyliggghts.engine.trimesh import surface_properties
-from pyliggghts.engine.wall_mesh import LARGE, mesh_candidates, resolve_tri_sphere
+from pyliggghts.engine.wall_mesh import LARGE, mesh_candidates, resolve_tri_sphere, triangle
 
 
 def closest_point_on_triangle(p, a, b, c):
@@ -42,7 +42,7 @@ def test_resolution_finds_the_closest_point_of_every_triangle(triangles):
     for t in range(len(nodes)):
         for p in rng.normal(size=(40, 3)) * 1.5:
             gap, dx, dy, dz, b0, b1, b2, face = resolve_tri_sphere(
-                nodes, ev, el, normal, rbound, obtuse, active, active, t, p[0], p[1], p[2], r)
+                triangle(nodes, ev, el, normal, rbound, obtuse, active, active, t), p[0], p[1], p[2], r)
             y = closest_point_on_triangle(p, *nodes[t])
             assert gap == pytest.approx(np.linalg.norm(p - y) - r, abs=1e-9)
             assert np.allclose(p + [dx, dy, dz], y, atol=1e-9)
@@ -56,7 +56,7 @@ def test_inactive_edges_and_corners_take_no_contact(triangles):
     for t in range(len(nodes)):
         for p in rng.normal(size=(40, 3)) * 1.5:
             gap, *_rest, face = resolve_tri_sphere(
-                nodes, ev, el, normal, rbound, obtuse, inactive, inactive, t, p[0], p[1], p[2], 0.0)
+                triangle(nodes, ev, el, normal, rbound, obtuse, inactive, inactive, t), p[0], p[1], p[2], 0.0)
             assert face or gap >= LARGE / 2
 
 
@@ -72,7 +72,7 @@ def test_candidates_are_every_atom_within_the_skin_of_a_triangle(triangles):
     active = np.ones((len(nodes), 3), dtype=np.bool_)
     for t in range(len(nodes)):
         want = [i for i in range(n)
-                if resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, active, active, t,
+                if resolve_tri_sphere(triangle(nodes, ev, el, normal, rbound, obtuse, active, active, t),
                                       x[i, 0], x[i, 1], x[i, 2], radius[i])[0] <= skin]
         assert list(idx[ptr[t]:ptr[t + 1]]) == want
     assert len(idx) > 50

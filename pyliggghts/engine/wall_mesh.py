@@ -96,27 +96,50 @@ def _corner(px, py, pz, n0x, n0y, n0z, n1x, n1y, n1z, n2x, n2y, n2z, e0x, e0y, e
     return d, dx, dy, dz, 1.0, 0.0, 0.0
 
 
-@njit(cache=True, inline="always")
-def resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ca, t, px, py, pz, r):
-    """Gap between sphere (p, r) and triangle t, the vector from the centre to the closest point,
-    barycentric weights of that point, and whether it lies on the face (bary sign 7)."""
-    a0 = px - nodes[t, 0, 0]
-    a1 = py - nodes[t, 0, 1]
-    a2 = pz - nodes[t, 0, 2]
-    a = a0 * ev[t, 0, 0] + a1 * ev[t, 0, 1] + a2 * ev[t, 0, 2]
-    bb = a0 * ev[t, 2, 0] + a1 * ev[t, 2, 1] + a2 * ev[t, 2, 2]
-    c = ev[t, 0, 0] * ev[t, 2, 0] + ev[t, 0, 1] * ev[t, 2, 1] + ev[t, 0, 2] * ev[t, 2, 2]
+@njit(cache=True)
+def triangle(nodes, ev, el, normal, rbound, obtuse, ea, ca, t):
+    """Triangle t as one tuple of numbers, for ``resolve_tri_sphere``: (nodes, unit edge vectors,
+    edge lengths, normal, bounding radius, obtuse-angle node, active edges, active corners).
+
+    Taken once per triangle by the loops that resolve its candidates: a tuple is passed by value,
+    where each array argument of a helper costs a reference count taken and dropped per call
+    (eight of them made a resolution cost ~140 ns instead of ~40)."""
+    return (((nodes[t, 0, 0], nodes[t, 0, 1], nodes[t, 0, 2]),
+             (nodes[t, 1, 0], nodes[t, 1, 1], nodes[t, 1, 2]),
+             (nodes[t, 2, 0], nodes[t, 2, 1], nodes[t, 2, 2])),
+            ((ev[t, 0, 0], ev[t, 0, 1], ev[t, 0, 2]),
+             (ev[t, 1, 0], ev[t, 1, 1], ev[t, 1, 2]),
+             (ev[t, 2, 0], ev[t, 2, 1], ev[t, 2, 2])),
+            (el[t, 0], el[t, 1], el[t, 2]),
+            (normal[t, 0], normal[t, 1], normal[t, 2]),
+            rbound[t], obtuse[t],
+            (ea[t, 0], ea[t, 1], ea[t, 2]),
+            (ca[t, 0], ca[t, 1], ca[t, 2]))
+
+
+@njit(cache=True)
+def resolve_tri_sphere(tri, px, py, pz, r):
+    """Gap between sphere (p, r) and the triangle ``tri`` (see ``triangle``), the vector from the
+    centre to the closest point, barycentric weights of that point, and whether it lies on the
+    face (bary sign 7)."""
+    nd, ev, el, normal, rbound, obtuse, ea, ca = tri
+    a0 = px - nd[0][0]
+    a1 = py - nd[0][1]
+    a2 = pz - nd[0][2]
+    a = a0 * ev[0][0] + a1 * ev[0][1] + a2 * ev[0][2]
+    bb = a0 * ev[2][0] + a1 * ev[2][1] + a2 * ev[2][2]
+    c = ev[0][0] * ev[2][0] + ev[0][1] * ev[2][1] + ev[0][2] * ev[2][2]
     one_min_csqr = 1.0 - c * c
-    b1 = (a - bb * c) / (el[t, 0] * one_min_csqr)
-    b2 = (a * c - bb) / (el[t, 2] * one_min_csqr)
+    b1 = (a - bb * c) / (el[0] * one_min_csqr)
+    b2 = (a * c - bb) / (el[2] * one_min_csqr)
     b0 = 1.0 - b1 - b2
-    tol = -1e-8 / (2.0 * rbound[t])
+    tol = -1e-8 / (2.0 * rbound)
     sign = int(b0 > tol) + 2 * int(b1 > tol) + 4 * int(b2 > tol)
     if sign == 7:
-        dnorm = normal[t, 0] * a0 + normal[t, 1] * a1 + normal[t, 2] * a2
-        cx = px - normal[t, 0] * dnorm
-        cy = py - normal[t, 1] * dnorm
-        cz = pz - normal[t, 2] * dnorm
+        dnorm = normal[0] * a0 + normal[1] * a1 + normal[2] * a2
+        cx = px - normal[0] * dnorm
+        cy = py - normal[1] * dnorm
+        cz = pz - normal[2] * dnorm
         d, dx, dy, dz = _dist(px, py, pz, cx, cy, cz)
         return d - r, dx, dy, dz, b0, b1, b2, True
     if sign == 0:
@@ -131,18 +154,17 @@ def resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ca, t, px, py,
         k = 2
     k1 = (k + 1) % 3
     k2 = (k + 2) % 3
+    nk, nk1, nk2 = nd[k], nd[k1], nd[k2]
+    ek, ek2 = ev[k], ev[k2]
     if sign == 3 or sign == 5 or sign == 6:
         d, dx, dy, dz, wk, wk1, wk2 = _edge(
-            px, py, pz, nodes[t, k, 0], nodes[t, k, 1], nodes[t, k, 2],
-            nodes[t, k1, 0], nodes[t, k1, 1], nodes[t, k1, 2], ev[t, k, 0], ev[t, k, 1], ev[t, k, 2],
-            el[t, k], ea[t, k], ca[t, k], ca[t, k1])
+            px, py, pz, nk[0], nk[1], nk[2], nk1[0], nk1[1], nk1[2], ek[0], ek[1], ek[2],
+            el[k], ea[k], ca[k], ca[k1])
     else:
         d, dx, dy, dz, wk, wk1, wk2 = _corner(
-            px, py, pz, nodes[t, k, 0], nodes[t, k, 1], nodes[t, k, 2],
-            nodes[t, k1, 0], nodes[t, k1, 1], nodes[t, k1, 2],
-            nodes[t, k2, 0], nodes[t, k2, 1], nodes[t, k2, 2], ev[t, k, 0], ev[t, k, 1], ev[t, k, 2],
-            ev[t, k2, 0], ev[t, k2, 1], ev[t, k2, 2], el[t, k], el[t, k2], ea[t, k], ea[t, k2],
-            ca[t, k], ca[t, k1], ca[t, k2], obtuse[t] == k)
+            px, py, pz, nk[0], nk[1], nk[2], nk1[0], nk1[1], nk1[2], nk2[0], nk2[1], nk2[2],
+            ek[0], ek[1], ek[2], ek2[0], ek2[1], ek2[2], el[k], el[k2], ea[k], ea[k2],
+            ca[k], ca[k1], ca[k2], obtuse == k)
     if k == 0:
         return d - r, dx, dy, dz, wk, wk1, wk2, False
     if k == 1:
@@ -223,9 +245,12 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
     rows = hist.reshape((hist.shape[0] * hist.shape[1], hist.shape[2]))
     shear = rows[:, MC_SHEAR:] if mc else rows[:, 0:]
     for t in range(nodes.shape[0]):
+        if cand_ptr[t] == cand_ptr[t + 1]:
+            continue
         n0x, n0y, n0z = nodes[t, 0, 0], nodes[t, 0, 1], nodes[t, 0, 2]
         nx, ny, nz = normal[t, 0], normal[t, 1], normal[t, 2]
         gx, gy, gz = _centroid(nodes, t)
+        tri = triangle(nodes, ev, el, normal, rbound, obtuse, ea, ca, t)
         for q in range(cand_ptr[t], cand_ptr[t + 1]):
             i = cand_idx[q]
             if (mask[i] & groupbit) == 0:
@@ -242,8 +267,7 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
                 continue
             if not mc:
                 s = _find_slot(partner, i, t)
-            gap, dx, dy, dz, b0, b1, b2, face = resolve_tri_sphere(
-                nodes, ev, el, normal, rbound, obtuse, ea, ca, t, x[i, 0], x[i, 1], x[i, 2], radi)
+            gap, dx, dy, dz, b0, b1, b2, face = resolve_tri_sphere(tri, x[i, 0], x[i, 1], x[i, 2], radi)
             touching = gap <= 0.0
             if not touching and not gap < within:
                 continue
@@ -359,6 +383,7 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
         n0x, n0y, n0z = nodes[t, 0, 0], nodes[t, 0, 1], nodes[t, 0, 2]
         nx, ny, nz = normal[t, 0], normal[t, 1], normal[t, 2]
         gx, gy, gz = _centroid(nodes, t)
+        tri = triangle(nodes, ev, el, normal, rbound, obtuse, ea, ea, t)
         for d in range(3):
             a = min(nodes[t, 0, d], nodes[t, 1, d], nodes[t, 2, d]) - rmax
             b = max(nodes[t, 0, d], nodes[t, 1, d], nodes[t, 2, d]) + rmax
@@ -378,8 +403,7 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
                                                 radius[i], within)
                                 or _clear_of_bound(x[i, 0], x[i, 1], x[i, 2], gx, gy, gz, rbound[t],
                                                    radius[i], within)):
-                            gap = resolve_tri_sphere(nodes, ev, el, normal, rbound, obtuse, ea, ea, t,
-                                                     x[i, 0], x[i, 1], x[i, 2], radius[i])[0]
+                            gap = resolve_tri_sphere(tri, x[i, 0], x[i, 1], x[i, 2], radius[i])[0]
                             if gap <= within:
                                 if nrow < row.shape[0]:
                                     row[nrow] = i
