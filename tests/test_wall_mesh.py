@@ -1,11 +1,18 @@
 """The sphere-triangle resolution of fix wall/gran mesh against an independent closest-point
 construction, and the candidate lists against a scan of every atom and triangle."""
 
+import importlib.util
+from pathlib import Path
+
 import numpy as np
 import pytest
 
+from pyliggghts import run_deck
+from pyliggghts.engine import trimesh
 from pyliggghts.engine.trimesh import surface_properties
 from pyliggghts.engine.wall_mesh import LARGE, mesh_candidates, resolve_tri_sphere, triangle
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def closest_point_on_triangle(p, a, b, c):
@@ -86,3 +93,38 @@ def test_triangles_beyond_the_atoms_have_no_candidates(triangles):
         far = nodes + np.array(shift)
         ptr, idx = mesh_candidates(far, ev, el, normal, rbound, obtuse, x, radius, 2, 0.05, np.zeros(2))
         assert len(idx) == 0 and ptr[-1] == 0
+
+
+def _make_scenes():
+    spec = importlib.util.spec_from_file_location("make_scenes", ROOT / "benchmarks" / "make_scenes.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_face_only_triangles_skip_no_contact(tmp_path, monkeypatch):
+    # spheres settling in a closed box whose faces are grids of coplanar triangles: most of its
+    # triangles take face contacts only, and the wall skips the resolution of a sphere beyond one
+    # of their edges; without that shortcut (all edge normals zero) every bit must be the same
+    scene = _make_scenes().make_mesh_box(tmp_path / "scenes", n=400, grid=6)
+    deck = scene / "in.mesh_box"
+    deck.write_text(deck.read_text().replace("nsteps index 2000", "nsteps index 1200"))
+    monkeypatch.chdir(scene)
+    (scene / "post").mkdir()
+
+    def run():
+        interp = run_deck(str(deck), screen=False)
+        wall = interp.sim.find_fix("walls").contacts[0]
+        a = interp.sim.atoms
+        return wall, a.x.copy(), a.v.copy(), a.omega.copy()
+
+    wall, *with_shortcut = run()
+    face_only = np.any(wall.mesh.face_out != 0.0, axis=(1, 2))
+    assert face_only.sum() > 0.8 * len(face_only)
+    touching = np.unique(wall.partner[wall.partner >= 0])
+    assert np.sum(face_only[touching]) > 20  # the floor's inner triangles carry the pile
+    monkeypatch.setattr(trimesh, "face_only_edge_normals", lambda ev, *_args: np.zeros_like(ev))
+    wall, *without = run()
+    assert not np.any(wall.mesh.face_out)
+    for a, b in zip(with_shortcut, without, strict=True):
+        np.testing.assert_array_equal(a, b)

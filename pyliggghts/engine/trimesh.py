@@ -33,6 +33,16 @@ def surface_properties(nodes):
     return edge_vec, edge_len, normal, rbound, obtuse, area
 
 
+def face_only_edge_normals(edge_vec, normal, edge_active, corner_active):
+    """Per triangle that takes face contacts only (no active edge or corner: the inside of a
+    flat patch), the unit normals of its edges in its plane, pointing out; zero rows for every
+    other triangle.  A sphere whose centre lies beyond one of those edges can touch such a
+    triangle nowhere, which spares the mesh wall most resolutions on a subdivided flat face."""
+    out = np.cross(edge_vec, normal[:, None, :])
+    out[edge_active.any(axis=1) | corner_active.any(axis=1)] = 0.0
+    return out
+
+
 def _node_keys(nodes, tol):
     scale = max(float(np.abs(nodes).max()), 1.0)
     return np.round(nodes / (tol * scale)).astype(np.int64)
@@ -186,9 +196,11 @@ class TriMesh:
         self.torque_total = np.zeros(3)
         self.nodes_last_rebuild = self.nodes.copy()
         self.moving = False
+        self.edge_active = self.corner_active = None
         self.refresh()
         (self.edge_active, self.corner_active,
          self.coplanar_ptr, self.coplanar_idx) = topology(self.nodes, self.normal, self.edge_vec)
+        self.face_out = face_only_edge_normals(self.edge_vec, self.normal, self.edge_active, self.corner_active)
 
     @property
     def ntri(self):
@@ -197,6 +209,9 @@ class TriMesh:
     def refresh(self):
         (self.edge_vec, self.edge_len, self.normal, self.rbound,
          self.obtuse, self.area) = surface_properties(self.nodes)
+        if self.edge_active is not None:
+            self.face_out = face_only_edge_normals(self.edge_vec, self.normal, self.edge_active,
+                                                   self.corner_active)
 
     def translate(self, dx):
         """Rigid translation: edge vectors and normals do not change."""

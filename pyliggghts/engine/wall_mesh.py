@@ -197,6 +197,21 @@ def _clear_of_bound(px, py, pz, cx, cy, cz, rb, r, within):
 
 
 @njit(cache=True)
+def _beyond_an_edge(px, py, pz, nd, out):
+    """Whether the centre lies beyond an edge of a face-only triangle (nodes ``nd``, in-plane
+    edge normals ``out``, zeros for any other triangle: never beyond) by more than the weights'
+    tolerance: LIGGGHTS' face test accepts a centre up to 1e-8 (length units) outside an edge,
+    the margin adds twice that and rounding."""
+    margin = 2e-8 + 1e-9 * (abs(px) + abs(py) + abs(pz))
+    beyond = False
+    for k in range(3):
+        o = out[k]
+        n = nd[k]
+        beyond |= (px - n[0]) * o[0] + (py - n[1]) * o[1] + (pz - n[2]) * o[2] > margin
+    return beyond
+
+
+@njit(cache=True)
 def _centroid(nodes, t):
     return ((nodes[t, 0, 0] + nodes[t, 1, 0] + nodes[t, 2, 0]) / 3.0,
             (nodes[t, 0, 1] + nodes[t, 1, 1] + nodes[t, 2, 1]) / 3.0,
@@ -223,7 +238,7 @@ def _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx):
 
 
 @njit(cache=True)
-def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, cp_ptr, cp_idx,
+def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
                       cand_ptr, cand_idx, sweep, x, v, omega, radius, rmass, atype, mask, groupbit,
                       f, torque, partner, keep, hist, flags, mat, char_vel, wall_type, dt,
                       update_history, f_tri, f_total, torque_total, p_ref, radius_add, close):
@@ -251,6 +266,9 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
         nx, ny, nz = normal[t, 0], normal[t, 1], normal[t, 2]
         gx, gy, gz = _centroid(nodes, t)
         tri = triangle(nodes, ev, el, normal, rbound, obtuse, ea, ca, t)
+        out = ((face_out[t, 0, 0], face_out[t, 0, 1], face_out[t, 0, 2]),
+               (face_out[t, 1, 0], face_out[t, 1, 1], face_out[t, 1, 2]),
+               (face_out[t, 2, 0], face_out[t, 2, 1], face_out[t, 2, 2]))
         for q in range(cand_ptr[t], cand_ptr[t + 1]):
             i = cand_idx[q]
             if (mask[i] & groupbit) == 0:
@@ -263,14 +281,15 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
                     radi += radius_add[i, s]
             within = radius[i] * close[0] + close[1]
             if (_clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz, radi, within)
-                    or _clear_of_bound(x[i, 0], x[i, 1], x[i, 2], gx, gy, gz, rbound[t], radi, within)):
+                    or _clear_of_bound(x[i, 0], x[i, 1], x[i, 2], gx, gy, gz, rbound[t], radi, within)
+                    or _beyond_an_edge(x[i, 0], x[i, 1], x[i, 2], tri[0], out)):
                 continue
-            if not mc:
-                s = _find_slot(partner, i, t)
             gap, dx, dy, dz, b0, b1, b2, face = resolve_tri_sphere(tri, x[i, 0], x[i, 1], x[i, 2], radi)
             touching = gap <= 0.0
             if not touching and not gap < within:
                 continue
+            if not mc:
+                s = _find_slot(partner, i, t)
             if s < 0:
                 if face and _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx):
                     continue
@@ -345,6 +364,28 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, c
 
 
 @njit(cache=True)
+def sweep_atoms(cand_idx, partner, n):
+    """The atoms a step of the mesh wall visits, in increasing order: every candidate of a
+    triangle and every atom still holding a slot; and the most candidates any one atom has."""
+    count = np.zeros(n, dtype=np.int64)
+    for q in range(cand_idx.shape[0]):
+        count[cand_idx[q]] += 1
+    sweep = np.empty(n, dtype=np.int64)
+    m = 0
+    most = 0
+    for i in range(n):
+        held = False
+        if i < partner.shape[0]:
+            for s in range(partner.shape[1]):
+                held |= partner[i, s] >= 0
+        if held or count[i] > 0:
+            sweep[m] = i
+            m += 1
+        most = max(most, count[i])
+    return sweep[:m], most
+
+
+@njit(cache=True)
 def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, close):
     """Per triangle, the atoms within reach + skin of it (all edges and corners counted); the
     reach is the radius plus the close range ``radius*close[0] + close[1]``.
@@ -371,7 +412,8 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
         for d in range(3):
             lo[d] = min(lo[d], x[i, d])
             hi[d] = max(hi[d], x[i, d])
-    cell = max(2.0 * rmax, (hi - lo).max() / 100.0, 1e-12)
+    # bins of the reach: a triangle's grown bounding box then covers little beyond itself
+    cell = max(rmax, (hi - lo).max() / 100.0, 1e-12)
     nb = np.empty(3, dtype=np.int64)
     for d in range(3):
         nb[d] = int((hi[d] - lo[d]) / cell) + 1

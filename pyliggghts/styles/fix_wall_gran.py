@@ -5,7 +5,7 @@ import numpy as np
 
 from ..engine import materials
 from ..engine.models.granular_args import parse_model_words
-from ..engine.wall_mesh import mesh_candidates, wall_mesh_compute
+from ..engine.wall_mesh import mesh_candidates, sweep_atoms, wall_mesh_compute
 from ..engine.wall_primitive import CYLINDER, MC_SHEAR, PLANE, near_atoms, wall_primitive_compute
 from ..registry import style
 from .base import Fix
@@ -197,13 +197,10 @@ class FixWallGran(Fix):
                                                      m.obtuse, a.x, a.radius, a.n, self.sim.neighbor_skin,
                                                      self.close)
             m.nodes_last_rebuild = m.nodes.copy()
-            held = np.flatnonzero((c.partner[:a.n] >= 0).any(axis=1))
-            c.sweep = np.union1d(c.cand_idx, held).astype(np.int64)
+            c.sweep, most = sweep_atoms(c.cand_idx, c.partner, a.n)
             # an atom can touch at most the triangles it is a candidate of: size the slots for that
-            if len(c.cand_idx):
-                most = int(np.bincount(c.cand_idx, minlength=a.n).max())
-                while c.partner.shape[1] < 2 * most:  # stale slots free only at step end
-                    c.grow_slots()
+            while c.partner.shape[1] < 2 * most:  # stale slots free only at step end
+                c.grow_slots()
 
     def setup(self):
         self.pre_neighbor()
@@ -226,7 +223,7 @@ class FixWallGran(Fix):
                 raise self.cmd.error(f"Fix mesh/surface (id {c.fix_mesh.id}): type {wall_type} is larger "
                                      f"than the number of atom types")
             bad = wall_mesh_compute(m.nodes, m.node_velocity, m.edge_vec, m.edge_len, m.normal, m.rbound,
-                                    m.obtuse, m.edge_active, m.corner_active, m.coplanar_ptr,
+                                    m.obtuse, m.edge_active, m.corner_active, m.face_out, m.coplanar_ptr,
                                     m.coplanar_idx, c.cand_ptr, c.cand_idx, c.sweep, a.x, a.v, a.omega, a.radius,
                                     a.rmass, a.type, a.mask, self.groupbit, a.f, a.torque, c.partner,
                                     c.keep, c.hist, self.flags, self.mat, self.char_vel, wall_type,
