@@ -75,7 +75,8 @@ def test_candidates_are_every_atom_within_the_skin_of_a_triangle(triangles):
     radius = rng.uniform(0.02, 0.08, n)
     skin = 0.05
     close = np.array([0.0, 0.0])
-    ptr, idx = mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, close)
+    no_face_only = np.zeros((len(nodes), 3, 3))
+    ptr, idx = mesh_candidates(nodes, ev, el, normal, rbound, obtuse, no_face_only, x, radius, n, skin, close)
     active = np.ones((len(nodes), 3), dtype=np.bool_)
     for t in range(len(nodes)):
         want = [i for i in range(n)
@@ -91,7 +92,8 @@ def test_triangles_beyond_the_atoms_have_no_candidates(triangles):
     radius = np.array([0.01, 0.01])
     for shift in ([50.0, 0, 0], [-50.0, 0, 0], [0, 50.0, 0], [0, 0, -50.0]):
         far = nodes + np.array(shift)
-        ptr, idx = mesh_candidates(far, ev, el, normal, rbound, obtuse, x, radius, 2, 0.05, np.zeros(2))
+        ptr, idx = mesh_candidates(far, ev, el, normal, rbound, obtuse, np.zeros((len(far), 3, 3)), x, radius, 2,
+                                   0.05, np.zeros(2))
         assert len(idx) == 0 and ptr[-1] == 0
 
 
@@ -128,3 +130,35 @@ def test_face_only_triangles_skip_no_contact(tmp_path, monkeypatch):
     assert not np.any(wall.mesh.face_out)
     for a, b in zip(with_shortcut, without, strict=True):
         np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("motion, turning", [("linear 0.0 0.0 0.01", False),
+                                             ("rotate origin 0.02 0.02 0.0 axis 0 0 1 period 5.0", True)])
+def test_only_a_translating_mesh_lists_candidates_with_the_face_only_shortcut(tmp_path, monkeypatch, motion,
+                                                                              turning):
+    # the shortcut's bound holds for translations (an edge moves as far as its nodes); a turning
+    # mesh lists every atom within the skin of each triangle, edges and corners counted
+    scene = _make_scenes().make_mesh_box(tmp_path / "scenes", n=200, grid=4)
+    deck = scene / "in.mesh_box"
+    text = deck.read_text().replace("nsteps index 2000", "nsteps index 50")
+    text = text.replace("fix         walls", f"fix         spin all move/mesh mesh box {motion}\nfix         walls")
+    deck.write_text(text)
+    monkeypatch.chdir(scene)
+    (scene / "post").mkdir()
+    sim = run_deck(str(deck), screen=False).sim
+    fix = sim.find_fix("walls")
+    wall = fix.contacts[0]
+    m, a = wall.mesh, sim.atoms
+    assert m.turning is turning
+    full = mesh_candidates(m.nodes, m.edge_vec, m.edge_len, m.normal, m.rbound, m.obtuse, np.zeros_like(m.face_out),
+                           a.x, a.radius, a.n, sim.neighbor_skin, fix.close)
+    listed = mesh_candidates(m.nodes, m.edge_vec, m.edge_len, m.normal, m.rbound, m.obtuse, m.face_out,
+                             a.x, a.radius, a.n, sim.neighbor_skin, fix.close)
+    assert len(listed[1]) < len(full[1])  # the shortcut has atoms to leave out here
+    fix.pre_neighbor()
+    got = (wall.cand_ptr, wall.cand_idx)
+    want = full if turning else listed
+    for g, w in zip(got, want, strict=True):
+        np.testing.assert_array_equal(g, w)
+    sim.find_fix("spin").unfix()
+    assert not m.turning

@@ -196,6 +196,7 @@ class TriMesh:
         self.torque_total = np.zeros(3)
         self.nodes_last_rebuild = self.nodes.copy()
         self.moving = False
+        self.turning = False  # moved by more than translations (fix move/mesh rotate)
         self.edge_active = self.corner_active = None
         self.refresh()
         (self.edge_active, self.corner_active,

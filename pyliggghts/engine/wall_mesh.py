@@ -197,18 +197,25 @@ def _clear_of_bound(px, py, pz, cx, cy, cz, rb, r, within):
 
 
 @njit(cache=True)
-def _beyond_an_edge(px, py, pz, nd, out):
+def _beyond_an_edge(px, py, pz, nd, out, by):
     """Whether the centre lies beyond an edge of a face-only triangle (nodes ``nd``, in-plane
-    edge normals ``out``, zeros for any other triangle: never beyond) by more than the weights'
-    tolerance: LIGGGHTS' face test accepts a centre up to 1e-8 (length units) outside an edge,
-    the margin adds twice that and rounding."""
-    margin = 2e-8 + 1e-9 * (abs(px) + abs(py) + abs(pz))
+    edge normals ``out``, zeros for any other triangle: never beyond) by more than ``by`` and the
+    weights' tolerance: LIGGGHTS' face test accepts a centre up to 1e-8 (length units) outside an
+    edge, the margin adds twice that and rounding."""
+    margin = by + 2e-8 + 1e-9 * (abs(px) + abs(py) + abs(pz) + by)
     beyond = False
     for k in range(3):
         o = out[k]
         n = nd[k]
         beyond |= (px - n[0]) * o[0] + (py - n[1]) * o[1] + (pz - n[2]) * o[2] > margin
     return beyond
+
+
+@njit(cache=True)
+def _edge_normals(face_out, t):
+    return ((face_out[t, 0, 0], face_out[t, 0, 1], face_out[t, 0, 2]),
+            (face_out[t, 1, 0], face_out[t, 1, 1], face_out[t, 1, 2]),
+            (face_out[t, 2, 0], face_out[t, 2, 1], face_out[t, 2, 2]))
 
 
 @njit(cache=True)
@@ -266,9 +273,7 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, f
         nx, ny, nz = normal[t, 0], normal[t, 1], normal[t, 2]
         gx, gy, gz = _centroid(nodes, t)
         tri = triangle(nodes, ev, el, normal, rbound, obtuse, ea, ca, t)
-        out = ((face_out[t, 0, 0], face_out[t, 0, 1], face_out[t, 0, 2]),
-               (face_out[t, 1, 0], face_out[t, 1, 1], face_out[t, 1, 2]),
-               (face_out[t, 2, 0], face_out[t, 2, 1], face_out[t, 2, 2]))
+        out = _edge_normals(face_out, t)
         for q in range(cand_ptr[t], cand_ptr[t + 1]):
             i = cand_idx[q]
             if (mask[i] & groupbit) == 0:
@@ -282,7 +287,7 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, f
             within = radius[i] * close[0] + close[1]
             if (_clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz, radi, within)
                     or _clear_of_bound(x[i, 0], x[i, 1], x[i, 2], gx, gy, gz, rbound[t], radi, within)
-                    or _beyond_an_edge(x[i, 0], x[i, 1], x[i, 2], tri[0], out)):
+                    or _beyond_an_edge(x[i, 0], x[i, 1], x[i, 2], tri[0], out, 0.0)):
                 continue
             gap, dx, dy, dz, b0, b1, b2, face = resolve_tri_sphere(tri, x[i, 0], x[i, 1], x[i, 2], radi)
             touching = gap <= 0.0
@@ -386,9 +391,13 @@ def sweep_atoms(cand_idx, partner, n):
 
 
 @njit(cache=True)
-def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, close):
+def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, face_out, x, radius, n, skin, close):
     """Per triangle, the atoms within reach + skin of it (all edges and corners counted); the
-    reach is the radius plus the close range ``radius*close[0] + close[1]``.
+    reach is the radius plus the close range ``radius*close[0] + close[1]``.  A triangle that
+    takes face contacts only (``face_out``, see ``_beyond_an_edge``) lists no atom whose centre
+    lies beyond one of its edges by more than the skin: with atom and mesh each moving less than
+    half the skin before the next rebuild, such an atom cannot reach its face (for a mesh that
+    only translates; a turning mesh passes zeros).
 
     Atoms are binned once; each triangle looks only at the bins its bounding box (grown by the
     largest reach) overlaps, so the cost grows with atoms plus triangles, not their product.
@@ -426,6 +435,7 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
         nx, ny, nz = normal[t, 0], normal[t, 1], normal[t, 2]
         gx, gy, gz = _centroid(nodes, t)
         tri = triangle(nodes, ev, el, normal, rbound, obtuse, ea, ea, t)
+        out = _edge_normals(face_out, t)
         for d in range(3):
             a = min(nodes[t, 0, d], nodes[t, 1, d], nodes[t, 2, d]) - rmax
             b = max(nodes[t, 0, d], nodes[t, 1, d], nodes[t, 2, d]) + rmax
@@ -444,7 +454,8 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, x, radius, n, skin, c
                         if not (_clear_of_plane(x[i, 0], x[i, 1], x[i, 2], n0x, n0y, n0z, nx, ny, nz,
                                                 radius[i], within)
                                 or _clear_of_bound(x[i, 0], x[i, 1], x[i, 2], gx, gy, gz, rbound[t],
-                                                   radius[i], within)):
+                                                   radius[i], within)
+                                or _beyond_an_edge(x[i, 0], x[i, 1], x[i, 2], tri[0], out, skin)):
                             gap = resolve_tri_sphere(tri, x[i, 0], x[i, 1], x[i, 2], radius[i])[0]
                             if gap <= within:
                                 if nrow < row.shape[0]:

@@ -44,6 +44,7 @@ class FixMoveMesh(Fix):
         movers = [f for f in sim.fixes if isinstance(f, FixMoveMesh) and f.mesh is self.mesh]
         self.first = not movers
         self.mesh.moving = True
+        self.mesh.turning = self.mesh.turning or self.kind == "rotate"
 
     def setup(self):
         if self.first:
@@ -71,3 +72,4 @@ class FixMoveMesh(Fix):
         self.mesh.node_velocity[:] = 0.0
         others = [f for f in self.sim.fixes if isinstance(f, FixMoveMesh) and f is not self and f.mesh is self.mesh]
         self.mesh.moving = bool(others)
+        self.mesh.turning = any(f.kind == "rotate" for f in others)

@@ -193,9 +193,10 @@ class FixWallGran(Fix):
             self.near = self._near_atoms()
         for c in self.contacts:
             m = c.mesh
+            face_out = m.face_out if not m.turning else np.zeros_like(m.face_out)
             c.cand_ptr, c.cand_idx = mesh_candidates(m.nodes, m.edge_vec, m.edge_len, m.normal, m.rbound,
-                                                     m.obtuse, a.x, a.radius, a.n, self.sim.neighbor_skin,
-                                                     self.close)
+                                                     m.obtuse, face_out, a.x, a.radius, a.n,
+                                                     self.sim.neighbor_skin, self.close)
             m.nodes_last_rebuild = m.nodes.copy()
             c.sweep, most = sweep_atoms(c.cand_idx, c.partner, a.n)
             # an atom can touch at most the triangles it is a candidate of: size the slots for that
