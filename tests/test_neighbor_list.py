@@ -35,6 +35,23 @@ def test_half_list_equals_brute_force(n, spread, factor, extra):
         assert len(want) > n // 10
 
 
+@pytest.mark.parametrize("numbering", ["through space", "reversed", "half of it"])
+def test_half_list_of_atoms_numbered_through_space_equals_brute_force(numbering):
+    # a lattice numbered layer by layer, as generated decks and sorted files number their atoms:
+    # most stencil rows then hold only lower-numbered atoms, and the list skips them
+    g = np.arange(9) * 0.0021
+    x = np.array([(a, b, c) for c in g for b in g for a in g]) + np.random.default_rng(5).normal(0, 2e-4, (729, 3))
+    if numbering == "reversed":
+        x = x[::-1].copy()
+    elif numbering == "half of it":
+        x = np.concatenate([x[::2], x[1::2]])
+    radius = np.full(len(x), 0.001)
+    pi, pj = build_half_list(x, radius, len(x), 0.0005, 1.0, 0.0)
+    want = brute_pairs(x, radius, 0.0005, 1.0, 0.0)
+    assert list(zip(pi.tolist(), pj.tolist(), strict=True)) == want
+    assert len(want) > 2 * len(x)
+
+
 def test_history_follows_its_pair_across_a_rebuild():
     rng = np.random.default_rng(3)
     old_keys = rng.choice(10_000, size=300, replace=False).astype(np.int64)

@@ -80,6 +80,15 @@ def build_half_list(x, radius, n, skin, factor, extra):
     for d in range(3):
         nbins[d] = int(extent[d] / cell) + 1
     order, bin_start, cell_of = bin_atoms(x, n, blo, cell, nbins)
+    nbx, nby, nbz = nbins[0], nbins[1], nbins[2]
+    # the highest atom index in each bin (its last entry, as a bin lists its atoms in index
+    # order), and the most atoms a bin holds
+    top = np.full(nbx * nby * nbz, -1, dtype=np.int64)
+    most = 0
+    for b in range(top.shape[0]):
+        if bin_start[b + 1] > bin_start[b]:
+            top[b] = order[bin_start[b + 1] - 1]
+            most = max(most, bin_start[b + 1] - bin_start[b])
     # positions and radii in bin order: each stencil row is read as one contiguous run
     xs = np.empty((n, 3))
     rs = np.empty(n)
@@ -94,37 +103,36 @@ def build_half_list(x, radius, n, skin, factor, extra):
     pi = np.empty(cap, dtype=np.int64)
     pj = np.empty(cap, dtype=np.int64)
     npair = 0
-    row = np.empty(64, dtype=np.int64)
+    row = np.empty(min(27 * most, n), dtype=np.int64)  # the most a stencil can hold
     for i in range(n):
         b = cell_of[i]
-        cx = b % nbins[0]
-        cy = (b // nbins[0]) % nbins[1]
-        cz = b // (nbins[0] * nbins[1])
+        cx = b % nbx
+        cy = (b // nbx) % nby
+        cz = b // (nbx * nby)
         x0 = max(cx - 1, 0)
-        x1 = min(cx + 1, nbins[0] - 1)
+        x1 = min(cx + 1, nbx - 1)
         xi0 = x[i, 0]
         xi1 = x[i, 1]
         xi2 = x[i, 2]
         ri = radius[i]
         z0 = max(cz - 1, 0)
-        z1 = min(cz + 1, nbins[2] - 1)
+        z1 = min(cz + 1, nbz - 1)
         y0 = max(cy - 1, 0)
-        y1 = min(cy + 1, nbins[1] - 1)
-        seen = 0
-        for z in range(z0, z1 + 1):
-            for y in range(y0, y1 + 1):
-                base = (z * nbins[1] + y) * nbins[0]
-                seen += bin_start[base + x1 + 1] - bin_start[base + x0]
-        if seen > row.shape[0]:
-            # (rare) more atoms in the stencil than the row holds; the row is replaced here, never
-            # inside the scan, where it would cost a reference count
-            row = np.empty(2 * seen, dtype=np.int64)
+        y1 = min(cy + 1, nby - 1)
         # every atom of the stencil is written to the row and kept (nrow advanced) only when it
         # is a partner: no branch in the scan, whose outcome is too irregular to predict
         nrow = 0
         for z in range(z0, z1 + 1):
             for y in range(y0, y1 + 1):
-                base = (z * nbins[1] + y) * nbins[0]
+                base = (z * nby + y) * nbx
+                # a row of bins whose atoms all precede i holds no partner (j > i): where the
+                # atoms are numbered through space, as a lattice or a sorted file numbers them,
+                # that is about half the stencil
+                last = top[base + x0]
+                for c in range(x0 + 1, x1 + 1):
+                    last = max(last, top[base + c])
+                if last <= i:
+                    continue
                 for k in range(bin_start[base + x0], bin_start[base + x1 + 1]):
                     j = order[k]
                     ddx = xi0 - xs[k, 0]
