@@ -1,13 +1,20 @@
 """One thread or two: the same output, bit for bit (the pair contacts and the multicontact sums
-run on the threads; the force sums and everything else run on one)."""
+run on the threads, and for a large system the passes over the atoms: integration, gravity,
+force clearing, the displacement and non-finite checks; the force sums run on one)."""
 
 import filecmp
+import importlib.util
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from conftest import copy_example
+
+from pyliggghts.engine.threads import PARALLEL_ATOMS
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.mark.parametrize("deck", ["in.hydrogel_default", "in.hydrogel_multicontact"])
@@ -26,3 +33,21 @@ def test_one_and_two_threads_write_identical_files(tmp_path, deck):
     assert any(n.startswith("piston_force") for n in names)
     for name in names:
         assert filecmp.cmp(outs[0] / name, outs[1] / name, shallow=False), name
+
+
+def test_a_large_box_on_one_and_two_threads_ends_in_the_same_state(tmp_path):
+    # enough spheres for the passes over the atoms to be cut among the threads
+    spec = importlib.util.spec_from_file_location("make_scenes", ROOT / "benchmarks" / "make_scenes.py")
+    scenes = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(scenes)
+    n = PARALLEL_ATOMS + 1000
+    dumps = []
+    for threads in (1, 2):
+        work = scenes.make_box(n, tmp_path / f"t{threads}")
+        (work / "post").mkdir()
+        env = dict(os.environ, NUMBA_NUM_THREADS=str(threads))
+        subprocess.run([sys.executable, "-m", "pyliggghts", "-in", "in.box", "-var", "nsteps", "300", "-log", "none",
+                        "-screen", "none"], cwd=work, env=env, check=True)
+        dumps.append(work / "post" / "final.dump")
+    assert filecmp.cmp(*dumps, shallow=False)
+    assert len(dumps[0].read_text().splitlines()) == 2 * (n + 9)  # steps 0 and 300

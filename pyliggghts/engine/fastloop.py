@@ -19,12 +19,12 @@ that step from its forces (``resume``).  Each step records the mesh's total forc
 import numpy as np
 from numba import njit
 
-from .integrate import add_gravity, nve_sphere_final, nve_sphere_initial
+from .integrate import add_gravity, clear_forces, nve_sphere_final, nve_sphere_initial
 from .multicontact_lists import TO_MESH, TO_PRIMITIVE, multicontact_update, runaway_error
 from .neighbor import max_displacement_exceeds
 from .pair_contact import pair_gran_compute
 from .stability import first_non_finite
-from .threads import thread_chunks
+from .threads import atom_chunks, thread_chunks
 from .wall_mesh import wall_mesh_compute
 from .wall_primitive import wall_primitive_compute
 
@@ -35,10 +35,10 @@ DONE, NEED_REBUILD, NON_FINITE, RUNAWAY = 0, 1, 2, 3
 
 @njit(cache=True)
 def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
-               has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref):
+               has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref, chunks):
     """initial_integrate of every integrator and of the mesh motion."""
     for b in nve_bits:
-        nve_sphere_initial(x, v, omega, f, torque, radius, rmass, mask, b, dt, 0.5 * dt)
+        nve_sphere_initial(x, v, omega, f, torque, radius, rmass, mask, b, dt, 0.5 * dt, chunks)
     if has_mesh and mesh_first_mover >= 0:
         if mesh_first_mover == 1:
             node_vel[:, :, :] = 0.0
@@ -76,8 +76,8 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
             m_add.reshape((1, m_add.shape[0], m_add.shape[1])), chunks)
         if owner >= 0 and not worst < 1.0:
             return worst, owner
-    f[:, :] = 0.0
-    torque[:, :] = 0.0
+    ac = atom_chunks(chunks, x.shape[0])
+    clear_forces(f, torque, ac)
     if has_mesh and mesh_stress:
         f_tri[:, :] = 0.0
         f_total[:] = 0.0
@@ -89,7 +89,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         kind = ops[k, 0]
         w = ops[k, 1]
         if kind == OP_GRAVITY:
-            add_gravity(f, rmass, mask, np.int64(grav[w, 0]), grav[w, 1], grav[w, 2], grav[w, 3])
+            add_gravity(f, rmass, mask, np.int64(grav[w, 0]), grav[w, 1], grav[w, 2], grav[w, 3], ac)
         elif kind == OP_PRIMITIVE:
             wall_primitive_compute(pw_kind[w], pw_axis[w], pw_param[w], x, v, omega, radius, rmass, atype,
                                    mask, pw_bit[w], f, torque, pw_hist[w], pw_flags[w], pw_mat[w],
@@ -103,7 +103,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
             if bad >= 0:
                 raise RuntimeError("mesh contact slots overflowed")
     for b in nve_bits:
-        nve_sphere_final(v, omega, f, torque, radius, rmass, mask, b, 0.5 * dt)
+        nve_sphere_final(v, omega, f, torque, radius, rmass, mask, b, 0.5 * dt, ac)
     return worst, owner
 
 
@@ -136,11 +136,12 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
     With RUNAWAY the last step stopped in its pre_force; ``runaway`` holds (worst, owner).
     """
     triggersq = 0.25 * skin * skin
+    ac = atom_chunks(chunks, x.shape[0])
     for k in range(nsteps):
         if k > 0 or not resume:
             step += 1
             first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
-                       has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref)
+                       has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref, ac)
             rebuild = False
             if step == next_reneighbor:
                 rebuild = True
@@ -150,7 +151,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
                     if not check:
                         rebuild = True
                     else:
-                        rebuild = max_displacement_exceeds(x, xhold, x.shape[0], triggersq)
+                        rebuild = max_displacement_exceeds(x, xhold, x.shape[0], triggersq, ac)
             if rebuild:
                 return NEED_REBUILD, k, step, next_reneighbor, ago
             # pre_force: a mesh that moved half the skin asks for a rebuild on the next step
@@ -173,7 +174,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
             for d in range(3):
                 rec[rec0 + k, d] = f_total[d]
                 rec[rec0 + k, 3 + d] = torque_total[d]
-        if first_non_finite(x, v, f) >= 0:
+        if first_non_finite(x, v, f, ac) >= 0:
             return NON_FINITE, k + 1, step, next_reneighbor, ago
     return DONE, nsteps, step, next_reneighbor, ago
 

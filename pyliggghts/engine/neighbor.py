@@ -8,7 +8,9 @@ it still overlaps, exactly as LIGGGHTS' contact history does.
 """
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
+
+from .threads import chunk_bounds
 
 
 @njit(cache=True)
@@ -208,14 +210,31 @@ def overlaps(x, radius, pi, pj, factor, extra):
 
 
 @njit(cache=True)
-def max_displacement_exceeds(x, xhold, n, triggersq):
-    for i in range(n):
+def _moved_rows(x, xhold, lo, hi, triggersq):
+    for i in range(lo, hi):
         dx = x[i, 0] - xhold[i, 0]
         dy = x[i, 1] - xhold[i, 1]
         dz = x[i, 2] - xhold[i, 2]
         if dx * dx + dy * dy + dz * dz > triggersq:
             return True
     return False
+
+
+@njit(cache=True, parallel=True)
+def _moved_chunks(x, xhold, n, triggersq, chunks):
+    moved = np.zeros(chunks, dtype=np.bool_)
+    for c in prange(chunks):
+        lo, hi = chunk_bounds(n, chunks, c)
+        moved[c] = _moved_rows(x, xhold, lo, hi, triggersq)
+    return moved.any()
+
+
+@njit(cache=True)
+def max_displacement_exceeds(x, xhold, n, triggersq, chunks=1):
+    """Whether an atom moved farther than sqrt(triggersq) since ``xhold`` (neigh_modify check)."""
+    if chunks > 1:
+        return _moved_chunks(x, xhold, n, triggersq, chunks)
+    return _moved_rows(x, xhold, 0, n, triggersq)
 
 
 class PairList:

@@ -17,3 +17,14 @@ def chunk_bounds(n, chunks, c):
     """Items lo..hi-1 of chunk c when n items are cut into ``chunks`` contiguous parts."""
     size = (n + chunks - 1) // chunks
     return c * size, min(n, (c + 1) * size)
+
+
+# below this many atoms a whole-array pass costs less than the few microseconds a parallel
+# region takes to start and join (and the start waits for the interpreter lock, see above)
+PARALLEL_ATOMS = 8192
+
+
+@njit(cache=True)
+def atom_chunks(chunks, n):
+    """The parts a pass over n atoms is cut into: ``chunks`` for a large system, else 1."""
+    return chunks if n >= PARALLEL_ATOMS else 1
