@@ -103,7 +103,7 @@ def triangle(nodes, ev, el, normal, rbound, obtuse, ea, ca, t):
 
     Taken once per triangle by the loops that resolve its candidates: a tuple is passed by value,
     where each array argument of a helper costs a reference count taken and dropped per call
-    (eight of them made a resolution cost ~140 ns instead of ~40)."""
+    (eight of them made a resolution cost ~140 ns instead of ~67)."""
     return (((nodes[t, 0, 0], nodes[t, 0, 1], nodes[t, 0, 2]),
              (nodes[t, 1, 0], nodes[t, 1, 1], nodes[t, 1, 2]),
              (nodes[t, 2, 0], nodes[t, 2, 1], nodes[t, 2, 2])),
@@ -251,7 +251,8 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, f
                       update_history, f_tri, f_total, torque_total, p_ref, radius_add, close):
     """Forces of one mesh on the atoms listed per triangle in ``cand_ptr``/``cand_idx``; ``sweep``
     lists every atom that may hold a slot (the candidates and the atoms left with a slot when
-    they stopped being candidates).
+    they stopped being candidates).  A sphere beyond an edge of a face-only triangle
+    (``face_out``, see ``_beyond_an_edge``) is not resolved against it: it cannot touch it.
 
     Returns -1 on success, or the index of an atom that needed more contact slots than
     ``partner`` has.  ``close = (factor, extra)``: a triangle within ``r*factor + extra`` of the
