@@ -57,7 +57,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
                 ops, grav,
                 pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
                 has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
-                cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
+                cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_used, m_hist,
                 f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
                 mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add):
     """pre_force (multicontact), forces, walls in deck order, final_integrate.
@@ -98,7 +98,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         else:
             bad = wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
                                     cand_ptr, cand_idx, sweep, x, v, omega, radius, rmass, atype, mask, m_bit,
-                                    f, torque, partner, keep, m_hist, m_flags, m_mat, char_vel, m_type, dt,
+                                    f, torque, partner, keep, m_used, m_hist, m_flags, m_mat, char_vel, m_type, dt,
                                     True, f_tri, f_total, torque_total, p_ref, m_add, wall_close)
             if bad >= 0:
                 raise RuntimeError("mesh contact slots overflowed")
@@ -127,7 +127,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
             pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
             has_mesh, mesh_first_mover, mesh_vel, mesh_moving, nodes, nodes_last, node_vel, ev, el, normal,
             rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx, cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat,
-            partner, keep, m_hist, f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
+            partner, keep, m_used, m_hist, f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
             mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add, rec, rec0, runaway):
     """Up to ``nsteps`` whole steps.  Returns (status, steps done, step, next_reneighbor, ago).
 
@@ -163,7 +163,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
             has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel, ops, grav,
             pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
             has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
-            cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_hist,
+            cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_used, m_hist,
             f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
             mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add)
         if owner >= 0 and not worst < 1.0:
@@ -314,7 +314,8 @@ class FastRunner:
                     np.zeros(0), np.zeros(0, np.int64), zi, zi, z3, np.zeros(1, np.int64), np.zeros(0, np.int64),
                     np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64), 0, 1, np.zeros(5, np.int64),
                     np.zeros((5, 1, 1)), np.zeros((0, 1), np.int64), np.zeros((0, 1), np.bool_),
-                    np.zeros((0, 1, 1)), np.zeros((0, 3)), np.zeros(3), np.zeros(3), np.zeros(3), False)
+                    np.zeros(0, np.int64), np.zeros((0, 1, 1)), np.zeros((0, 3)), np.zeros(3), np.zeros(3), np.zeros(3),
+                    False)
         fix, c = p.mesh_wall
         m = c.mesh
         mover = p.mover
@@ -323,7 +324,7 @@ class FastRunner:
         return (True, first, vel, m.moving, m.nodes, m.nodes_last_rebuild, m.node_velocity, m.edge_vec,
                 m.edge_len, m.normal, m.rbound, m.obtuse, m.edge_active, m.corner_active, m.face_out, m.coplanar_ptr,
                 m.coplanar_idx, c.cand_ptr, c.cand_idx, c.sweep, fix.groupbit, c.fix_mesh.atom_type_wall, fix.flags,
-                fix.mat, c.partner, c.keep, c.hist, m.f_tri, m.f_total, m.torque_total,
+                fix.mat, c.partner, c.keep, c.used, c.hist, m.f_tri, m.f_total, m.torque_total,
                 c.fix_mesh.reference_point, p.stress is not None and p.stress.mesh is m)
 
     def _pair_list(self):

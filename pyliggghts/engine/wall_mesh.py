@@ -226,16 +226,16 @@ def _centroid(nodes, t):
 
 
 @njit(cache=True)
-def _find_slot(partner, i, t):
-    for s in range(partner.shape[1]):
+def _find_slot(partner, i, t, used):
+    for s in range(used):
         if partner[i, s] == t:
             return s
     return -1
 
 
 @njit(cache=True)
-def _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx):
-    for s in range(partner.shape[1]):
+def _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx, used):
+    for s in range(used):
         o = partner[i, s]
         if o >= 0 and o != t and keep[i, s]:
             for q in range(cp_ptr[t], cp_ptr[t + 1]):
@@ -247,23 +247,26 @@ def _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx):
 @njit(cache=True)
 def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
                       cand_ptr, cand_idx, sweep, x, v, omega, radius, rmass, atype, mask, groupbit,
-                      f, torque, partner, keep, hist, flags, mat, char_vel, wall_type, dt,
+                      f, torque, partner, keep, used, hist, flags, mat, char_vel, wall_type, dt,
                       update_history, f_tri, f_total, torque_total, p_ref, radius_add, close):
     """Forces of one mesh on the atoms listed per triangle in ``cand_ptr``/``cand_idx``; ``sweep``
     lists every atom that may hold a slot (the candidates and the atoms left with a slot when
     they stopped being candidates).  A sphere beyond an edge of a face-only triangle
     (``face_out``, see ``_beyond_an_edge``) is not resolved against it: it cannot touch it.
 
-    Returns -1 on success, or the index of an atom that needed more contact slots than
-    ``partner`` has.  ``close = (factor, extra)``: a triangle within ``r*factor + extra`` of the
-    atom keeps its slot without a force (its shear released).  ``radius_add[i, s]``, when it has
+    ``used[i]`` is one past atom i's last slot in use (its slots from there on are free and
+    unmarked), so that looking a slot up reads only those.  Returns -1 on success, or the index
+    of an atom that needed more contact slots than ``partner`` has.  ``close = (factor,
+    extra)``: a triangle within ``r*factor + extra`` of the atom keeps its slot without a force
+    (its shear released).  ``radius_add[i, s]``, when it has
     rows, switches on ``surface multicontact``: atom i is enlarged by it for the contact in slot s,
     and the step's record goes into ``hist[i, s, 0:4]``.
     """
     nslot = partner.shape[1]
     mc = radius_add.shape[0] > 0
     for i in sweep:
-        keep[i, :] = False
+        for s in range(used[i]):
+            keep[i, s] = False
     # one row per (atom, slot), the shear columns a view: both taken once, outside the loops
     rows = hist.reshape((hist.shape[0] * hist.shape[1], hist.shape[2]))
     shear = rows[:, MC_SHEAR:] if mc else rows[:, 0:]
@@ -282,7 +285,7 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, f
             radi = radius[i]
             s = -1
             if mc:
-                s = _find_slot(partner, i, t)
+                s = _find_slot(partner, i, t, used[i])
                 if s >= 0:
                     radi += radius_add[i, s]
             within = radius[i] * close[0] + close[1]
@@ -295,19 +298,20 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, f
             if not touching and not gap < within:
                 continue
             if not mc:
-                s = _find_slot(partner, i, t)
+                s = _find_slot(partner, i, t, used[i])
             if s < 0:
-                if face and _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx):
+                if face and _coplanar_held(partner, keep, i, t, cp_ptr, cp_idx, used[i]):
                     continue
-                s = _find_slot(partner, i, -1)
+                s = _find_slot(partner, i, -1, nslot)
                 if s < 0:
                     return i
                 partner[i, s] = t
+                used[i] = max(used[i], s + 1)
                 for d in range(hist.shape[2]):
                     hist[i, s, d] = 0.0
                 if face:
                     # take over the history of a coplanar neighbour's contact (rolling over a seam)
-                    for s2 in range(nslot):
+                    for s2 in range(used[i]):
                         o = partner[i, s2]
                         if o >= 0 and o != t:
                             for qq in range(cp_ptr[t], cp_ptr[t + 1]):
@@ -363,9 +367,13 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, f
                 record_wall_contact(rows, k, dx, dy, dz,
                                     abs(Fx * (-dx * rinv) + Fy * (-dy * rinv) + Fz * (-dz * rinv)))
     for i in sweep:
-        for s in range(nslot):
-            if not keep[i, s]:
+        last = 0
+        for s in range(used[i]):
+            if keep[i, s]:
+                last = s + 1
+            else:
                 partner[i, s] = -1
+        used[i] = last
     return -1
 
 

@@ -33,6 +33,7 @@ class MeshContacts:
         self.dnum = max(dnum, 1)
         self.partner = -np.ones((natoms, nslot), dtype=np.int64)
         self.keep = np.zeros((natoms, nslot), dtype=np.bool_)
+        self.used = np.zeros(natoms, dtype=np.int64)  # one past each atom's last slot in use
         self.hist = np.zeros((natoms, nslot, self.dnum))
         self.cand_ptr = np.zeros(self.mesh.ntri + 1, dtype=np.int64)
         self.cand_idx = np.zeros(0, dtype=np.int64)
@@ -53,6 +54,7 @@ class MeshContacts:
     def resize_atoms(self, keep_rows):
         """Follow an atom removal (``keep_rows`` boolean) or an append (longer state)."""
         self.partner = self.partner[keep_rows]
+        self.used = self.used[keep_rows]
         self.sweep = np.arange(len(self.partner), dtype=np.int64)
         self.keep = self.keep[keep_rows]
         self.hist = self.hist[keep_rows]
@@ -65,6 +67,7 @@ class MeshContacts:
             s = self.partner.shape[1]
             self.partner = np.concatenate([self.partner, -np.ones((extra, s), dtype=np.int64)])
             self.keep = np.concatenate([self.keep, np.zeros((extra, s), dtype=np.bool_)])
+            self.used = np.concatenate([self.used, np.zeros(extra, dtype=np.int64)])
             self.hist = np.concatenate([self.hist, np.zeros((extra, s, self.dnum))])
 
     def set_width(self, dnum, multicontact):
@@ -227,7 +230,7 @@ class FixWallGran(Fix):
                                     m.obtuse, m.edge_active, m.corner_active, m.face_out, m.coplanar_ptr,
                                     m.coplanar_idx, c.cand_ptr, c.cand_idx, c.sweep, a.x, a.v, a.omega, a.radius,
                                     a.rmass, a.type, a.mask, self.groupbit, a.f, a.torque, c.partner,
-                                    c.keep, c.hist, self.flags, self.mat, self.char_vel, wall_type,
+                                    c.keep, c.used, c.hist, self.flags, self.mat, self.char_vel, wall_type,
                                     sim.dt, update, m.f_tri, m.f_total, m.torque_total,
                                     c.fix_mesh.reference_point, c.radius_add, self.close)
             if bad >= 0:
