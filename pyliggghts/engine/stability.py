@@ -12,8 +12,8 @@ EXPONENT = 0x7FF0000000000000  # the exponent bits of a float64: all set only fo
 
 @njit(cache=True)
 def _worst_exponent(a, lo, hi):
-    # branch-free and over integers, so the compiler spreads it over vector lanes; the atom is
-    # looked for only when something is wrong
+    # rows lo..hi-1 of a C-contiguous (n, 3) array, branch-free and over integers, so the
+    # compiler spreads it over vector lanes; the atom is looked for only when something is wrong
     bits = a.reshape(-1).view(np.int64)
     worst = 0
     for k in range(3 * lo, 3 * hi):

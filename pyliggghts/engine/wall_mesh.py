@@ -378,9 +378,10 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, f
 
 
 @njit(cache=True)
-def sweep_atoms(cand_idx, partner, n):
+def sweep_atoms(cand_idx, used, n):
     """The atoms a step of the mesh wall visits, in increasing order: every candidate of a
-    triangle and every atom still holding a slot; and the most candidates any one atom has."""
+    triangle and every atom still holding a slot (``used`` above zero); and the most candidates
+    any one atom has."""
     count = np.zeros(n, dtype=np.int64)
     for q in range(cand_idx.shape[0]):
         count[cand_idx[q]] += 1
@@ -388,11 +389,7 @@ def sweep_atoms(cand_idx, partner, n):
     m = 0
     most = 0
     for i in range(n):
-        held = False
-        if i < partner.shape[0]:
-            for s in range(partner.shape[1]):
-                held |= partner[i, s] >= 0
-        if held or count[i] > 0:
+        if count[i] > 0 or (i < used.shape[0] and used[i] > 0):
             sweep[m] = i
             m += 1
         most = max(most, count[i])

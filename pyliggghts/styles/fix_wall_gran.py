@@ -201,7 +201,7 @@ class FixWallGran(Fix):
                                                      m.obtuse, face_out, a.x, a.radius, a.n,
                                                      self.sim.neighbor_skin, self.close)
             m.nodes_last_rebuild = m.nodes.copy()
-            c.sweep, most = sweep_atoms(c.cand_idx, c.partner, a.n)
+            c.sweep, most = sweep_atoms(c.cand_idx, c.used, a.n)
             # an atom can touch at most the triangles it is a candidate of: size the slots for that
             while c.partner.shape[1] < 2 * most:  # stale slots free only at step end
                 c.grow_slots()
