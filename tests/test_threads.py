@@ -9,6 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 from conftest import copy_example
 
@@ -51,3 +52,36 @@ def test_a_large_box_on_one_and_two_threads_ends_in_the_same_state(tmp_path):
         dumps.append(work / "post" / "final.dump")
     assert filecmp.cmp(*dumps, shallow=False)
     assert len(dumps[0].read_text().splitlines()) == 2 * (n + 9)  # steps 0 and 300
+
+
+@pytest.mark.parametrize("chunks", [8, 12, 40])
+def test_pair_forces_cut_into_parts_add_in_list_order(run_text, chunks):
+    # spheres numbered at random: most pairs cross from one part into a later one, and with
+    # three or ten parts a part receives crossing rows from several before it
+    from test_engine_contacts import data_file, deck
+
+    from pyliggghts.engine.pair_contact import pair_gran_compute
+    from pyliggghts.engine.threads import threads_of
+
+    rng = np.random.default_rng(11)
+    n = 700
+    pos = rng.random((n, 3)) * 0.018 - 0.009
+    atoms = [(k + 1, 1 + k % 2, 0.003, 1000, *pos[k]) for k in range(n)]
+    vel = [(k + 1, *rng.normal(0, 0.1, 3), *rng.normal(0, 5, 3)) for k in range(n)]
+    interp = run_text(deck("run 0\n"), {"data.spheres": data_file(atoms, vel)})
+    sim = interp.sim
+    a, pair = sim.atoms, sim.pair
+    lst = pair.list
+    assert threads_of(chunks) == chunks // 4
+    assert np.count_nonzero(lst.pj >= lst.pi[len(lst.pi) // 2]) > len(lst.pi) // 4
+    results = []
+    for c in (1, chunks):
+        f, torque, hist = np.zeros_like(a.f), np.zeros_like(a.torque), np.zeros_like(lst.hist)
+        for _ in range(3):  # the history the first call leaves is what the next reads
+            pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, f, torque, lst.pi, lst.pj, hist,
+                              pair.flags, pair.mat, pair.char_vel, 1e-5, True, pair.radius_add, pair.close,
+                              lst.work, lst.cross, c)
+        results.append((f, torque, hist))
+    assert np.count_nonzero(results[0][2]) > 100
+    for serial, parts in zip(*results, strict=True):
+        assert np.array_equal(serial, parts)

@@ -53,7 +53,7 @@ def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
 
 @njit(cache=True, nogil=True)
 def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
-                has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel,
+                has_pair, pi, pj, hist, pair_work, pair_cross, pair_flags, pair_mat, char_vel,
                 ops, grav,
                 pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
                 has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
@@ -84,7 +84,8 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         torque_total[:] = 0.0
     if has_pair:
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                          pair_flags, pair_mat, char_vel, dt, True, pair_add, pair_close, pair_work, chunks)
+                          pair_flags, pair_mat, char_vel, dt, True, pair_add, pair_close, pair_work, pair_cross,
+                          chunks)
     for k in range(ops.shape[0]):
         kind = ops[k, 0]
         w = ops[k, 1]
@@ -123,7 +124,7 @@ def mesh_moved(nodes, last, dist):
 @njit(cache=True, nogil=True)
 def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, every, check,
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
-            has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel, ops, grav,
+            has_pair, pi, pj, hist, pair_work, pair_cross, pair_flags, pair_mat, char_vel, ops, grav,
             pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
             has_mesh, mesh_first_mover, mesh_vel, mesh_moving, nodes, nodes_last, node_vel, ev, el, normal,
             rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx, cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat,
@@ -160,7 +161,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
                     next_reneighbor = step + 1
         worst, owner = second_half(
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
-            has_pair, pi, pj, hist, pair_work, pair_flags, pair_mat, char_vel, ops, grav,
+            has_pair, pi, pj, hist, pair_work, pair_cross, pair_flags, pair_mat, char_vel, ops, grav,
             pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
             has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
             cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_used, m_hist,
@@ -328,12 +329,13 @@ class FastRunner:
                 c.fix_mesh.reference_point, p.stress is not None and p.stress.mesh is m)
 
     def _pair_list(self):
-        """(pi, pj, hist, work) of the pair style's current list."""
+        """(pi, pj, hist, work, cross) of the pair style's current list."""
         pair = self.sim.pair
         if pair is None:
-            return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 1)), np.zeros((0, 10))
+            return (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 1)), np.zeros((0, 10)),
+                    np.zeros(0, np.int64))
         lst = pair.list
-        return lst.pi, lst.pj, lst.hist, lst.work
+        return lst.pi, lst.pj, lst.hist, lst.work, lst.cross
 
     def _mesh_add(self):
         p = self.plan

@@ -247,7 +247,8 @@ class PairList:
         self.keys = np.empty(0, np.int64)
         self.order = np.empty(0, np.int64)  # sorts ``keys``
         self.hist = np.zeros((0, max(dnum, 1)))
-        self.work = np.zeros((0, 10))  # per-pair results of the force routine
+        self.work = np.zeros((0, 10))  # rows of the pairs the force routine resolves ahead
+        self.cross = np.zeros(0, np.int64)  # and their indices
 
     def rebuild(self, atoms, skin, factor, extra=0.0):
         x, r, n = atoms.x, atoms.radius, atoms.n
@@ -262,3 +263,4 @@ class PairList:
                              hist)
         self.pi, self.pj, self.keys, self.order, self.hist = pi, pj, keys, order, hist
         self.work = np.empty((pi.shape[0], 10))
+        self.cross = np.empty(pi.shape[0], np.int64)

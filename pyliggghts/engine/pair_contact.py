@@ -2,10 +2,11 @@
 
 import math
 
+import numpy as np
 from numba import njit, prange
 
 from .models.granular_model import contact_law, load_shear, resolve_contact, store_shear
-from .threads import chunk_bounds
+from .threads import threads_of
 
 # history columns of a pair with ``surface multicontact``: the surface model's record comes first
 # (radius of i, corrected radius of j, |F.n|), then the tangential model's shear
@@ -14,16 +15,19 @@ MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = 0, 1, 2, 3
 
 @njit(cache=True)
 def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                      flags, mat, char_vel, dt, update_history, radius_add, close, work, chunks):
+                      flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, chunks):
     """Add contact forces and torques of all touching pairs to ``f`` and ``torque``.
 
-    With several ``chunks`` the contacts are resolved each into its row of ``work`` (npair x 10:
-    force, torque on i, torque on j, touching), the chunks in parallel; the sums then run in list
-    order on one thread, so every atom adds its contacts in the same order as a serial loop (and
-    as LIGGGHTS): the same bits with any number of threads.  With one chunk each contact is added
-    as it is resolved, in that same order, and no parallel region is entered: numba enters each by
-    taking the interpreter lock for a moment, and a one-thread run would wait there at every step
-    while the dump writer formats.
+    Every atom adds its contacts in list order, as a serial loop (and LIGGGHTS) does: the same
+    bits with any number of threads.  On several threads the list (sorted by i, with i < j) is cut
+    at i boundaries into one part per thread, balanced by pair count; a part owns the atoms from
+    its first i to the next part's first.  A pair that crosses into a later part (j beyond the
+    part's atoms) is resolved first, into its row of ``work`` (force, torque on i, torque on j,
+    touching), and its index kept in ``cross``; then each part adds the crossing rows of the parts
+    before it to its own atoms (they come first in list order) and resolves and adds its own pairs
+    as they come.  On one thread (``chunks`` 1) no parallel region is entered: numba enters each
+    by taking the interpreter lock for a moment, and a one-thread run would wait there at every
+    step while the dump writer formats.
 
     ``close = (factor, extra)``: a pair whose centre distance is below ``radsum*factor + extra``
     but that does not touch is "close": its shear spring is released (LIGGGHTS' surfacesClose);
@@ -34,38 +38,104 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
     and j's enlarged one (as LIGGGHTS 3.8 does), and each step leaves its record in
     ``hist[m, 0:3]`` for the next step's multicontact sums.
     """
-    if chunks > 1:
-        _resolve_chunks(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                        update_history, radius_add, close, work, f, torque, chunks)
-        _add_pair_forces(pi, pj, work, f, torque)
+    npair = pi.shape[0]
+    parts = threads_of(chunks)
+    if parts > 1 and npair > parts:
+        cut = part_cuts(pi, x.shape[0], parts)
+        ncross = np.zeros(parts, np.int64)
+        _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
+                          update_history, radius_add, close, work, cross, cut, ncross)
+        _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
+                   update_history, radius_add, close, work, cross, cut, ncross, f, torque)
     else:
-        _resolve_rows(0, pi.shape[0], x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel,
-                      dt, update_history, radius_add, close, work, f, torque, True)
+        _resolve_rows(0, npair, x.shape[0], OWN, 0, x, v, omega, radius, rmass, atype, pi, pj, hist, flags,
+                      mat, char_vel, dt, update_history, radius_add, close, work, cross, f, torque)
+
+
+@njit(cache=True)
+def part_cuts(pi, n, parts):
+    """Bounds of ``parts`` parts of the list: part k holds pairs cut[0, k]..cut[0, k+1]-1, whose
+    i all lie in its atoms cut[1, k]..cut[1, k+1]-1."""
+    npair = pi.shape[0]
+    cut = np.empty((2, parts + 1), np.int64)
+    cut[0, 0] = 0
+    cut[1, 0] = 0
+    cut[0, parts] = npair
+    cut[1, parts] = n
+    for k in range(1, parts):
+        m = max(k * npair // parts, cut[0, k - 1])
+        while m > cut[0, k - 1] and m < npair and pi[m - 1] == pi[m]:
+            m -= 1
+        cut[0, k] = m
+        cut[1, k] = pi[m] if m < npair else n
+    return cut
 
 
 @njit(cache=True, parallel=True)
-def _resolve_chunks(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                    update_history, radius_add, close, work, f, torque, chunks):
-    for c in prange(chunks):
-        lo, hi = chunk_bounds(pi.shape[0], chunks, c)
-        _resolve_rows(lo, hi, x, v, omega, radius, rmass, atype, pi, pj, hist,
-                      flags, mat, char_vel, dt, update_history, radius_add, close, work, f, torque, False)
+def _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
+                      update_history, radius_add, close, work, cross, cut, ncross):
+    for k in prange(cut.shape[1] - 1):
+        ncross[k] = _resolve_rows(cut[0, k], cut[0, k + 1], cut[1, k + 1], CROSSING, cut[0, k], x, v, omega,
+                                  radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt, update_history,
+                                  radius_add, close, work, cross, work, work)
+
+
+@njit(cache=True, parallel=True)
+def _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
+               update_history, radius_add, close, work, cross, cut, ncross, f, torque):
+    for k in prange(cut.shape[1] - 1):
+        lo = cut[1, k]
+        top = cut[1, k + 1]
+        for b in range(k):
+            for c in range(cut[0, b], cut[0, b] + ncross[b]):
+                m = cross[c]
+                j = pj[m]
+                if work[m, 9] != 0.0 and lo <= j < top:
+                    f[j, 0] -= work[m, 0]
+                    f[j, 1] -= work[m, 1]
+                    f[j, 2] -= work[m, 2]
+                    torque[j, 0] += work[m, 6]
+                    torque[j, 1] += work[m, 7]
+                    torque[j, 2] += work[m, 8]
+        _resolve_rows(cut[0, k], cut[0, k + 1], top, OWN, 0, x, v, omega, radius, rmass, atype, pi, pj, hist,
+                      flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, f, torque)
+
+
+# what _resolve_rows does with the pairs lo..hi-1: CROSSING resolves only those whose j is at or
+# beyond ``top`` into their rows of ``work``; OWN resolves and adds the others and adds the i side
+# of the crossing ones' rows (with ``top`` = the atom count it is the plain serial loop)
+CROSSING, OWN = 0, 1
 
 
 # numpy's error model, as in the parallel loops: a division by zero gives inf (caught by the
 # non-finite check with a deck-level message) instead of raising, and the loop runs faster
 @njit(cache=True, error_model="numpy")
-def _resolve_rows(lo, hi, x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                  update_history, radius_add, close, work, f, torque, direct):
-    """Contacts lo..hi-1 of the list, each added to ``f`` and ``torque`` (``direct``) or written
-    into its row of ``work`` (column 9: 1 where it touches)."""
+def _resolve_rows(lo, hi, top, mode, c, x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel,
+                  dt, update_history, radius_add, close, work, cross, f, torque):
+    """Pairs lo..hi-1 as ``mode`` says; CROSSING lists its pairs in ``cross`` from index c on and
+    returns how many it listed."""
     mc = radius_add.shape[0] > 0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
+    c0 = c
     for m in range(lo, hi):
-        if not direct:
-            work[m, 9] = 0.0
         i = pi[m]
         j = pj[m]
+        crossing = j >= top
+        if mode == OWN and crossing:
+            if work[m, 9] != 0.0:
+                f[i, 0] += work[m, 0]
+                f[i, 1] += work[m, 1]
+                f[i, 2] += work[m, 2]
+                torque[i, 0] += work[m, 3]
+                torque[i, 1] += work[m, 4]
+                torque[i, 2] += work[m, 5]
+            continue
+        if mode == CROSSING:
+            if not crossing:
+                continue
+            cross[c] = m
+            c += 1
+            work[m, 9] = 0.0
         delx = x[i, 0] - x[j, 0]
         dely = x[i, 1] - x[j, 1]
         delz = x[i, 2] - x[j, 2]
@@ -102,7 +172,7 @@ def _resolve_rows(lo, hi, x, v, omega, radius, rmass, atype, pi, pj, hist, flags
             meff, s0, s1, s2, dt, update_history, False)
         if update_history:
             store_shear(shear, m, s0, s1, s2)
-        if direct:
+        if mode == OWN:
             f[i, 0] += Fx
             f[i, 1] += Fy
             f[i, 2] += Fz
@@ -130,24 +200,4 @@ def _resolve_rows(lo, hi, x, v, omega, radius, rmass, atype, pi, pj, hist, flags
             hist[m, MC_RAD_I] = radi
             hist[m, MC_RAD_J] = radj
             hist[m, MC_FN] = abs(Fx * (delx * rinv) + Fy * (dely * rinv) + Fz * (delz * rinv))
-
-
-@njit(cache=True)
-def _add_pair_forces(pi, pj, work, f, torque):
-    for m in range(pi.shape[0]):
-        if work[m, 9] == 0.0:
-            continue
-        i = pi[m]
-        j = pj[m]
-        f[i, 0] += work[m, 0]
-        f[i, 1] += work[m, 1]
-        f[i, 2] += work[m, 2]
-        f[j, 0] -= work[m, 0]
-        f[j, 1] -= work[m, 1]
-        f[j, 2] -= work[m, 2]
-        torque[i, 0] += work[m, 3]
-        torque[i, 1] += work[m, 4]
-        torque[i, 2] += work[m, 5]
-        torque[j, 0] += work[m, 6]
-        torque[j, 1] += work[m, 7]
-        torque[j, 2] += work[m, 8]
+    return c - c0

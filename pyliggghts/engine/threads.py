@@ -9,7 +9,18 @@ def thread_chunks():
     parallel region, on one thread.  numba enters every parallel region by taking the interpreter
     lock for a moment, so a one-thread run would wait there whenever the dump writer formats."""
     n = numba.get_num_threads()
-    return 1 if n <= 1 else 4 * n
+    return 1 if n <= 1 else CHUNKS_PER_THREAD * n
+
+
+# several chunks per thread even out their shares when some chunks cost more than others
+CHUNKS_PER_THREAD = 4
+
+
+@njit(cache=True)
+def threads_of(chunks):
+    """The thread count behind ``thread_chunks()``'s ``chunks`` (a compiled kernel cannot ask
+    numba for it and still be cached: the call reads a pointer at run time)."""
+    return max(1, chunks // CHUNKS_PER_THREAD)
 
 
 @njit(cache=True)
