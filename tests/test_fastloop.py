@@ -84,3 +84,23 @@ def test_decks_with_other_fixes_take_the_python_step(tmp_path, monkeypatch, line
     interp.run_text(text + "\n" + line + "\n", "in.deck")
     plan = FastPlan(interp.sim)
     assert not plan.ok and reason in plan.reason
+
+
+@pytest.mark.parametrize("python_loop", [False, True])
+def test_an_atom_going_non_finite_mid_run_is_named_at_its_step(run_text, monkeypatch, python_loop):
+    # atom 3 moves 1e307 m a step and overflows to inf at step 18, between two outputs: the
+    # compiled loop finds it in the pass that ends one step and starts the next
+    from test_engine_contacts import data_file, deck
+
+    from pyliggghts.errors import SimulationError
+
+    if python_loop:
+        monkeypatch.setenv("PYLIGGGHTS_PYTHON_LOOP", "1")
+    else:
+        monkeypatch.delenv("PYLIGGGHTS_PYTHON_LOOP", raising=False)
+    atoms = [(k, 1, 0.002, 1000, 0.01 * k - 0.03, 0.0, 0.0) for k in range(1, 6)]
+    vel = [(k, 1e150 if k == 3 else 0.0, 0, 0, 0, 0, 0) for k in range(1, 6)]
+    body = "neigh_modify delay 1000\ntimestep 1e157\nthermo 25\nrun 50\n"
+    with pytest.raises(SimulationError) as err:
+        run_text(deck(body), {"data.spheres": data_file(atoms, vel)})
+    assert str(err.value).startswith("ERROR: Non-finite position, velocity or force of atom 3 at step 18 ")

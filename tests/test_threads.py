@@ -85,3 +85,37 @@ def test_pair_forces_cut_into_parts_add_in_list_order(run_text, chunks):
     assert np.count_nonzero(results[0][2]) > 100
     for serial, parts in zip(*results, strict=True):
         assert np.array_equal(serial, parts)
+
+
+@pytest.mark.parametrize("chunks", [1, 8])
+def test_the_seam_between_two_steps_equals_the_passes_it_joins(chunks):
+    from pyliggghts.engine.integrate import nve_sphere_final, nve_sphere_initial
+    from pyliggghts.engine.neighbor import max_displacement_exceeds
+    from pyliggghts.engine.stability import first_non_finite
+    from pyliggghts.engine.step_seam import final_then_initial
+
+    rng = np.random.default_rng(4)
+    n = 3000
+    x, v, omega, f, torque = (rng.normal(size=(n, 3)) for _ in range(5))
+    radius, rmass = rng.uniform(0.5, 1.5, n), rng.uniform(0.5, 1.5, n)
+    mask = np.where(rng.random(n) < 0.8, 3, 1).astype(np.int64)  # a fifth not in group 2
+    xhold = x + rng.normal(scale=1e-3, size=(n, 3))
+    dt = 1e-3
+    sep = [a.copy() for a in (x, v, omega, f, torque)]
+    nve_sphere_final(sep[1], sep[2], sep[3], sep[4], radius, rmass, mask, 2, 0.5 * dt)
+    assert first_non_finite(sep[0], sep[1], sep[3]) == -1
+    nve_sphere_initial(*sep, radius, rmass, mask, 2, dt, 0.5 * dt)
+    for trigger, want in ((1e-6, True), (1.0, False)):
+        assert max_displacement_exceeds(sep[0], xhold, n, trigger, 1) == want
+        one = [a.copy() for a in (x, v, omega, f, torque)]
+        assert final_then_initial(*one, radius, rmass, mask, 2, dt, xhold, trigger, True, chunks) == (-1, want)
+        for a, b in zip(sep[:3], one[:3], strict=True):
+            assert np.array_equal(a, b)
+        assert not one[3].any() and not one[4].any()
+    for arr, atom in ((0, 2100), (1, 1700), (3, 2999)):  # position, velocity, force
+        bad = [a.copy() for a in (x, v, omega, f, torque)]
+        bad[arr][atom, 1] = np.nan
+        bad[arr][atom + 1 if atom < n - 1 else 0, 2] = np.inf
+        got, _ = final_then_initial(*bad, radius, rmass, mask, 2, dt, xhold, 1.0, True, chunks)
+        assert got == (0 if atom == n - 1 else atom)
+        assert first_non_finite(bad[0], bad[1], bad[3]) == got

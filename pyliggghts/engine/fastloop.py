@@ -24,6 +24,7 @@ from .multicontact_lists import TO_MESH, TO_PRIMITIVE, multicontact_update, runa
 from .neighbor import max_displacement_exceeds
 from .pair_contact import pair_gran_compute
 from .stability import first_non_finite
+from .step_seam import final_then_initial
 from .threads import atom_chunks, thread_chunks
 from .wall_mesh import wall_mesh_compute
 from .wall_primitive import wall_primitive_compute
@@ -35,10 +36,11 @@ DONE, NEED_REBUILD, NON_FINITE, RUNAWAY = 0, 1, 2, 3
 
 @njit(cache=True)
 def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
-               has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref, chunks):
-    """initial_integrate of every integrator and of the mesh motion."""
-    for b in nve_bits:
-        nve_sphere_initial(x, v, omega, f, torque, radius, rmass, mask, b, dt, 0.5 * dt, chunks)
+               has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref, chunks, atoms):
+    """initial_integrate of the mesh motion and (with ``atoms``) of every integrator."""
+    if atoms:
+        for b in nve_bits:
+            nve_sphere_initial(x, v, omega, f, torque, radius, rmass, mask, b, dt, 0.5 * dt, chunks)
     if has_mesh and mesh_first_mover >= 0:
         if mesh_first_mover == 1:
             node_vel[:, :, :] = 0.0
@@ -59,8 +61,9 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
                 has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
                 cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_used, m_hist,
                 f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
-                mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add):
-    """pre_force (multicontact), forces, walls in deck order, final_integrate.
+                mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add, clear, final):
+    """pre_force (multicontact), force clear (with ``clear``), forces, walls in deck order,
+    final_integrate (with ``final``).
 
     Returns (worst, owner) of the multicontact runaway check (-1: no correction computed).
     With ``mc_on`` False the correction arrays have no rows and the kernels use the base law.
@@ -77,7 +80,8 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         if owner >= 0 and not worst < 1.0:
             return worst, owner
     ac = atom_chunks(chunks, x.shape[0])
-    clear_forces(f, torque, ac)
+    if clear:
+        clear_forces(f, torque, ac)
     if has_mesh and mesh_stress:
         f_tri[:, :] = 0.0
         f_total[:] = 0.0
@@ -103,8 +107,9 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
                                     True, f_tri, f_total, torque_total, p_ref, m_add, wall_close)
             if bad >= 0:
                 raise RuntimeError("mesh contact slots overflowed")
-    for b in nve_bits:
-        nve_sphere_final(v, omega, f, torque, radius, rmass, mask, b, 0.5 * dt, ac)
+    if final:
+        for b in nve_bits:
+            nve_sphere_final(v, omega, f, torque, radius, rmass, mask, b, 0.5 * dt, ac)
     return worst, owner
 
 
@@ -138,11 +143,13 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
     """
     triggersq = 0.25 * skin * skin
     ac = atom_chunks(chunks, x.shape[0])
+    seam = False  # whether the last step's end already began this one (step_seam)
+    moved = False
     for k in range(nsteps):
         if k > 0 or not resume:
             step += 1
             first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
-                       has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref, ac)
+                       has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref, ac, not seam)
             rebuild = False
             if step == next_reneighbor:
                 rebuild = True
@@ -151,6 +158,8 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
                 if ago >= delay and ago % every == 0:
                     if not check:
                         rebuild = True
+                    elif seam:
+                        rebuild = moved
                     else:
                         rebuild = max_displacement_exceeds(x, xhold, x.shape[0], triggersq, ac)
             if rebuild:
@@ -159,6 +168,9 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
             if has_mesh and mesh_moving and mesh_moved(nodes, nodes_last, 0.5 * skin):
                 if next_reneighbor < step or step + 1 < next_reneighbor:
                     next_reneighbor = step + 1
+        # the step's end: its own passes before an output (or with several integrators), else one
+        # pass with the next step's start
+        own_end = k + 1 == nsteps or nve_bits.shape[0] != 1
         worst, owner = second_half(
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
             has_pair, pi, pj, hist, pair_work, pair_cross, pair_flags, pair_mat, char_vel, ops, grav,
@@ -166,7 +178,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
             has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
             cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_used, m_hist,
             f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
-            mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add)
+            mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add, not seam, own_end)
         if owner >= 0 and not worst < 1.0:
             runaway[0] = worst
             runaway[1] = owner
@@ -175,8 +187,15 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
             for d in range(3):
                 rec[rec0 + k, d] = f_total[d]
                 rec[rec0 + k, 3 + d] = torque_total[d]
-        if first_non_finite(x, v, f, ac) >= 0:
-            return NON_FINITE, k + 1, step, next_reneighbor, ago
+        if own_end:
+            if first_non_finite(x, v, f, ac) >= 0:
+                return NON_FINITE, k + 1, step, next_reneighbor, ago
+        else:
+            bad, moved = final_then_initial(x, v, omega, f, torque, radius, rmass, mask, nve_bits[0], dt, xhold,
+                                            triggersq, check, ac)
+            if bad >= 0:
+                return NON_FINITE, k + 1, step, next_reneighbor, ago
+            seam = True
     return DONE, nsteps, step, next_reneighbor, ago
 
 
