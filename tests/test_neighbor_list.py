@@ -18,17 +18,19 @@ def brute_pairs(x, radius, skin, factor, extra):
     return out
 
 
+@pytest.mark.parametrize("chunks", [1, 3, 8])  # one scan, or parts scanned on the threads and joined
 @pytest.mark.parametrize("n, spread, factor, extra", [
     (300, 0.05, 1.0, 0.0),     # a loose gas
     (400, 0.012, 1.0, 0.0),    # dense: stencils hold more atoms than a row starts with
+    (400, 0.007, 1.0, 0.0),    # denser: more than 32 partners an atom, past a part's stretch
     (200, 0.03, 2.0, 0.001),   # widened reach (multicontact) with an extra distance
     (1, 0.01, 1.0, 0.0),
 ])
-def test_half_list_equals_brute_force(n, spread, factor, extra):
+def test_half_list_equals_brute_force(n, spread, factor, extra, chunks):
     rng = np.random.default_rng(n)
     x = rng.random((n, 3)) * spread
     radius = rng.uniform(0.0008, 0.0015, n)
-    pi, pj = build_half_list(x, radius, n, 0.0005, factor, extra)
+    pi, pj = build_half_list(x, radius, n, 0.0005, factor, extra, chunks)
     want = brute_pairs(x, radius, 0.0005, factor, extra)
     assert list(zip(pi.tolist(), pj.tolist(), strict=True)) == want
     if n > 1:

@@ -80,7 +80,7 @@ def test_pair_forces_cut_into_parts_add_in_list_order(run_text, chunks):
         for _ in range(3):  # the history the first call leaves is what the next reads
             pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, f, torque, lst.pi, lst.pj, hist,
                               pair.flags, pair.mat, pair.char_vel, 1e-5, True, pair.radius_add, pair.close,
-                              lst.work, lst.cross, c)
+                              lst.work, lst.cross, lst.touch, c)
         results.append((f, torque, hist))
     assert np.count_nonzero(results[0][2]) > 100
     for serial, parts in zip(*results, strict=True):

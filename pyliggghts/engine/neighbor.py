@@ -10,7 +10,7 @@ it still overlaps, exactly as LIGGGHTS' contact history does.
 import numpy as np
 from numba import njit, prange
 
-from .threads import chunk_bounds
+from .threads import atom_chunks, chunk_bounds, thread_chunks
 
 
 @njit(cache=True)
@@ -55,8 +55,9 @@ def insertion_sort(a, n):
 
 
 @njit(cache=True)
-def build_half_list(x, radius, n, skin, factor, extra):
-    """Pairs (i<j) with |xi-xj| <= (ri+rj)*factor + extra + skin, sorted by i then j."""
+def build_half_list(x, radius, n, skin, factor, extra, chunks=1):
+    """Pairs (i<j) with |xi-xj| <= (ri+rj)*factor + extra + skin, sorted by i then j; with
+    ``chunks`` > 1 the scan runs on the threads."""
     if n == 0:
         return np.empty(0, np.int64), np.empty(0, np.int64)
     rmax = 0.0
@@ -101,12 +102,77 @@ def build_half_list(x, radius, n, skin, factor, extra):
         xs[k, 2] = x[j, 2]
         rs[k] = radius[j]
 
+    grid = (nbx, nby, nbz, min(27 * most, n))  # (the most a stencil can hold)
+    if chunks > 1:
+        return _scan_chunks(x, radius, n, skin, factor, extra, cell_of, order, bin_start, top, xs, rs, grid, chunks)
+    return _scan_growing(x, radius, n, skin, factor, extra, cell_of, order, bin_start, top, xs, rs, grid)
+
+
+@njit(cache=True)
+def _scan_growing(x, radius, n, skin, factor, extra, cell_of, order, bin_start, top, xs, rs, grid):
+    """The list of all atoms into buffers that grow as needed."""
     cap = 16 * n
     pi = np.empty(cap, dtype=np.int64)
     pj = np.empty(cap, dtype=np.int64)
     npair = 0
-    row = np.empty(min(27 * most, n), dtype=np.int64)  # the most a stencil can hold
-    for i in range(n):
+    i = 0
+    while True:
+        written, i = _scan_rows(i, n, x, radius, skin, factor, extra, cell_of, order, bin_start, top, xs, rs,
+                                grid, pi, pj, npair, cap - npair)
+        npair += written
+        if i == n:
+            break
+        cap = 2 * cap
+        pi2 = np.empty(cap, dtype=np.int64)
+        pj2 = np.empty(cap, dtype=np.int64)
+        pi2[:npair] = pi[:npair]
+        pj2[:npair] = pj[:npair]
+        pi, pj = pi2, pj2
+    # the prefixes, not copies: the pages of the buffer past them are never touched, so they take
+    # no memory, and a copy would hold both at once
+    return pi[:npair], pj[:npair]
+
+
+@njit(cache=True, parallel=True)
+def _scan_chunks(x, radius, n, skin, factor, extra, cell_of, order, bin_start, top, xs, rs, grid, chunks):
+    """The atoms cut into ``chunks`` parts scanned on the threads, each into its own stretch of a
+    buffer (32 pairs an atom), then joined in order: the same list as one scan.  A part that
+    does not fit sends the whole list to ``_scan_growing``."""
+    size = (n + chunks - 1) // chunks
+    room = 32 * size
+    bi = np.empty(chunks * room, dtype=np.int64)
+    bj = np.empty(chunks * room, dtype=np.int64)
+    count = np.zeros(chunks, dtype=np.int64)
+    full = np.zeros(chunks, dtype=np.bool_)
+    for c in prange(chunks):
+        lo, hi = chunk_bounds(n, chunks, c)
+        written, stop = _scan_rows(lo, hi, x, radius, skin, factor, extra, cell_of, order, bin_start, top, xs, rs,
+                                   grid, bi, bj, c * room, room)
+        count[c] = written
+        full[c] = stop < hi
+    if full.any():
+        return _scan_growing(x, radius, n, skin, factor, extra, cell_of, order, bin_start, top, xs, rs, grid)
+    ends = np.cumsum(count)
+    pi = np.empty(ends[-1], dtype=np.int64)
+    pj = np.empty(ends[-1], dtype=np.int64)
+    for c in prange(chunks):
+        begin = ends[c] - count[c]
+        pi[begin:ends[c]] = bi[c * room:c * room + count[c]]
+        pj[begin:ends[c]] = bj[c * room:c * room + count[c]]
+    return pi, pj
+
+
+@njit(cache=True)
+def _scan_rows(lo, hi, x, radius, skin, factor, extra, cell_of, order, bin_start, top, xs, rs, grid,
+               pi, pj, start, cap):
+    """The partners of atoms lo.. written from pi[start], pj[start] on, up to ``cap`` pairs;
+    returns (pairs written, the first atom not scanned: hi, or the one whose row did not fit)."""
+    nbx, nby, nbz = grid[0], grid[1], grid[2]
+    # made here, not handed in: the compiler then knows that writing it changes none of the
+    # arrays the scan reads (10 % of the scan)
+    row = np.empty(grid[3], dtype=np.int64)
+    npair = 0
+    for i in range(lo, hi):
         b = cell_of[i]
         cx = b % nbx
         cy = (b // nbx) % nby
@@ -145,21 +211,14 @@ def build_half_list(x, radius, n, skin, factor, extra):
                     cut = radsum + extra + skin
                     row[nrow] = j
                     nrow += (j > i) & (rsq <= cut * cut)
-        insertion_sort(row, nrow)
         if npair + nrow > cap:
-            cap = max(2 * cap, npair + nrow)
-            pi2 = np.empty(cap, dtype=np.int64)
-            pj2 = np.empty(cap, dtype=np.int64)
-            pi2[:npair] = pi[:npair]
-            pj2[:npair] = pj[:npair]
-            pi, pj = pi2, pj2
+            return npair, i
+        insertion_sort(row, nrow)
         for k in range(nrow):
-            pi[npair] = i
-            pj[npair] = row[k]
+            pi[start + npair] = i
+            pj[start + npair] = row[k]
             npair += 1
-    # the prefixes, not copies: the pages of the buffer past them are never touched, so they take
-    # no memory, and a copy would hold both at once
-    return pi[:npair], pj[:npair]
+    return npair, hi
 
 
 @njit(cache=True)
@@ -249,10 +308,11 @@ class PairList:
         self.hist = np.zeros((0, max(dnum, 1)))
         self.work = np.zeros((0, 10))  # rows of the pairs the force routine resolves ahead
         self.cross = np.zeros(0, np.int64)  # and their indices
+        self.touch = np.zeros(0, np.uint8)  # which pairs touched at the last force call (on threads)
 
     def rebuild(self, atoms, skin, factor, extra=0.0):
         x, r, n = atoms.x, atoms.radius, atoms.n
-        pi, pj = build_half_list(x, r, n, skin, factor, extra)
+        pi, pj = build_half_list(x, r, n, skin, factor, extra, atom_chunks(thread_chunks(), n))
         keys = pair_keys(atoms.tag, pi, pj)
         hist = np.zeros((pi.shape[0], self.hist.shape[1]))
         # keys come out sorted when tags grow with the index (the usual case), where the stable
@@ -264,3 +324,4 @@ class PairList:
         self.pi, self.pj, self.keys, self.order, self.hist = pi, pj, keys, order, hist
         self.work = np.empty((pi.shape[0], 10))
         self.cross = np.empty(pi.shape[0], np.int64)
+        self.touch = np.zeros(pi.shape[0], np.uint8)

@@ -15,13 +15,14 @@ MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = 0, 1, 2, 3
 
 @njit(cache=True)
 def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                      flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, chunks):
+                      flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, touch, chunks):
     """Add contact forces and torques of all touching pairs to ``f`` and ``torque``.
 
     Every atom adds its contacts in list order, as a serial loop (and LIGGGHTS) does: the same
     bits with any number of threads.  On several threads the list (sorted by i, with i < j) is cut
-    at i boundaries into one part per thread, balanced by pair count; a part owns the atoms from
-    its first i to the next part's first.  A pair that crosses into a later part (j beyond the
+    at i boundaries into one part per thread, balanced by their cost (a pair that touched at the
+    last call, ``touch``, costs about TOUCH_COST untouching ones); a part owns the atoms from its
+    first i to the next part's first.  A pair that crosses into a later part (j beyond the
     part's atoms) is resolved first, into its row of ``work`` (force, torque on i, torque on j,
     touching), and its index kept in ``cross``; then each part adds the crossing rows of the parts
     before it to its own atoms (they come first in list order) and resolves and adds its own pairs
@@ -41,29 +42,42 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
     npair = pi.shape[0]
     parts = threads_of(chunks)
     if parts > 1 and npair > parts:
-        cut = part_cuts(pi, x.shape[0], parts)
+        cut = part_cuts(pi, touch, x.shape[0], parts)
         ncross = np.zeros(parts, np.int64)
         _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                          update_history, radius_add, close, work, cross, cut, ncross)
+                          update_history, radius_add, close, work, cross, touch, cut, ncross)
         _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                   update_history, radius_add, close, work, cross, cut, ncross, f, torque)
+                   update_history, radius_add, close, work, cross, touch, cut, ncross, f, torque)
     else:
         _resolve_rows(0, npair, x.shape[0], OWN, 0, x, v, omega, radius, rmass, atype, pi, pj, hist, flags,
-                      mat, char_vel, dt, update_history, radius_add, close, work, cross, f, torque)
+                      mat, char_vel, dt, update_history, radius_add, close, work, cross, touch[:0], f, torque)
+
+
+# a touching pair's contact law costs about this many distance checks of pairs that do not touch
+# (box_100000 late in its run, one thread: 77 against 10 ns)
+TOUCH_COST = 8
 
 
 @njit(cache=True)
-def part_cuts(pi, n, parts):
-    """Bounds of ``parts`` parts of the list: part k holds pairs cut[0, k]..cut[0, k+1]-1, whose
-    i all lie in its atoms cut[1, k]..cut[1, k+1]-1."""
+def part_cuts(pi, touch, n, parts):
+    """Bounds of ``parts`` parts of the list of about equal cost: part k holds pairs
+    cut[0, k]..cut[0, k+1]-1, whose i all lie in its atoms cut[1, k]..cut[1, k+1]-1."""
     npair = pi.shape[0]
+    total = npair
+    for m in range(npair):
+        total += TOUCH_COST * touch[m]
     cut = np.empty((2, parts + 1), np.int64)
     cut[0, 0] = 0
     cut[1, 0] = 0
     cut[0, parts] = npair
     cut[1, parts] = n
+    m = 0
+    cost = 0
     for k in range(1, parts):
-        m = max(k * npair // parts, cut[0, k - 1])
+        while m < npair and cost < k * total // parts:
+            cost += 1 + TOUCH_COST * touch[m]
+            m += 1
+        m = max(m, cut[0, k - 1])
         while m > cut[0, k - 1] and m < npair and pi[m - 1] == pi[m]:
             m -= 1
         cut[0, k] = m
@@ -73,16 +87,16 @@ def part_cuts(pi, n, parts):
 
 @njit(cache=True, parallel=True)
 def _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                      update_history, radius_add, close, work, cross, cut, ncross):
+                      update_history, radius_add, close, work, cross, touch, cut, ncross):
     for k in prange(cut.shape[1] - 1):
         ncross[k] = _resolve_rows(cut[0, k], cut[0, k + 1], cut[1, k + 1], CROSSING, cut[0, k], x, v, omega,
                                   radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt, update_history,
-                                  radius_add, close, work, cross, work, work)
+                                  radius_add, close, work, cross, touch, work, work)
 
 
 @njit(cache=True, parallel=True)
 def _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-               update_history, radius_add, close, work, cross, cut, ncross, f, torque):
+               update_history, radius_add, close, work, cross, touch, cut, ncross, f, torque):
     for k in prange(cut.shape[1] - 1):
         lo = cut[1, k]
         top = cut[1, k + 1]
@@ -98,7 +112,7 @@ def _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char
                     torque[j, 1] += work[m, 7]
                     torque[j, 2] += work[m, 8]
         _resolve_rows(cut[0, k], cut[0, k + 1], top, OWN, 0, x, v, omega, radius, rmass, atype, pi, pj, hist,
-                      flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, f, torque)
+                      flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, touch, f, torque)
 
 
 # what _resolve_rows does with the pairs lo..hi-1: CROSSING resolves only those whose j is at or
@@ -111,10 +125,11 @@ CROSSING, OWN = 0, 1
 # non-finite check with a deck-level message) instead of raising, and the loop runs faster
 @njit(cache=True, error_model="numpy")
 def _resolve_rows(lo, hi, top, mode, c, x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel,
-                  dt, update_history, radius_add, close, work, cross, f, torque):
+                  dt, update_history, radius_add, close, work, cross, touch, f, torque):
     """Pairs lo..hi-1 as ``mode`` says; CROSSING lists its pairs in ``cross`` from index c on and
-    returns how many it listed."""
+    returns how many it listed.  ``touch`` (when it has rows) keeps which pairs touched."""
     mc = radius_add.shape[0] > 0
+    weigh = touch.shape[0] > 0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
     c0 = c
     for m in range(lo, hi):
@@ -136,6 +151,8 @@ def _resolve_rows(lo, hi, top, mode, c, x, v, omega, radius, rmass, atype, pi, p
             cross[c] = m
             c += 1
             work[m, 9] = 0.0
+        if weigh:
+            touch[m] = 0
         delx = x[i, 0] - x[j, 0]
         dely = x[i, 1] - x[j, 1]
         delz = x[i, 2] - x[j, 2]
@@ -158,6 +175,8 @@ def _resolve_rows(lo, hi, top, mode, c, x, v, omega, radius, rmass, atype, pi, p
                     hist[m, MC_RAD_J] = radj
                     hist[m, MC_FN] = 0.0
             continue
+        if weigh:
+            touch[m] = 1
         r = math.sqrt(rsq)
         rinv = 1.0 / r
         mi = rmass[i]
