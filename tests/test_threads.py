@@ -1,6 +1,6 @@
-"""One thread or two: the same output, bit for bit (the pair contacts and the multicontact sums
-run on the threads, and for a large system the passes over the atoms: integration, gravity,
-force clearing, the displacement and non-finite checks; the force sums run on one)."""
+"""One thread or two: the same output, bit for bit (the pair contacts, cut into one part per
+thread, and the multicontact sums run on the threads, and for a large system the passes over the
+atoms, among them the seam between two steps, and the neighbour list's scan)."""
 
 import filecmp
 import importlib.util

@@ -13,7 +13,8 @@ order, so they give the same numbers to the last bit (tests/test_fastloop.py).
 The compiled ``advance`` returns early when a step needs a neighbour rebuild (which reallocates
 the list) or an atom went non-finite; Python rebuilds and calls ``advance`` again, which completes
 that step from its forces (``resume``).  Each step records the mesh's total force and torque, so that
-``fix ave/time`` can sample them afterwards as if it had run at every step.
+``fix ave/time`` can sample them afterwards as if it had run at every step.  Inside a call, the end
+of one step and the start of the next are one pass over the atoms (``step_seam``).
 """
 
 import numpy as np

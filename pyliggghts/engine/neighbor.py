@@ -169,7 +169,7 @@ def _scan_rows(lo, hi, x, radius, skin, factor, extra, cell_of, order, bin_start
     returns (pairs written, the first atom not scanned: hi, or the one whose row did not fit)."""
     nbx, nby, nbz = grid[0], grid[1], grid[2]
     # made here, not handed in: the compiler then knows that writing it changes none of the
-    # arrays the scan reads (10 % of the scan)
+    # arrays the scan reads (about 7 % of the scan)
     row = np.empty(grid[3], dtype=np.int64)
     npair = 0
     for i in range(lo, hi):

@@ -88,6 +88,7 @@ def part_cuts(pi, touch, n, parts):
 @njit(cache=True, parallel=True)
 def _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
                       update_history, radius_add, close, work, cross, touch, cut, ncross):
+    # (the crossing rows go to ``work`` only: it stands in for the forces, which they do not touch)
     for k in prange(cut.shape[1] - 1):
         ncross[k] = _resolve_rows(cut[0, k], cut[0, k + 1], cut[1, k + 1], CROSSING, cut[0, k], x, v, omega,
                                   radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt, update_history,
