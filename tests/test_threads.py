@@ -119,3 +119,23 @@ def test_the_seam_between_two_steps_equals_the_passes_it_joins(chunks):
         got, _ = final_then_initial(*bad, radius, rmass, mask, 2, dt, xhold, 1.0, True, chunks)
         assert got == (0 if atom == n - 1 else atom)
         assert first_non_finite(bad[0], bad[1], bad[3]) == got
+
+
+@pytest.mark.parametrize("parts", [2, 3, 5])
+def test_parts_of_the_pair_list_cost_about_the_same_and_cut_between_atoms(parts):
+    from pyliggghts.engine.pair_contact import TOUCH_COST, part_cuts
+
+    rng = np.random.default_rng(parts)
+    n = 2000
+    pi = np.sort(rng.integers(0, n, 20_000)).astype(np.int64)
+    touch = (rng.random(pi.size) < np.where(pi < n // 4, 0.8, 0.02)).astype(np.uint8)  # a dense floor
+    cut = part_cuts(pi, touch, n, parts)
+    cost = 1 + TOUCH_COST * touch.astype(np.int64)
+    per_atom = np.bincount(pi, weights=cost, minlength=n)
+    for k in range(parts):
+        lo, hi = cut[0, k], cut[0, k + 1]
+        assert np.all((pi[lo:hi] >= cut[1, k]) & (pi[lo:hi] < cut[1, k + 1]))
+        assert lo == 0 or pi[lo - 1] != pi[lo]
+        # within one atom's pairs of an equal share
+        assert abs(cost[lo:hi].sum() - cost.sum() / parts) <= 2 * per_atom.max()
+    assert cut[0, 0] == 0 and cut[0, -1] == pi.size and cut[1, -1] == n

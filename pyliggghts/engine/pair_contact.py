@@ -71,13 +71,14 @@ def part_cuts(pi, touch, n, parts):
     cut[1, 0] = 0
     cut[0, parts] = npair
     cut[1, parts] = n
-    m = 0
+    scanned = 0  # pairs counted into ``cost`` so far (a cut may fall back behind them)
     cost = 0
     for k in range(1, parts):
-        while m < npair and cost < k * total // parts:
-            cost += 1 + TOUCH_COST * touch[m]
-            m += 1
-        m = max(m, cut[0, k - 1])
+        while scanned < npair and cost < k * total // parts:
+            cost += 1 + TOUCH_COST * touch[scanned]
+            scanned += 1
+        # back to the first pair of that i, not before the last cut
+        m = scanned
         while m > cut[0, k - 1] and m < npair and pi[m - 1] == pi[m]:
             m -= 1
         cut[0, k] = m
