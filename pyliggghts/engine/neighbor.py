@@ -16,9 +16,11 @@ from .threads import atom_chunks, chunk_bounds, thread_chunks
 @njit(cache=True)
 def bin_atoms(x, n, lo, cell, nbins):
     """Atoms sorted by bin (in increasing index order within a bin): returns (order, bin_start,
-    cell_of), the atoms of bin b being ``order[bin_start[b]:bin_start[b + 1]]``.  Bins are numbered
-    x fastest, so the three bins of a stencil row are one contiguous range."""
+    coord), the atoms of bin b being ``order[bin_start[b]:bin_start[b + 1]]`` and ``coord[i]``
+    the bin of atom i along x, y and z.  Bins are numbered x fastest, so the three bins of a
+    stencil row are one contiguous range."""
     nb = nbins[0] * nbins[1] * nbins[2]
+    coord = np.empty((n, 3), dtype=np.int64)
     cell_of = np.empty(n, dtype=np.int64)
     bin_start = np.zeros(nb + 1, dtype=np.int64)
     for i in range(n):
@@ -29,6 +31,7 @@ def bin_atoms(x, n, lo, cell, nbins):
                 k = 0
             if k >= nbins[d]:
                 k = nbins[d] - 1
+            coord[i, d] = k
             b = b * nbins[d] + k
         cell_of[i] = b
         bin_start[b + 1] += 1
@@ -39,7 +42,7 @@ def bin_atoms(x, n, lo, cell, nbins):
     for i in range(n):
         order[fill[cell_of[i]]] = i
         fill[cell_of[i]] += 1
-    return order, bin_start, cell_of
+    return order, bin_start, coord
 
 
 @njit(cache=True)
@@ -82,7 +85,7 @@ def build_half_list(x, radius, n, skin, factor, extra, chunks=1):
     nbins = np.empty(3, dtype=np.int64)
     for d in range(3):
         nbins[d] = int(extent[d] / cell) + 1
-    order, bin_start, cell_of = bin_atoms(x, n, blo, cell, nbins)
+    order, bin_start, coord = bin_atoms(x, n, blo, cell, nbins)
     nbx, nby, nbz = nbins[0], nbins[1], nbins[2]
     # the highest atom index in each bin (its last entry, as a bin lists its atoms in index
     # order), and the most atoms a bin holds
@@ -92,6 +95,17 @@ def build_half_list(x, radius, n, skin, factor, extra, chunks=1):
         if bin_start[b + 1] > bin_start[b]:
             top[b] = order[bin_start[b + 1] - 1]
             most = max(most, bin_start[b + 1] - bin_start[b])
+    # and in each stencil row: the bin and its neighbours along x (one lookup per row in the scan
+    # instead of three, and no branch on how many neighbours a bin at the edge has)
+    row_top = np.empty_like(top)
+    for b in range(top.shape[0]):
+        cx = b % nbx
+        t = top[b]
+        if cx > 0:
+            t = max(t, top[b - 1])
+        if cx < nbx - 1:
+            t = max(t, top[b + 1])
+        row_top[b] = t
     # positions and radii in bin order: each stencil row is read as one contiguous run
     xs = np.empty((n, 3))
     rs = np.empty(n)
@@ -104,12 +118,12 @@ def build_half_list(x, radius, n, skin, factor, extra, chunks=1):
 
     grid = (nbx, nby, nbz, min(27 * most, n))  # (the most a stencil can hold)
     if chunks > 1:
-        return _scan_chunks(x, radius, n, skin, factor, extra, cell_of, order, bin_start, top, xs, rs, grid, chunks)
-    return _scan_growing(x, radius, n, skin, factor, extra, cell_of, order, bin_start, top, xs, rs, grid)
+        return _scan_chunks(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid, chunks)
+    return _scan_growing(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid)
 
 
 @njit(cache=True)
-def _scan_growing(x, radius, n, skin, factor, extra, cell_of, order, bin_start, top, xs, rs, grid):
+def _scan_growing(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid):
     """The list of all atoms into buffers that grow as needed."""
     cap = 16 * n
     pi = np.empty(cap, dtype=np.int64)
@@ -117,7 +131,7 @@ def _scan_growing(x, radius, n, skin, factor, extra, cell_of, order, bin_start, 
     npair = 0
     i = 0
     while True:
-        written, i = _scan_rows(i, n, x, radius, skin, factor, extra, cell_of, order, bin_start, top, xs, rs,
+        written, i = _scan_rows(i, n, x, radius, skin, factor, extra, coord, order, bin_start, row_top, xs, rs,
                                 grid, pi, pj, npair, cap - npair)
         npair += written
         if i == n:
@@ -134,7 +148,7 @@ def _scan_growing(x, radius, n, skin, factor, extra, cell_of, order, bin_start, 
 
 
 @njit(cache=True, parallel=True)
-def _scan_chunks(x, radius, n, skin, factor, extra, cell_of, order, bin_start, top, xs, rs, grid, chunks):
+def _scan_chunks(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid, chunks):
     """The atoms cut into ``chunks`` parts scanned on the threads, each into its own stretch of a
     buffer (32 pairs an atom), then joined in order: the same list as one scan.  A part that
     does not fit sends the whole list to ``_scan_growing``."""
@@ -146,12 +160,12 @@ def _scan_chunks(x, radius, n, skin, factor, extra, cell_of, order, bin_start, t
     full = np.zeros(chunks, dtype=np.bool_)
     for c in prange(chunks):
         lo, hi = chunk_bounds(n, chunks, c)
-        written, stop = _scan_rows(lo, hi, x, radius, skin, factor, extra, cell_of, order, bin_start, top, xs, rs,
+        written, stop = _scan_rows(lo, hi, x, radius, skin, factor, extra, coord, order, bin_start, row_top, xs, rs,
                                    grid, bi, bj, c * room, room)
         count[c] = written
         full[c] = stop < hi
     if full.any():
-        return _scan_growing(x, radius, n, skin, factor, extra, cell_of, order, bin_start, top, xs, rs, grid)
+        return _scan_growing(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid)
     ends = np.cumsum(count)
     pi = np.empty(ends[-1], dtype=np.int64)
     pj = np.empty(ends[-1], dtype=np.int64)
@@ -163,7 +177,7 @@ def _scan_chunks(x, radius, n, skin, factor, extra, cell_of, order, bin_start, t
 
 
 @njit(cache=True)
-def _scan_rows(lo, hi, x, radius, skin, factor, extra, cell_of, order, bin_start, top, xs, rs, grid,
+def _scan_rows(lo, hi, x, radius, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid,
                pi, pj, start, cap):
     """The partners of atoms lo.. written from pi[start], pj[start] on, up to ``cap`` pairs;
     returns (pairs written, the first atom not scanned: hi, or the one whose row did not fit)."""
@@ -173,10 +187,9 @@ def _scan_rows(lo, hi, x, radius, skin, factor, extra, cell_of, order, bin_start
     row = np.empty(grid[3], dtype=np.int64)
     npair = 0
     for i in range(lo, hi):
-        b = cell_of[i]
-        cx = b % nbx
-        cy = (b // nbx) % nby
-        cz = b // (nbx * nby)
+        cx = coord[i, 0]
+        cy = coord[i, 1]
+        cz = coord[i, 2]
         x0 = max(cx - 1, 0)
         x1 = min(cx + 1, nbx - 1)
         xi0 = x[i, 0]
@@ -196,10 +209,7 @@ def _scan_rows(lo, hi, x, radius, skin, factor, extra, cell_of, order, bin_start
                 # a row of bins whose atoms all precede i holds no partner (j > i): where the
                 # atoms are numbered through space, as a lattice or a sorted file numbers them,
                 # that is about half the stencil
-                last = top[base + x0]
-                for c in range(x0 + 1, x1 + 1):
-                    last = max(last, top[base + c])
-                if last <= i:
+                if row_top[base + cx] <= i:
                     continue
                 for k in range(bin_start[base + x0], bin_start[base + x1 + 1]):
                     j = order[k]

@@ -432,7 +432,7 @@ def mesh_candidates(nodes, ev, el, normal, rbound, obtuse, face_out, x, radius, 
     nb = np.empty(3, dtype=np.int64)
     for d in range(3):
         nb[d] = int((hi[d] - lo[d]) / cell) + 1
-    order, bin_start, _cell_of = bin_atoms(x, n, lo, cell, nb)
+    order, bin_start, _coord = bin_atoms(x, n, lo, cell, nb)
     row = np.empty(64, dtype=np.int64)
     tlo = np.empty(3, dtype=np.int64)
     thi = np.empty(3, dtype=np.int64)
