@@ -54,10 +54,13 @@ def test_a_large_box_on_one_and_two_threads_ends_in_the_same_state(tmp_path):
     assert len(dumps[0].read_text().splitlines()) == 2 * (n + 9)  # steps 0 and 300
 
 
+@pytest.mark.parametrize("through_space", [False, True])
 @pytest.mark.parametrize("chunks", [8, 12, 40])
-def test_pair_forces_cut_into_parts_add_in_list_order(run_text, chunks):
+def test_pair_forces_cut_into_parts_add_in_list_order(run_text, chunks, through_space):
     # spheres numbered at random: most pairs cross from one part into a later one, and with
-    # three or ten parts a part receives crossing rows from several before it
+    # three or ten parts a part receives crossing rows from several before it; numbered along z
+    # (as a lattice or a sorted file numbers them) a pair spans few indices, and only the last
+    # atoms of a part can have pairs crossing out of it
     from test_engine_contacts import data_file, deck
 
     from pyliggghts.engine.pair_contact import pair_gran_compute
@@ -66,21 +69,25 @@ def test_pair_forces_cut_into_parts_add_in_list_order(run_text, chunks):
     rng = np.random.default_rng(11)
     n = 700
     pos = rng.random((n, 3)) * 0.018 - 0.009
+    if through_space:
+        pos = pos[np.argsort(pos[:, 2])]
     atoms = [(k + 1, 1 + k % 2, 0.003, 1000, *pos[k]) for k in range(n)]
     vel = [(k + 1, *rng.normal(0, 0.1, 3), *rng.normal(0, 5, 3)) for k in range(n)]
     interp = run_text(deck("run 0\n"), {"data.spheres": data_file(atoms, vel)})
     sim = interp.sim
     a, pair = sim.atoms, sim.pair
     lst = pair.list
+    assert lst.span == (lst.pj - lst.pi).max()
+    assert (lst.span < n // 3) == through_space
     assert threads_of(chunks) == chunks // 4
-    assert np.count_nonzero(lst.pj >= lst.pi[len(lst.pi) // 2]) > len(lst.pi) // 4
+    assert np.count_nonzero(lst.pj >= lst.pi[len(lst.pi) // 2]) > (10 if through_space else len(lst.pi) // 4)
     results = []
     for c in (1, chunks):
         f, torque, hist = np.zeros_like(a.f), np.zeros_like(a.torque), np.zeros_like(lst.hist)
         for _ in range(3):  # the history the first call leaves is what the next reads
             pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, f, torque, lst.pi, lst.pj, hist,
                               pair.flags, pair.mat, pair.char_vel, 1e-5, True, pair.radius_add, pair.close,
-                              lst.work, lst.cross, lst.touch, c)
+                              lst.work, lst.cross, lst.touch, lst.span, c)
         results.append((f, torque, hist))
     assert np.count_nonzero(results[0][2]) > 100
     for serial, parts in zip(*results, strict=True):
@@ -139,3 +146,29 @@ def test_parts_of_the_pair_list_cost_about_the_same_and_cut_between_atoms(parts)
         # within one atom's pairs of an equal share
         assert abs(cost[lo:hi].sum() - cost.sum() / parts) <= 2 * per_atom.max()
     assert cut[0, 0] == 0 and cut[0, -1] == pi.size and cut[1, -1] == n
+
+
+@pytest.mark.parametrize("parts", [2, 3, 5])
+def test_crossing_slices_hold_every_pair_that_crosses_and_share_it_out(parts):
+    from pyliggghts.engine.pair_contact import crossing_slices, part_cuts
+
+    rng = np.random.default_rng(parts + 20)
+    n = 3000
+    pi = np.sort(rng.integers(0, n - 40, 30_000)).astype(np.int64)
+    pj = pi + rng.integers(1, 40, pi.shape[0])  # numbered through space: j - i below 40
+    span = int((pj - pi).max())
+    cut = part_cuts(pi, np.zeros(pi.shape[0], np.uint8), n, parts)
+    slices = crossing_slices(pi, cut, span)
+    assert slices.shape == ((parts - 1) * parts, 2)
+    for k in range(parts - 1):
+        mine = slices[k * parts:(k + 1) * parts]
+        assert mine[-1, 1] == cut[0, k + 1] and (mine[1:, 0] == mine[:-1, 1]).all()
+        sizes = mine[:, 1] - mine[:, 0]
+        assert sizes.max() - sizes.min() <= 1  # one share per thread
+        assert 0 < sizes.sum() < (cut[0, k + 1] - cut[0, k]) // 4  # the part's last atoms only
+        m = np.arange(cut[0, k], cut[0, k + 1])
+        crossing = m[pj[m] >= cut[1, k + 1]]
+        assert crossing.size and crossing.min() >= mine[0, 0]
+        # the stretch starts at the first pair that could reach past the part's top atom
+        start = mine[0, 0]
+        assert pi[start] >= cut[1, k + 1] - span > pi[start - 1]

@@ -319,6 +319,7 @@ class PairList:
         self.work = np.zeros((0, 10))  # rows of the pairs the force routine resolves ahead
         self.cross = np.zeros(0, np.int64)  # and their indices
         self.touch = np.zeros(0, np.uint8)  # which pairs touched at the last force call (on threads)
+        self.span = 0  # the largest j - i of a pair
 
     def rebuild(self, atoms, skin, factor, extra=0.0):
         x, r, n = atoms.x, atoms.radius, atoms.n
@@ -335,3 +336,4 @@ class PairList:
         self.work = np.empty((pi.shape[0], 10))
         self.cross = np.empty(pi.shape[0], np.int64)
         self.touch = np.zeros(pi.shape[0], np.uint8)
+        self.span = int((pj - pi).max()) if pi.shape[0] else 0

@@ -15,7 +15,8 @@ MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = 0, 1, 2, 3
 
 @njit(cache=True)
 def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                      flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, touch, chunks):
+                      flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, touch, span,
+                      chunks):
     """Add contact forces and torques of all touching pairs to ``f`` and ``torque``.
 
     Every atom adds its contacts in list order, as a serial loop (and LIGGGHTS) does: the same
@@ -26,9 +27,12 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
     part's atoms) is resolved first, into its row of ``work`` (force, torque on i, torque on j,
     touching), and its index kept in ``cross``; then each part adds the crossing rows of the parts
     before it to its own atoms (they come first in list order) and resolves and adds its own pairs
-    as they come.  On one thread (``chunks`` 1) no parallel region is entered: numba enters each
-    by taking the interpreter lock for a moment, and a one-thread run would wait there at every
-    step while the dump writer formats.
+    as they come.  ``span`` is the list's largest j - i: a pair can cross only from the last
+    ``span`` atoms of a part, and that stretch of each part is shared among all the threads
+    (``crossing_slices``), so that no thread waits while another resolves the crossing pairs.
+    On one thread (``chunks`` 1) no parallel region is entered: numba enters each by taking the
+    interpreter lock for a moment, and a one-thread run would wait there at every step while the
+    dump writer formats.
 
     ``close = (factor, extra)``: a pair whose centre distance is below ``radsum*factor + extra``
     but that does not touch is "close": its shear spring is released (LIGGGHTS' surfacesClose);
@@ -43,11 +47,12 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
     parts = threads_of(chunks)
     if parts > 1 and npair > parts:
         cut = part_cuts(pi, touch, x.shape[0], parts)
-        ncross = np.zeros(parts, np.int64)
+        slices = crossing_slices(pi, cut, span)
+        ncross = np.zeros(slices.shape[0], np.int64)
         _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                          update_history, radius_add, close, work, cross, touch, cut, ncross)
+                          update_history, radius_add, close, work, cross, touch, cut, slices, ncross)
         _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                   update_history, radius_add, close, work, cross, touch, cut, ncross, f, torque)
+                   update_history, radius_add, close, work, cross, touch, cut, slices, ncross, f, torque)
     else:
         _resolve_rows(0, npair, x.shape[0], OWN, 0, x, v, omega, radius, rmass, atype, pi, pj, hist, flags,
                       mat, char_vel, dt, update_history, radius_add, close, work, cross, touch[:0], f, torque)
@@ -86,24 +91,45 @@ def part_cuts(pi, touch, n, parts):
     return cut
 
 
+@njit(cache=True)
+def crossing_slices(pi, cut, span):
+    """Where the pairs crossing out of each part (but the last) can lie, cut into one slice per
+    thread: slice s of part s // parts holds pairs slices[s, 0]..slices[s, 1]-1.  Only a pair
+    whose i is within ``span`` of the part's top atom can reach past it."""
+    parts = cut.shape[1] - 1
+    slices = np.empty(((parts - 1) * parts, 2), np.int64)
+    for k in range(parts - 1):
+        lo = cut[0, k]
+        hi = cut[0, k + 1]
+        lo += np.searchsorted(pi[lo:hi], cut[1, k + 1] - span)
+        for t in range(parts):
+            slices[k * parts + t, 0] = lo + (hi - lo) * t // parts
+            slices[k * parts + t, 1] = lo + (hi - lo) * (t + 1) // parts
+    return slices
+
+
 @njit(cache=True, parallel=True)
 def _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                      update_history, radius_add, close, work, cross, touch, cut, ncross):
+                      update_history, radius_add, close, work, cross, touch, cut, slices, ncross):
     # (the crossing rows go to ``work`` only: it stands in for the forces, which they do not touch)
-    for k in prange(cut.shape[1] - 1):
-        ncross[k] = _resolve_rows(cut[0, k], cut[0, k + 1], cut[1, k + 1], CROSSING, cut[0, k], x, v, omega,
+    parts = cut.shape[1] - 1
+    for s in prange(slices.shape[0]):
+        lo = slices[s, 0]
+        ncross[s] = _resolve_rows(lo, slices[s, 1], cut[1, s // parts + 1], CROSSING, lo, x, v, omega,
                                   radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt, update_history,
                                   radius_add, close, work, cross, touch, work, work)
 
 
 @njit(cache=True, parallel=True)
 def _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-               update_history, radius_add, close, work, cross, touch, cut, ncross, f, torque):
-    for k in prange(cut.shape[1] - 1):
+               update_history, radius_add, close, work, cross, touch, cut, slices, ncross, f, torque):
+    parts = cut.shape[1] - 1
+    for k in prange(parts):
         lo = cut[1, k]
         top = cut[1, k + 1]
-        for b in range(k):
-            for c in range(cut[0, b], cut[0, b] + ncross[b]):
+        # the slices of the parts before this one, in list order
+        for s in range(k * parts):
+            for c in range(slices[s, 0], slices[s, 0] + ncross[s]):
                 m = cross[c]
                 j = pj[m]
                 if work[m, 9] != 0.0 and lo <= j < top:

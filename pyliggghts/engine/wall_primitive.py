@@ -3,9 +3,10 @@
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from .models.granular_model import contact_law, load_shear, resolve_contact, store_shear
+from .threads import chunk_bounds
 
 PLANE, CYLINDER = 0, 1
 
@@ -108,10 +109,15 @@ def near_atoms(kind, axis, param, x, radius, n, close, skin, hist):
     return near[:k].copy()
 
 
+# a listed atom costs about 10 ns apart and up to ten times that in contact: from this many on
+# the threads' share outweighs the few microseconds a parallel region takes to start and join
+PARALLEL_WALL_ATOMS = 512
+
+
 @njit(cache=True)
 def wall_primitive_compute(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit,
                            f, torque, hist, flags, mat, char_vel, wall_type, dt, update_history,
-                           radius_add, close, near):
+                           radius_add, close, near, chunks):
     """Forces of one primitive wall on the atoms ``near`` lists (in the group); ``hist`` has a
     row per atom.
 
@@ -119,7 +125,32 @@ def wall_primitive_compute(kind, axis, param, x, v, omega, radius, rmass, atype,
     close (its shear is released but its record kept); farther atoms lose their history.
     ``radius_add[i]``, when it has rows, switches on ``surface multicontact``: atom i is enlarged
     by it for this wall, and the step's record goes into ``hist[i, 0:4]``.
+
+    Each atom is listed once and touches only its own rows, so the list is cut into ``chunks``
+    parts on the threads (from PARALLEL_WALL_ATOMS listed atoms on) with the same bits as one loop.
     """
+    parts = chunks if near.shape[0] >= PARALLEL_WALL_ATOMS else 1
+    if parts > 1:
+        _wall_parts(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit, f, torque, hist, flags,
+                    mat, char_vel, wall_type, dt, update_history, radius_add, close, near, parts)
+    else:
+        _wall_atoms(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit, f, torque, hist, flags,
+                    mat, char_vel, wall_type, dt, update_history, radius_add, close, near)
+
+
+@njit(cache=True, parallel=True)
+def _wall_parts(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit, f, torque, hist, flags, mat,
+                char_vel, wall_type, dt, update_history, radius_add, close, near, parts):
+    for c in prange(parts):
+        lo, hi = chunk_bounds(near.shape[0], parts, c)
+        _wall_atoms(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit, f, torque, hist, flags,
+                    mat, char_vel, wall_type, dt, update_history, radius_add, close, near[lo:hi])
+
+
+# numpy's error model, as in the parallel loop (see pair_contact._resolve_rows)
+@njit(cache=True, error_model="numpy")
+def _wall_atoms(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit, f, torque, hist, flags, mat,
+                char_vel, wall_type, dt, update_history, radius_add, close, near):
     mc = radius_add.shape[0] > 0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
     for i in near:

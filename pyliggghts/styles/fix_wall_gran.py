@@ -5,6 +5,7 @@ import numpy as np
 
 from ..engine import materials
 from ..engine.models.granular_args import parse_model_words
+from ..engine.threads import thread_chunks
 from ..engine.wall_mesh import mesh_candidates, sweep_atoms, wall_mesh_compute
 from ..engine.wall_primitive import CYLINDER, MC_SHEAR, PLANE, near_atoms, wall_primitive_compute
 from ..registry import style
@@ -219,7 +220,7 @@ class FixWallGran(Fix):
             wall_primitive_compute(kind, axis, params, a.x, a.v, a.omega, a.radius, a.rmass, a.type,
                                    a.mask, self.groupbit, a.f, a.torque, self.hist, self.flags, self.mat,
                                    self.char_vel, self.wall_type, sim.dt, update, self.radius_add,
-                                   self.close, self.near)
+                                   self.close, self.near, thread_chunks())
         for c in self.contacts:
             m = c.mesh
             wall_type = c.fix_mesh.atom_type_wall
