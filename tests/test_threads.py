@@ -150,7 +150,7 @@ def test_parts_of_the_pair_list_cost_about_the_same_and_cut_between_atoms(parts)
 
 @pytest.mark.parametrize("parts", [2, 3, 5])
 def test_crossing_slices_hold_every_pair_that_crosses_and_share_it_out(parts):
-    from pyliggghts.engine.pair_contact import crossing_slices, part_cuts
+    from pyliggghts.engine.pair_contact import CROSSING_SLICES, crossing_slices, part_cuts
 
     rng = np.random.default_rng(parts + 20)
     n = 3000
@@ -159,12 +159,13 @@ def test_crossing_slices_hold_every_pair_that_crosses_and_share_it_out(parts):
     span = int((pj - pi).max())
     cut = part_cuts(pi, np.zeros(pi.shape[0], np.uint8), n, parts)
     slices = crossing_slices(pi, cut, span)
-    assert slices.shape == ((parts - 1) * parts, 2)
+    per = parts * CROSSING_SLICES
+    assert slices.shape == ((parts - 1) * per, 2)
     for k in range(parts - 1):
-        mine = slices[k * parts:(k + 1) * parts]
+        mine = slices[k * per:(k + 1) * per]
         assert mine[-1, 1] == cut[0, k + 1] and (mine[1:, 0] == mine[:-1, 1]).all()
         sizes = mine[:, 1] - mine[:, 0]
-        assert sizes.max() - sizes.min() <= 1  # one share per thread
+        assert sizes.max() - sizes.min() <= 1
         assert 0 < sizes.sum() < (cut[0, k + 1] - cut[0, k]) // 4  # the part's last atoms only
         m = np.arange(cut[0, k], cut[0, k + 1])
         crossing = m[pj[m] >= cut[1, k + 1]]

@@ -91,20 +91,26 @@ def part_cuts(pi, touch, n, parts):
     return cut
 
 
+# slices of a part's crossing stretch per thread: where the crossing pairs crowd into one end of
+# the stretch, dealing the slices out in turn still gives each thread its share
+CROSSING_SLICES = 4
+
+
 @njit(cache=True)
 def crossing_slices(pi, cut, span):
-    """Where the pairs crossing out of each part (but the last) can lie, cut into one slice per
-    thread: slice s of part s // parts holds pairs slices[s, 0]..slices[s, 1]-1.  Only a pair
-    whose i is within ``span`` of the part's top atom can reach past it."""
+    """Where the pairs crossing out of each part (but the last) can lie, in slices in list order:
+    slice s of part s // (parts * CROSSING_SLICES) holds pairs slices[s, 0]..slices[s, 1]-1.
+    Only a pair whose i is within ``span`` of the part's top atom can reach past it."""
     parts = cut.shape[1] - 1
-    slices = np.empty(((parts - 1) * parts, 2), np.int64)
+    per = parts * CROSSING_SLICES
+    slices = np.empty(((parts - 1) * per, 2), np.int64)
     for k in range(parts - 1):
         lo = cut[0, k]
         hi = cut[0, k + 1]
         lo += np.searchsorted(pi[lo:hi], cut[1, k + 1] - span)
-        for t in range(parts):
-            slices[k * parts + t, 0] = lo + (hi - lo) * t // parts
-            slices[k * parts + t, 1] = lo + (hi - lo) * (t + 1) // parts
+        for t in range(per):
+            slices[k * per + t, 0] = lo + (hi - lo) * t // per
+            slices[k * per + t, 1] = lo + (hi - lo) * (t + 1) // per
     return slices
 
 
@@ -113,11 +119,14 @@ def _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, ma
                       update_history, radius_add, close, work, cross, touch, cut, slices, ncross):
     # (the crossing rows go to ``work`` only: it stands in for the forces, which they do not touch)
     parts = cut.shape[1] - 1
-    for s in prange(slices.shape[0]):
+    nslice = slices.shape[0]
+    block = nslice // parts  # the iterations numba gives each thread, one block after the other
+    for t in prange(nslice):
+        s = (t % block) * parts + t // block  # thread p takes slices p, p + parts, p + 2 parts, ...
         lo = slices[s, 0]
-        ncross[s] = _resolve_rows(lo, slices[s, 1], cut[1, s // parts + 1], CROSSING, lo, x, v, omega,
-                                  radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt, update_history,
-                                  radius_add, close, work, cross, touch, work, work)
+        ncross[s] = _resolve_rows(lo, slices[s, 1], cut[1, s // (parts * CROSSING_SLICES) + 1], CROSSING, lo,
+                                  x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
+                                  update_history, radius_add, close, work, cross, touch, work, work)
 
 
 @njit(cache=True, parallel=True)
@@ -128,7 +137,7 @@ def _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char
         lo = cut[1, k]
         top = cut[1, k + 1]
         # the slices of the parts before this one, in list order
-        for s in range(k * parts):
+        for s in range(k * parts * CROSSING_SLICES):
             for c in range(slices[s, 0], slices[s, 0] + ncross[s]):
                 m = cross[c]
                 j = pj[m]
