@@ -279,6 +279,34 @@ def overlaps(x, radius, pi, pj, factor, extra):
 
 
 @njit(cache=True)
+def outside_fixed_box(x, lo, hi, fixed):
+    """Whether an atom lies outside [lo, hi) along a dimension with a fixed boundary."""
+    for i in range(x.shape[0]):
+        for d in range(3):
+            if fixed[d] and not (lo[d] <= x[i, d] < hi[d]):
+                return True
+    return False
+
+
+@njit(cache=True)
+def largest_span(pi, pj):
+    """The largest j - i of a pair list (0 when empty)."""
+    span = 0
+    for m in range(pi.shape[0]):
+        span = max(span, pj[m] - pi[m])
+    return span
+
+
+@njit(cache=True)
+def keys_in_order(keys):
+    """Whether ``keys`` already ascend (then they sort themselves)."""
+    for m in range(1, keys.shape[0]):
+        if keys[m] < keys[m - 1]:
+            return False
+    return True
+
+
+@njit(cache=True)
 def _moved_rows(x, xhold, lo, hi, triggersq):
     for i in range(lo, hi):
         dx = x[i, 0] - xhold[i, 0]
@@ -326,9 +354,14 @@ class PairList:
         pi, pj = build_half_list(x, r, n, skin, factor, extra, atom_chunks(thread_chunks(), n))
         keys = pair_keys(atoms.tag, pi, pj)
         hist = np.zeros((pi.shape[0], self.hist.shape[1]))
-        # keys come out sorted when tags grow with the index (the usual case), where the stable
-        # sort is a single pass; the order is kept for the next rebuild's transfer
-        order = np.argsort(keys, kind="stable") if self.dnum > 0 else self.order[:0]
+        # keys come out sorted when tags grow with the index (the usual case): then the order is
+        # the identity; it is kept for the next rebuild's transfer
+        if self.dnum <= 0:
+            order = self.order[:0]
+        elif keys_in_order(keys):
+            order = np.arange(keys.shape[0])
+        else:
+            order = np.argsort(keys, kind="stable")
         if self.dnum > 0 and self.keys.shape[0] > 0:
             transfer_history(self.keys, self.order, self.hist, keys, order, overlaps(x, r, pi, pj, factor, extra),
                              hist)
@@ -336,4 +369,4 @@ class PairList:
         self.work = np.empty((pi.shape[0], 10))
         self.cross = np.empty(pi.shape[0], np.int64)
         self.touch = np.zeros(pi.shape[0], np.uint8)
-        self.span = int((pj - pi).max()) if pi.shape[0] else 0
+        self.span = largest_span(pi, pj)

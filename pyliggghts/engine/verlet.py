@@ -14,7 +14,7 @@ import numpy as np
 from ..errors import DeckError, SimulationError
 from ..styles.base import HOOKS
 from .fastloop import FastPlan, FastRunner
-from .neighbor import max_displacement_exceeds
+from .neighbor import max_displacement_exceeds, outside_fixed_box
 
 
 class Verlet:
@@ -42,7 +42,11 @@ class Verlet:
         self.call("pre_neighbor")
         if sim.pair is not None:
             sim.pair.rebuild()
-        self.xhold = sim.atoms.x.copy()
+        x = sim.atoms.x
+        if self.xhold is None or self.xhold.shape != x.shape:
+            self.xhold = x.copy()
+        else:
+            np.copyto(self.xhold, x)  # into the pages it already has
         self.ago = 0
         self.nbuilds += 1
 
@@ -66,6 +70,9 @@ class Verlet:
             return
         lo, hi = sim.box
         x = a.x
+        fixed = np.array([b != "p" for b in sim.boundary[:3]])
+        if not outside_fixed_box(x, np.asarray(lo, dtype=np.float64), np.asarray(hi, dtype=np.float64), fixed):
+            return
         inside = np.ones(a.n, dtype=bool)
         for d in range(3):
             if sim.boundary[d] != "p":
