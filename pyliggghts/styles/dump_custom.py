@@ -14,6 +14,7 @@ A file name ending in ``.bin`` gives LIGGGHTS' binary layout, ``.gz`` a gzipped 
 import numpy as np
 
 from ..io.cformat import format_rows, inumeric, to_python, typed_column
+from ..io.cformat_compiled import is_default, write_rows
 from ..registry import style
 from .dump_base import AtomDump, boundary_string, box_bounds
 
@@ -125,6 +126,10 @@ class DumpCustom(AtomDump):
                 values.append(self.element_names(col))
             else:
                 values.append(typed_column(col, kind == "int"))
+        is_int = [kind == "int" for kind, _ in self.columns]
+        if "string" not in (kind for kind, _ in self.columns) and is_default(self.vformat, is_int):
+            write_rows(fp, values, is_int, line)
+            return
         for chunk in format_rows(line, values, len(idx)):
             fp.write(chunk.encode())
 
