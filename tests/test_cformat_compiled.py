@@ -5,15 +5,22 @@ import io
 import numpy as np
 import pytest
 
-from pyliggghts.io.cformat_compiled import DOUBLE, INT, format_block, row_bytes, write_rows
+from pyliggghts.io.cformat_compiled import DOUBLE, INT, _put_g, format_block, row_bytes, wrapped_text, write_rows
 
 
-def _exact_g(values):
-    return ["%g " % v for v in values]  # noqa: UP031 (Python's % is C's printf, the reference)
+def _exact_g(values, prec=6):
+    return ["%.*g " % (prec, v) for v in values]  # noqa: UP031 (Python's % is C's printf, the reference)
 
 
-def _compiled_g(values):
+def _compiled_g(values, prec=6):
     """Each value's text from the compiled path, or None where it leaves the value to Python."""
+    if prec != 6:
+        out = np.empty(64, np.uint8)
+        texts = []
+        for v in values:
+            end = _put_g(out, 0, v, prec)
+            texts.append(None if end < 0 else out[:end].tobytes().decode() + " ")
+        return texts
     n = len(values)
     out = np.empty(row_bytes(1) * n, np.uint8)
     ends = np.empty(n, np.int64)
@@ -40,22 +47,26 @@ def _special_values():
 
 
 @pytest.mark.parametrize("decade", range(-66, 67, 3))
-def test_g_prints_what_printf_prints_across_the_range(decade):
+@pytest.mark.parametrize("prec", [6, 11])
+def test_g_prints_what_printf_prints_across_the_range(decade, prec):
     rng = np.random.default_rng(decade + 100)
-    values = rng.random(20_000) * 10.0**decade
+    values = rng.random(20_000 if prec == 6 else 4_000) * 10.0**decade
     values[::2] *= -1.0
-    got = _compiled_g(values)
-    for v, text, want in zip(values, got, _exact_g(values), strict=True):
+    got = _compiled_g(values, prec)
+    for v, text, want in zip(values, got, _exact_g(values, prec), strict=True):
         assert text is None or text == want, repr(v)
     if -55 <= decade <= 55:  # inside the compiled range almost every value is compiled
-        assert sum(t is None for t in got) <= 2
+        assert sum(t is None for t in got) <= (2 if prec == 6 else 40)
 
 
-def test_g_of_ties_powers_of_ten_and_non_finite_numbers():
+@pytest.mark.parametrize("prec", [6, 11])
+def test_g_of_ties_powers_of_ten_and_non_finite_numbers(prec):
     values = _special_values()
-    got = _compiled_g(values)
-    for v, text, want in zip(values, got, _exact_g(values), strict=True):
+    got = _compiled_g(values, prec)
+    for v, text, want in zip(values, got, _exact_g(values, prec), strict=True):
         assert text is None or text == want, repr(v)
+    if prec != 6:
+        return
     left = {float(v) for v, t in zip(values, got, strict=True) if t is None}
     # the exact halves (1.5 has 2 digits: no tie; 1234565 and 999999.5 are ties at six digits),
     # the values beyond 1e+/-60 and the ones that are not finite go to Python's exact conversion
@@ -89,3 +100,28 @@ def test_integers_print_as_d():
     assert format_block(values.reshape(n, 1), np.zeros((n, 0)), np.array([INT]), np.array([0]), 0, n, out,
                         ends) == 0
     assert out[:ends[-1]].tobytes().decode() == "".join("%d \n" % v for v in values)  # noqa: UP031
+
+
+def _vtk_layout(value_format, values, per_line=9):
+    """VTK's ASCII array: each value with its format, a newline after every ``per_line`` values
+    and one more at the end."""
+    lines = [values[k:k + per_line] for k in range(0, len(values), per_line)]
+    text = "\n".join("".join(value_format % v for v in line) for line in lines)
+    return (text + ("\n" if len(values) % per_line == 0 and len(values) else "") + "\n").encode()
+
+
+@pytest.mark.parametrize("n", [0, 1, 9, 10, 1000])
+@pytest.mark.parametrize("vtype", ["int", "float", "double"])
+def test_vtk_arrays_print_as_their_formats_with_values_left_to_python(n, vtype):
+    rng = np.random.default_rng(n)
+    if vtype == "int":
+        values, fmt, prec = rng.integers(-10**12, 10**12, n), "%d ", 0
+    else:
+        values = rng.normal(size=n) * 10.0 ** rng.integers(-9, 9, n)
+        if n >= 10:
+            # left to Python (at a line's end too)
+            values[[3, 8, n - 1]] = (1234565.0, np.nan, 2.5e70 if vtype == "double" else -np.inf)
+        if vtype == "float":
+            values = values.astype(np.float32).astype(np.float64)
+        fmt, prec = ("%g ", 6) if vtype == "float" else ("%.11g ", 11)
+    assert wrapped_text(values, fmt, prec) == _vtk_layout(fmt, values.tolist())

@@ -85,29 +85,6 @@ def format_rows(line_format, columns, nrows):
             yield fmt % values
 
 
-def format_wrapped(value_format, values, per_line=9):
-    """VTK legacy layout: ``values`` (a flat list) each formatted by ``value_format`` (trailing space
-    included), a newline after every ``per_line`` values, and one more newline at the end."""
-    n = len(values)
-    chunks = []
-    block = per_line * max(1, CHUNK_VALUES // per_line)
-    block_fmt = None
-    for start in range(0, n, block):
-        stop = min(start + block, n)
-        count = stop - start
-        if count == block:
-            if block_fmt is None:
-                block_fmt = (value_format * per_line + "\n") * (block // per_line)
-            fmt = block_fmt
-        else:
-            nfull, rest = divmod(count, per_line)
-            fmt = (value_format * per_line + "\n") * nfull + value_format * rest
-        pause_point()
-        chunks.append(fmt % tuple(values[start:stop]))
-    chunks.append("\n")
-    return "".join(chunks)
-
-
 _ATOI = re.compile(r"\s*([+-]?\d*)")
 _ATOF = re.compile(r"\s*([+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?)")
 

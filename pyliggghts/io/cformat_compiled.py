@@ -1,16 +1,17 @@
-"""The dump line of LIGGGHTS' default formats (``%d`` for integers, ``%g`` for the rest, each
-value followed by a space), printed by compiled code: the same characters as C's ``printf``.
+"""LIGGGHTS' default number formats printed by compiled code, the same characters as C's
+``printf``: the dump line of ``dump custom`` (``%d`` for integers, ``%g`` for the rest, each value
+followed by a space) and the ASCII arrays of the VTK dumps (``%d``, ``%g``, ``%.11g``).
 
-``%g`` prints six significant digits, correctly rounded from the exact binary value.  Here the
-value is scaled by exact powers of ten to t in [1e5, 1e6) (at most three roundings, so t is
-within 4e-10 of the exact product) and rounded to the integer nearest t; next to either end of
-the range the value lies next to a power of ten, whose digits it takes whichever side of it
-the exact value lies.  Where t lies too close to a half (about one value in 10^8), or the value
-is beyond 1e+/-60, is not finite or is a subnormal, the row is left to Python's ``%``
-(:func:`cformat.format_rows`), which converts exactly.
+``%.Pg`` prints P significant digits, correctly rounded from the exact binary value.  Here the
+value is scaled by exact powers of ten to t in [10^(P-1), 10^P) (at most four roundings, so t is
+within 4.4e-16 * 10^P of the exact product) and rounded to the integer nearest t; next to
+either end of the range the value lies next to a power of ten, whose digits it takes whichever
+side of it the exact value lies.  Where t lies too close to a half (within 1e-14 * 10^P: about
+one value in 10^8 at P = 6), or the value is beyond 1e+/-60, is not finite or is a subnormal,
+it is left to Python's ``%``, which converts exactly.
 
-A block of rows is one call that releases the interpreter lock, so that a dump formatted on the
-writer's thread does not hold up the time loop.
+Each call releases the interpreter lock, so that a dump formatted on the writer's thread does
+not hold up the time loop.
 """
 
 import math
@@ -22,10 +23,10 @@ from .writer import pause_point
 
 # exact in binary floating point up to 10^22
 _POW10 = np.array([10.0**k for k in range(23)])
-# the farthest t can lie from the exact scaled value (three roundings of at most 2^-53 of 1e6,
-# 3.4e-10), with room to spare
-_MARGIN = 1e-8
-_MAX_EXPONENT = 60
+# how close (relative to 10^precision) t may come to a half before the exact conversion takes
+# over: t lies within four roundings of at most 2^-53 (4.4e-16) of the exact scaled value
+_MARGIN = 1e-14
+MAX_PRECISION = 12
 INT, DOUBLE = 0, 1
 # the most bytes a value takes: %d of int64 (20) or %g (13, "-1.23457e-100"), and its space
 _WIDTH = 21
@@ -33,7 +34,7 @@ _WIDTH = 21
 
 @njit(cache=True, inline="always")
 def _scaled(a, e):
-    """a * 10**e in at most three correctly rounded operations (|e| <= 66)."""
+    """a * 10**e in at most four correctly rounded operations (|e| <= 88)."""
     t = a
     if e >= 0:
         while e > 22:
@@ -48,20 +49,20 @@ def _scaled(a, e):
 
 
 @njit(cache=True, inline="always")
-def _nibbles(digits):
-    """The six decimal digits of 100000 <= digits < 1000000, four bits each, the first highest
-    (divisions by constants, which the compiler turns into multiplications)."""
+def _nibbles(digits, prec):
+    """The ``prec`` decimal digits of ``digits``, four bits each, the first highest (divisions
+    by constants, which the compiler turns into multiplications)."""
     packed = 0
-    for k in range(6):
+    for k in range(prec):
         packed |= (digits % 10) << (4 * k)
         digits //= 10
     return packed
 
 
 @njit(cache=True, inline="always")
-def _digit(packed, k):
+def _digit(packed, prec, k):
     """Digit k (0 the first) of ``_nibbles``' packing."""
-    return (packed >> (4 * (5 - k))) & 15
+    return (packed >> (4 * (prec - 1 - k))) & 15
 
 
 @njit(cache=True)
@@ -99,9 +100,9 @@ def _put_digits(out, pos, value):
 
 
 @njit(cache=True)
-def _put_g(out, pos, value):
-    """%g of ``value`` at out[pos:]; returns the position after it, or -1 where the value is
-    left to the exact conversion."""
+def _put_g(out, pos, value, prec):
+    """%.<prec>g of ``value`` (1 <= prec <= MAX_PRECISION) at out[pos:]; returns the position
+    after it, or -1 where the value is left to the exact conversion."""
     a = abs(value)
     if math.copysign(1.0, value) < 0.0:
         out[pos] = 45  # '-' (also for -0, as C prints it)
@@ -111,36 +112,39 @@ def _put_g(out, pos, value):
         return pos + 1
     if not (1e-60 <= a < 1e60):  # also NaN and inf
         return -1
+    low = _POW10[prec - 1]
+    high = _POW10[prec]
+    margin = _MARGIN * high
     x = int(math.floor(math.log10(a)))
-    t = _scaled(a, 5 - x)
-    if t < 1e5:
+    t = _scaled(a, prec - 1 - x)
+    if t < low:
         x -= 1
-        t = _scaled(a, 5 - x)
-    elif t >= 1e6:
+        t = _scaled(a, prec - 1 - x)
+    elif t >= high:
         x += 1
-        t = _scaled(a, 5 - x)
-    if not (1e5 - _MARGIN <= t <= 1e6 + _MARGIN):
+        t = _scaled(a, prec - 1 - x)
+    if not (low - margin <= t <= high + margin):
         return -1
-    if t <= 1e5 + _MARGIN or t >= 1e6 - _MARGIN:
+    if t <= low + margin or t >= high - margin:
         # next to a power of ten (1, 0.1, 1e5 ...): whether the exact value lies just below it or
-        # not, its six digits round to that power
-        digits = 100000
-        if t >= 1e6 - _MARGIN:
+        # not, its digits round to that power
+        digits = int(low)
+        if t >= high - margin:
             x += 1
     else:
         whole = math.floor(t)
         frac = t - whole
-        if abs(frac - 0.5) <= _MARGIN:
+        if abs(frac - 0.5) <= margin:
             return -1
         digits = int(whole) + (1 if frac > 0.5 else 0)
-        if digits == 1000000:  # rounded up to the next power of ten
-            digits = 100000
+        if digits == int(high):  # rounded up to the next power of ten
+            digits = int(low)
             x += 1
-    digits = _nibbles(digits)
-    last = 5  # the last digit kept: %g drops trailing zeros
-    while last > 0 and _digit(digits, last) == 0:
+    digits = _nibbles(digits, prec)
+    last = prec - 1  # the last digit kept: %g drops trailing zeros
+    while last > 0 and _digit(digits, prec, last) == 0:
         last -= 1
-    if -4 <= x < 6:
+    if -4 <= x < prec:
         if x < 0:
             out[pos] = 48
             out[pos + 1] = 46  # '.'
@@ -149,26 +153,26 @@ def _put_g(out, pos, value):
                 out[pos] = 48
                 pos += 1
             for k in range(last + 1):
-                out[pos] = 48 + _digit(digits, k)
+                out[pos] = 48 + _digit(digits, prec, k)
                 pos += 1
             return pos
         for k in range(x + 1):
-            out[pos] = 48 + _digit(digits, k)
+            out[pos] = 48 + _digit(digits, prec, k)
             pos += 1
         if last > x:
             out[pos] = 46
             pos += 1
             for k in range(x + 1, last + 1):
-                out[pos] = 48 + _digit(digits, k)
+                out[pos] = 48 + _digit(digits, prec, k)
                 pos += 1
         return pos
-    out[pos] = 48 + _digit(digits, 0)
+    out[pos] = 48 + _digit(digits, prec, 0)
     pos += 1
     if last > 0:
         out[pos] = 46
         pos += 1
         for k in range(1, last + 1):
-            out[pos] = 48 + _digit(digits, k)
+            out[pos] = 48 + _digit(digits, prec, k)
             pos += 1
     out[pos] = 101  # 'e'
     out[pos + 1] = 45 if x < 0 else 43
@@ -197,7 +201,7 @@ def format_block(ints, doubles, kind, slot, lo, hi, out, ends):
             if kind[c] == INT:
                 pos = _put_int(out, pos, ints[r, slot[c]])
             else:
-                pos = _put_g(out, pos, doubles[r, slot[c]])
+                pos = _put_g(out, pos, doubles[r, slot[c]], 6)
                 if pos < 0:
                     ok = False
                     break
@@ -212,6 +216,64 @@ def format_block(ints, doubles, kind, slot, lo, hi, out, ends):
             ends[r - lo] = -1 - pos
             left += 1
     return left
+
+
+@njit(cache=True, nogil=True)
+def format_values(ints, doubles, prec, per_line, out, skipped, at):
+    """VTK's layout of a flat array: each value as "%d " (``ints``, when ``doubles`` is empty) or
+    "%.<prec>g " and a newline after every ``per_line`` values, written to ``out`` from 0 on.
+    A value left to the exact conversion is not written: its index goes to ``skipped`` and the
+    place its text belongs to ``at``.  Returns (the end of the text, how many were left)."""
+    use_int = doubles.shape[0] == 0
+    n = ints.shape[0] if use_int else doubles.shape[0]
+    pos = 0
+    left = 0
+    for k in range(n):
+        if use_int:
+            pos = _put_int(out, pos, ints[k])
+            out[pos] = 32
+            pos += 1
+        else:
+            end = _put_g(out, pos, doubles[k], prec)
+            if end < 0:
+                skipped[left] = k
+                at[left] = pos
+                left += 1
+            else:
+                out[end] = 32
+                pos = end + 1
+        if (k + 1) % per_line == 0:
+            out[pos] = 10
+            pos += 1
+    return pos, left
+
+
+def wrapped_text(values, value_format, prec, per_line=9):
+    """The bytes of a flat int64 array (``value_format`` "%d ") or float64 one ("%g " or
+    "%.<prec>g ", prec given) in VTK's layout: ``per_line`` values a line, each with a space,
+    and a newline after the last line."""
+    values = np.ascontiguousarray(values)
+    n = values.shape[0]
+    is_int = values.dtype.kind in "iu"
+    if not is_int and not 1 <= prec <= MAX_PRECISION:
+        raise ValueError(f"%.{prec}g is not printed by compiled code")
+    ints = values.astype(np.int64, copy=False) if is_int else np.zeros(0, np.int64)
+    doubles = np.zeros(0) if is_int else values.astype(np.float64, copy=False)
+    out = np.empty(n * _WIDTH + n // per_line + 1, dtype=np.uint8)
+    skipped = np.empty(n, dtype=np.int64)
+    at = np.empty(n, dtype=np.int64)
+    pause_point()
+    end, left = format_values(ints, doubles, prec, per_line, out, skipped, at)
+    if left == 0:
+        return out[:end].tobytes() + b"\n"
+    parts = []
+    written = 0
+    for k in range(left):
+        parts.append(out[written:at[k]].tobytes())
+        parts.append((value_format % values[skipped[k]].item()).encode())
+        written = at[k]
+    parts.append(out[written:end].tobytes())
+    return b"".join(parts) + b"\n"
 
 
 def row_bytes(ncols):

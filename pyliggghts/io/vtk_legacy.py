@@ -19,14 +19,14 @@ breaks, and as ``SCALARS``/``VECTORS`` attributes; it reads these files back, wh
 
 import numpy as np
 
-from .cformat import format_wrapped
+from .cformat_compiled import wrapped_text
 
-# VTK type name -> (ASCII value format, big-endian numpy dtype)
+# VTK type name -> (ASCII value format, its %g precision, big-endian numpy dtype)
 TYPES = {
-    "int": ("%d ", ">i4"),
-    "float": ("%g ", ">f4"),
-    "double": ("%.11g ", ">f8"),
-    "vtktypeint64": ("%d ", ">i8"),
+    "int": ("%d ", 0, ">i4"),
+    "float": ("%g ", 6, ">f4"),
+    "double": ("%.11g ", 11, ">f8"),
+    "vtktypeint64": ("%d ", 0, ">i8"),
 }
 
 
@@ -56,17 +56,17 @@ def _data(values, vtype, binary):
         if binary:
             raise ValueError("binary legacy VTK string arrays are not supported")
         return ("".join(f"{_encode(s)}\n" for s in values) + "\n").encode()
-    fmt, dtype = TYPES[vtype]
+    fmt, prec, dtype = TYPES[vtype]
     arr = np.asarray(values).reshape(-1)
     if binary:
         return arr.astype(dtype).tobytes() + b"\n"
     if vtype == "float":
-        flat = arr.astype(np.float32).astype(np.float64).tolist()  # printf promotes float to double
+        flat = arr.astype(np.float32).astype(np.float64)  # printf promotes float to double
     elif vtype == "double":
-        flat = arr.astype(np.float64).tolist()
+        flat = arr.astype(np.float64)
     else:
-        flat = arr.astype(np.int64).tolist()
-    return format_wrapped(fmt, flat).encode()
+        flat = arr.astype(np.int64)
+    return wrapped_text(flat, fmt, prec)
 
 
 def _encode(name):
