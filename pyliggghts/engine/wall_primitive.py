@@ -114,7 +114,7 @@ def near_atoms(kind, axis, param, x, radius, n, close, skin, hist):
 PARALLEL_WALL_ATOMS = 512
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")  # the model of the parallel loop, which shares the body
 def wall_primitive_compute(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit,
                            f, torque, hist, flags, mat, char_vel, wall_type, dt, update_history,
                            radius_add, close, near, chunks):
@@ -147,8 +147,9 @@ def _wall_parts(kind, axis, param, x, v, omega, radius, rmass, atype, mask, grou
                     mat, char_vel, wall_type, dt, update_history, radius_add, close, near[lo:hi])
 
 
-# numpy's error model, as in the parallel loop (see pair_contact._resolve_rows)
-@njit(cache=True, error_model="numpy")
+# inlined: a call that hands over arrays takes and drops a reference count on each of them, at
+# every step of every wall
+@njit(cache=True, error_model="numpy", inline="always")
 def _wall_atoms(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit, f, torque, hist, flags, mat,
                 char_vel, wall_type, dt, update_history, radius_add, close, near):
     mc = radius_add.shape[0] > 0
