@@ -173,3 +173,34 @@ def test_crossing_slices_hold_every_pair_that_crosses_and_share_it_out(parts):
         # the stretch starts at the first pair that could reach past the part's top atom
         start = mine[0, 0]
         assert pi[start] >= cut[1, k + 1] - span > pi[start - 1]
+
+
+@pytest.mark.parametrize("chunks", [8, 12])
+def test_a_primitive_wall_on_the_threads_gives_the_bits_of_one_loop(run_text, chunks):
+    from test_engine_contacts import data_file, deck
+
+    from pyliggghts.engine.wall_primitive import PARALLEL_WALL_ATOMS, wall_primitive_compute
+
+    rng = np.random.default_rng(3)
+    n = 900
+    r = 0.0015
+    pos = np.column_stack([rng.random((n, 2)) * 0.04 - 0.02, rng.uniform(0.6 * r, 1.3 * r, n)])
+    atoms = [(k + 1, 1, 2 * r, 1000, *pos[k]) for k in range(n)]
+    vel = [(k + 1, *rng.normal(0, 0.1, 3), *rng.normal(0, 5, 3)) for k in range(n)]
+    body = "fix floor all wall/gran model hertz tangential history primitive type 1 zplane 0.0\nrun 0\n"
+    sim = run_text(deck(body), {"data.spheres": data_file(atoms, vel)}).sim
+    a = sim.atoms
+    wall = sim.fixes_of_style("wall/gran")[0]
+    assert len(wall.near) >= PARALLEL_WALL_ATOMS
+    kind, axis, params, _ = wall.primitive
+    results = []
+    for c in (1, chunks):
+        f, torque, hist = np.zeros_like(a.f), np.zeros_like(a.torque), np.zeros_like(wall.hist)
+        for _ in range(3):  # the history one call leaves is what the next reads
+            wall_primitive_compute(kind, axis, params, a.x, a.v, a.omega, a.radius, a.rmass, a.type, a.mask,
+                                   wall.groupbit, f, torque, hist, wall.flags, wall.mat, wall.char_vel,
+                                   wall.wall_type, 1e-5, True, wall.radius_add, wall.close, wall.near, c)
+        results.append((f, torque, hist))
+    assert np.count_nonzero(results[0][0][:, 2]) > n // 4 and np.count_nonzero(results[0][2]) > n // 4
+    for one, parts in zip(*results, strict=True):
+        assert np.array_equal(one, parts)
