@@ -28,7 +28,8 @@ _POW10 = np.array([10.0**k for k in range(23)])
 _MARGIN = 1e-14
 MAX_PRECISION = 12
 INT, DOUBLE = 0, 1
-# the most bytes a value takes: %d of int64 (20) or %g (13, "-1.23457e-100"), and its space
+# the most bytes a value takes, and its space: %d of int64 (20), %.12g below 1e+/-60 (18,
+# "-1.23456789012e-59")
 _WIDTH = 21
 
 
