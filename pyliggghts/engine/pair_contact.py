@@ -5,7 +5,21 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .models.granular_model import contact_law, load_shear, resolve_contact, store_shear
+from .models.granular_model import (
+    BETAEFF,
+    FRICTION,
+    GEFF,
+    KT_TO_KN,
+    LIMIT_FORCE,
+    NORMAL,
+    REST_LOG,
+    TANGENTIAL,
+    TANGENTIAL_DAMPING,
+    YEFF,
+    load_shear,
+    resolve_contact,
+    store_shear,
+)
 from .threads import threads_of
 
 # history columns of a pair with ``surface multicontact``: the surface model's record comes first
@@ -158,6 +172,24 @@ def _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char
 CROSSING, OWN = 0, 1
 
 
+# Pairs are resolved a block at a time: the block's touching pairs are listed, their numbers
+# gathered into the rows of one flat array, resolved by one loop over those rows that the compiler
+# vectorises (it has no indexed loads and no branches left), and added to the forces in list
+# order.  The same operations in the same order as one pair after the other: the same bits.  A
+# loop that resolved each pair where it found it waited on the square roots and divisions of one
+# contact at a time (box_100000, one thread: 7.2 ms against 5.2 ms a step).
+BLOCK = 500  # pairs per block; rows 4 KiB apart (a power of two) would alias in the load unit
+
+# rows of the block array: what a contact is resolved from ...
+(R_DX, R_DY, R_DZ, R_VX, R_VY, R_VZ, R_WI1, R_WI2, R_WI3, R_WJ1, R_WJ2, R_WJ3, R_RADI, R_RADJ, R_RADSUM,
+ R_MI, R_MJ, R_YEFF, R_GEFF, R_BETAEFF, R_FRICTION, R_REST_LOG, R_S0, R_S1, R_S2) = range(25)
+# ... and what it gives: force on i, torques on i and j, shear to keep, |F.n|
+(R_FX, R_FY, R_FZ, R_TI1, R_TI2, R_TI3, R_TJ1, R_TJ2, R_TJ3, R_NS0, R_NS1, R_NS2, R_FN) = range(25, 38)
+ROWS = 38
+# a block is listed with a branch per pair while fewer than one pair in SPARSE touches
+SPARSE = 10
+
+
 # numpy's error model, as in the parallel loops: a division by zero gives inf (caught by the
 # non-finite check with a deck-level message) instead of raising, and the loop runs faster
 @njit(cache=True, error_model="numpy")
@@ -165,95 +197,224 @@ def _resolve_rows(lo, hi, top, mode, c, x, v, omega, radius, rmass, atype, pi, p
                   dt, update_history, radius_add, close, work, cross, touch, f, torque):
     """Pairs lo..hi-1 as ``mode`` says; CROSSING lists its pairs in ``cross`` from index c on and
     returns how many it listed.  ``touch`` (when it has rows) keeps which pairs touched."""
+    listed = np.empty(BLOCK, np.int64)
+    rows = np.empty(ROWS * BLOCK)
+    c0 = c
+    sparse = True
+    for b0 in range(lo, hi, BLOCK):
+        b1 = min(b0 + BLOCK, hi)
+        count, c = _list_block(b0, b1, top, mode, c, sparse, x, radius, pi, pj, hist, radius_add, close, work,
+                               cross, touch, update_history, listed)
+        # the list runs through space: the next block touches about as much as this one
+        sparse = SPARSE * count < b1 - b0
+        _gather_block(count, listed, x, v, omega, radius, rmass, atype, pi, pj, hist, mat, radius_add, rows)
+        _resolve_block(count, flags, char_vel, dt, update_history, rows)
+        _apply_block(count, mode, listed, pi, pj, hist, radius, radius_add, work, update_history, rows, f,
+                     torque)
+    return c - c0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _list_block(b0, b1, top, mode, c, sparse, x, radius, pi, pj, hist, radius_add, close, work, cross, touch,
+                update_history, listed):
+    """The pairs of b0..b1-1 to resolve, in list order, and (OWN) the crossing ones to add from
+    ``work``, listed as ~m; a pair that does not touch but is close has its shear released here.
+    ``sparse``: few pairs are expected to touch (then a branch on each is well predicted and
+    cheaper than listing every pair).  Returns (how many, c)."""
     mc = radius_add.shape[0] > 0
     weigh = touch.shape[0] > 0
+    # no pair is close without a reach beyond touching
+    has_close = close[0] != 1.0 or close[1] != 0.0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
-    c0 = c
-    for m in range(lo, hi):
+    count = 0
+    for m in range(b0, b1):
         i = pi[m]
         j = pj[m]
-        crossing = j >= top
-        if mode == OWN and crossing:
-            if work[m, 9] != 0.0:
-                f[i, 0] += work[m, 0]
-                f[i, 1] += work[m, 1]
-                f[i, 2] += work[m, 2]
-                torque[i, 0] += work[m, 3]
-                torque[i, 1] += work[m, 4]
-                torque[i, 2] += work[m, 5]
-            continue
-        if mode == CROSSING:
-            if not crossing:
+        if j >= top:
+            if mode == OWN:
+                # a crossing pair was resolved into its row of ``work``; its i side is added here
+                if work[m, 9] != 0.0:
+                    listed[count] = ~m
+                    count += 1
                 continue
             cross[c] = m
             c += 1
             work[m, 9] = 0.0
-        if weigh:
-            touch[m] = 0
+        elif mode == CROSSING:
+            continue
         delx = x[i, 0] - x[j, 0]
         dely = x[i, 1] - x[j, 1]
         delz = x[i, 2] - x[j, 2]
         rsq = delx * delx + dely * dely + delz * delz
-        radi = radius[i]
-        radj = radius[j]
-        if mc:
-            radsum = radi + radius_add[m, 0] + radj + radius_add[m, 1]
-            radj = radj + radius_add[m, 1]
+        radsum = radius[i] + radius_add[m, 0] + radius[j] + radius_add[m, 1] if mc else radius[i] + radius[j]
+        # (a correction can make a far partner's radius sum negative: that pair does not touch)
+        touching = not (rsq >= radsum * radsum or radsum <= 0.0)
+        if weigh:
+            touch[m] = touching
+        if sparse:
+            if touching:
+                listed[count] = m
+                count += 1
         else:
-            radsum = radi + radj
-        if rsq >= radsum * radsum or radsum <= 0.0:
-            # (a correction can make a far partner's radius sum negative: that pair does not touch)
+            # listed without a branch, which would be mispredicted for about one pair in five
+            listed[count] = m
+            count += touching
+        if has_close:
             reach = radsum * close[0] + close[1]
-            if rsq < reach * reach:
+            if (rsq < reach * reach) & (not touching):
                 for d in range(shear.shape[1]):
                     shear[m, d] = 0.0
                 if mc and update_history:
-                    hist[m, MC_RAD_I] = radi
-                    hist[m, MC_RAD_J] = radj
+                    hist[m, MC_RAD_I] = radius[i]
+                    hist[m, MC_RAD_J] = radius[j] + radius_add[m, 1]
                     hist[m, MC_FN] = 0.0
-            continue
-        if weigh:
-            touch[m] = 1
+    return count, c
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _gather_block(count, listed, x, v, omega, radius, rmass, atype, pi, pj, hist, mat, radius_add, rows):
+    """What each listed pair is resolved from, into the rows (a pair added from ``work`` too: the
+    numbers resolved for it are not used)."""
+    mc = radius_add.shape[0] > 0
+    shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
+    for k in range(count):
+        m = listed[k]
+        m = m if m >= 0 else ~m
+        i = pi[m]
+        j = pj[m]
+        rows[R_DX * BLOCK + k] = x[i, 0] - x[j, 0]
+        rows[R_DY * BLOCK + k] = x[i, 1] - x[j, 1]
+        rows[R_DZ * BLOCK + k] = x[i, 2] - x[j, 2]
+        rows[R_VX * BLOCK + k] = v[i, 0] - v[j, 0]
+        rows[R_VY * BLOCK + k] = v[i, 1] - v[j, 1]
+        rows[R_VZ * BLOCK + k] = v[i, 2] - v[j, 2]
+        rows[R_WI1 * BLOCK + k] = omega[i, 0]
+        rows[R_WI2 * BLOCK + k] = omega[i, 1]
+        rows[R_WI3 * BLOCK + k] = omega[i, 2]
+        rows[R_WJ1 * BLOCK + k] = omega[j, 0]
+        rows[R_WJ2 * BLOCK + k] = omega[j, 1]
+        rows[R_WJ3 * BLOCK + k] = omega[j, 2]
+        radi = radius[i]
+        radj = radius[j]
+        if mc:
+            # the overlap with both radii enlarged, the contact law with j's enlarged one
+            rows[R_RADSUM * BLOCK + k] = radi + radius_add[m, 0] + radj + radius_add[m, 1]
+            radj = radj + radius_add[m, 1]
+        else:
+            rows[R_RADSUM * BLOCK + k] = radi + radj
+        rows[R_RADI * BLOCK + k] = radi
+        rows[R_RADJ * BLOCK + k] = radj
+        rows[R_MI * BLOCK + k] = rmass[i]
+        rows[R_MJ * BLOCK + k] = rmass[j]
+        ti = atype[i]
+        tj = atype[j]
+        rows[R_YEFF * BLOCK + k] = mat[YEFF, ti, tj]
+        rows[R_GEFF * BLOCK + k] = mat[GEFF, ti, tj]
+        rows[R_BETAEFF * BLOCK + k] = mat[BETAEFF, ti, tj]
+        rows[R_FRICTION * BLOCK + k] = mat[FRICTION, ti, tj]
+        rows[R_REST_LOG * BLOCK + k] = mat[REST_LOG, ti, tj]
+        s0, s1, s2 = load_shear(shear, m)
+        rows[R_S0 * BLOCK + k] = s0
+        rows[R_S1 * BLOCK + k] = s1
+        rows[R_S2 * BLOCK + k] = s2
+
+
+@njit(cache=True, error_model="numpy")
+def _resolve_block(count, flags, char_vel, dt, update_history, rows):
+    # one loop per composition of models, so that no branch on them is left inside a loop
+    normal = flags[NORMAL]
+    tangential = flags[TANGENTIAL]
+    if normal == 0 and tangential == 0:
+        _resolve_contacts(count, 0, 0, flags, char_vel, dt, update_history, rows)
+    elif normal == 0 and tangential == 1:
+        _resolve_contacts(count, 0, 1, flags, char_vel, dt, update_history, rows)
+    elif normal == 0:
+        _resolve_contacts(count, 0, tangential, flags, char_vel, dt, update_history, rows)
+    else:
+        _resolve_contacts(count, normal, tangential, flags, char_vel, dt, update_history, rows)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _resolve_contacts(count, normal, tangential, flags, char_vel, dt, update_history, rows):
+    damping = flags[TANGENTIAL_DAMPING] != 0
+    limit_force = flags[LIMIT_FORCE] != 0
+    kt_to_kn = flags[KT_TO_KN] != 0
+    for k in range(count):
+        delx = rows[R_DX * BLOCK + k]
+        dely = rows[R_DY * BLOCK + k]
+        delz = rows[R_DZ * BLOCK + k]
+        rsq = delx * delx + dely * dely + delz * delz
         r = math.sqrt(rsq)
         rinv = 1.0 / r
-        mi = rmass[i]
-        mj = rmass[j]
+        mi = rows[R_MI * BLOCK + k]
+        mj = rows[R_MJ * BLOCK + k]
         meff = mi * mj / (mi + mj)
-        deltan = radsum - r
-        s0, s1, s2 = load_shear(shear, m)
+        deltan = rows[R_RADSUM * BLOCK + k] - r
+        law = (normal, tangential, damping, limit_force, kt_to_kn, rows[R_YEFF * BLOCK + k],
+               rows[R_GEFF * BLOCK + k], rows[R_BETAEFF * BLOCK + k], rows[R_FRICTION * BLOCK + k],
+               rows[R_REST_LOG * BLOCK + k])
         Fx, Fy, Fz, ti1, ti2, ti3, tj1, tj2, tj3, Fn, s0, s1, s2 = resolve_contact(
-            contact_law(flags, mat, atype[i], atype[j]), char_vel, radi, radj, deltan, deltan, r, rinv,
-            delx, dely, delz, v[i, 0] - v[j, 0], v[i, 1] - v[j, 1], v[i, 2] - v[j, 2],
-            omega[i, 0], omega[i, 1], omega[i, 2], omega[j, 0], omega[j, 1], omega[j, 2],
-            meff, s0, s1, s2, dt, update_history, False)
+            law, char_vel, rows[R_RADI * BLOCK + k], rows[R_RADJ * BLOCK + k], deltan, deltan, r, rinv,
+            delx, dely, delz, rows[R_VX * BLOCK + k], rows[R_VY * BLOCK + k], rows[R_VZ * BLOCK + k],
+            rows[R_WI1 * BLOCK + k], rows[R_WI2 * BLOCK + k], rows[R_WI3 * BLOCK + k],
+            rows[R_WJ1 * BLOCK + k], rows[R_WJ2 * BLOCK + k], rows[R_WJ3 * BLOCK + k],
+            meff, rows[R_S0 * BLOCK + k], rows[R_S1 * BLOCK + k], rows[R_S2 * BLOCK + k], dt, update_history,
+            False)
+        rows[R_FX * BLOCK + k] = Fx
+        rows[R_FY * BLOCK + k] = Fy
+        rows[R_FZ * BLOCK + k] = Fz
+        rows[R_TI1 * BLOCK + k] = ti1
+        rows[R_TI2 * BLOCK + k] = ti2
+        rows[R_TI3 * BLOCK + k] = ti3
+        rows[R_TJ1 * BLOCK + k] = tj1
+        rows[R_TJ2 * BLOCK + k] = tj2
+        rows[R_TJ3 * BLOCK + k] = tj3
+        rows[R_NS0 * BLOCK + k] = s0
+        rows[R_NS1 * BLOCK + k] = s1
+        rows[R_NS2 * BLOCK + k] = s2
+        rows[R_FN * BLOCK + k] = abs(Fx * (delx * rinv) + Fy * (dely * rinv) + Fz * (delz * rinv))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _apply_block(count, mode, listed, pi, pj, hist, radius, radius_add, work, update_history, rows, f, torque):
+    """The resolved contacts added in list order (OWN) or kept in their rows of ``work``
+    (CROSSING), with the history they leave."""
+    mc = radius_add.shape[0] > 0
+    shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
+    for k in range(count):
+        m = listed[k]
+        if m < 0:
+            m = ~m
+            i = pi[m]
+            f[i, 0] += work[m, 0]
+            f[i, 1] += work[m, 1]
+            f[i, 2] += work[m, 2]
+            torque[i, 0] += work[m, 3]
+            torque[i, 1] += work[m, 4]
+            torque[i, 2] += work[m, 5]
+            continue
+        i = pi[m]
+        j = pj[m]
         if update_history:
-            store_shear(shear, m, s0, s1, s2)
+            store_shear(shear, m, rows[R_NS0 * BLOCK + k], rows[R_NS1 * BLOCK + k], rows[R_NS2 * BLOCK + k])
         if mode == OWN:
-            f[i, 0] += Fx
-            f[i, 1] += Fy
-            f[i, 2] += Fz
-            f[j, 0] -= Fx
-            f[j, 1] -= Fy
-            f[j, 2] -= Fz
-            torque[i, 0] += ti1
-            torque[i, 1] += ti2
-            torque[i, 2] += ti3
-            torque[j, 0] += tj1
-            torque[j, 1] += tj2
-            torque[j, 2] += tj3
+            f[i, 0] += rows[R_FX * BLOCK + k]
+            f[i, 1] += rows[R_FY * BLOCK + k]
+            f[i, 2] += rows[R_FZ * BLOCK + k]
+            f[j, 0] -= rows[R_FX * BLOCK + k]
+            f[j, 1] -= rows[R_FY * BLOCK + k]
+            f[j, 2] -= rows[R_FZ * BLOCK + k]
+            torque[i, 0] += rows[R_TI1 * BLOCK + k]
+            torque[i, 1] += rows[R_TI2 * BLOCK + k]
+            torque[i, 2] += rows[R_TI3 * BLOCK + k]
+            torque[j, 0] += rows[R_TJ1 * BLOCK + k]
+            torque[j, 1] += rows[R_TJ2 * BLOCK + k]
+            torque[j, 2] += rows[R_TJ3 * BLOCK + k]
         else:
-            work[m, 0] = Fx
-            work[m, 1] = Fy
-            work[m, 2] = Fz
-            work[m, 3] = ti1
-            work[m, 4] = ti2
-            work[m, 5] = ti3
-            work[m, 6] = tj1
-            work[m, 7] = tj2
-            work[m, 8] = tj3
+            for d in range(9):
+                work[m, d] = rows[(R_FX + d) * BLOCK + k]
             work[m, 9] = 1.0
         if mc and update_history:
-            hist[m, MC_RAD_I] = radi
-            hist[m, MC_RAD_J] = radj
-            hist[m, MC_FN] = abs(Fx * (delx * rinv) + Fy * (dely * rinv) + Fz * (delz * rinv))
-    return c - c0
+            hist[m, MC_RAD_I] = radius[i]
+            hist[m, MC_RAD_J] = radius[j] + radius_add[m, 1]
+            hist[m, MC_FN] = rows[R_FN * BLOCK + k]
