@@ -88,9 +88,10 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         f_total[:] = 0.0
         torque_total[:] = 0.0
     if has_pair:
+        # (np.bool_: a bare True would have numba compile the pair kernels once more, see pair_contact)
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
-                          pair_flags, pair_mat, char_vel, dt, True, pair_add, pair_close, pair_work, pair_cross,
-                          pair_touch, pair_span, chunks)
+                          pair_flags, pair_mat, char_vel, dt, np.bool_(True), pair_add, pair_close, pair_work,
+                          pair_cross, pair_touch, pair_span, chunks)
     for k in range(ops.shape[0]):
         kind = ops[k, 0]
         w = ops[k, 1]

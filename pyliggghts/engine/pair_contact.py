@@ -68,8 +68,9 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
         _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
                    update_history, radius_add, close, work, cross, touch, cut, slices, ncross, f, torque)
     else:
-        _resolve_rows(0, npair, x.shape[0], OWN, 0, x, v, omega, radius, rmass, atype, pi, pj, hist, flags,
-                      mat, char_vel, dt, update_history, radius_add, close, work, cross, touch[:0], f, torque)
+        _resolve_rows(np.int64(0), npair, x.shape[0], OWN, np.int64(0), x, v, omega, radius, rmass, atype,
+                      pi, pj, hist, flags, mat, char_vel, dt, update_history, radius_add, close, work, cross,
+                      touch[:0], f, torque)
 
 
 # a touching pair's contact law costs about this many distance checks of pairs that do not touch
@@ -162,10 +163,14 @@ def _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char
                     torque[j, 0] += work[m, 6]
                     torque[j, 1] += work[m, 7]
                     torque[j, 2] += work[m, 8]
-        _resolve_rows(cut[0, k], cut[0, k + 1], top, OWN, 0, x, v, omega, radius, rmass, atype, pi, pj, hist,
-                      flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, touch, f, torque)
+        _resolve_rows(cut[0, k], cut[0, k + 1], top, OWN, np.int64(0), x, v, omega, radius, rmass, atype, pi,
+                      pj, hist, flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, touch, f,
+                      torque)
 
 
+# (numba compiles _resolve_rows once for each literal value handed to it: ``mode`` is one on
+# purpose, the branches of the other mode fold away; other constants go as np.int64, as
+# _resolve_block's count, whose vectorised loops take long to compile)
 # what _resolve_rows does with the pairs lo..hi-1: CROSSING resolves only those whose j is at or
 # beyond ``top`` into their rows of ``work``; OWN resolves and adds the others and adds the i side
 # of the crossing ones' rows (with ``top`` = the atom count it is the plain serial loop)
@@ -208,7 +213,7 @@ def _resolve_rows(lo, hi, top, mode, c, x, v, omega, radius, rmass, atype, pi, p
         # the list runs through space: the next block touches about as much as this one
         sparse = SPARSE * count < b1 - b0
         _gather_block(count, listed, x, v, omega, radius, rmass, atype, pi, pj, hist, mat, radius_add, rows)
-        _resolve_block(count, flags, char_vel, dt, update_history, rows)
+        _resolve_block(np.int64(count), flags, char_vel, dt, np.bool_(update_history), rows)
         _apply_block(count, mode, listed, pi, pj, hist, radius, radius_add, work, update_history, rows, f,
                      torque)
     return c - c0
@@ -321,17 +326,12 @@ def _gather_block(count, listed, x, v, omega, radius, rmass, atype, pi, pj, hist
 
 @njit(cache=True, error_model="numpy")
 def _resolve_block(count, flags, char_vel, dt, update_history, rows):
-    # one loop per composition of models, so that no branch on them is left inside a loop
-    normal = flags[NORMAL]
-    tangential = flags[TANGENTIAL]
-    if normal == 0 and tangential == 0:
+    # Hertz with shear history (the decks' usual law) has a loop of its own, with no branch on the
+    # models left in it; every other composition shares one (each loop takes long to compile)
+    if flags[NORMAL] == 0 and flags[TANGENTIAL] == 0:
         _resolve_contacts(count, 0, 0, flags, char_vel, dt, update_history, rows)
-    elif normal == 0 and tangential == 1:
-        _resolve_contacts(count, 0, 1, flags, char_vel, dt, update_history, rows)
-    elif normal == 0:
-        _resolve_contacts(count, 0, tangential, flags, char_vel, dt, update_history, rows)
     else:
-        _resolve_contacts(count, normal, tangential, flags, char_vel, dt, update_history, rows)
+        _resolve_contacts(count, flags[NORMAL], flags[TANGENTIAL], flags, char_vel, dt, update_history, rows)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
