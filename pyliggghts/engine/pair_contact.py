@@ -182,7 +182,7 @@ CROSSING, OWN = 0, 1
 # vectorises (it has no indexed loads and no branches left), and added to the forces in list
 # order.  The same operations in the same order as one pair after the other: the same bits.  A
 # loop that resolved each pair where it found it waited on the square roots and divisions of one
-# contact at a time (box_100000, one thread: 7.2 ms against 5.2 ms a step).
+# contact at a time (box_100000 settled, one thread: 7.0 ms against 6.0 ms a step).
 BLOCK = 500  # pairs per block; rows 4 KiB apart (a power of two) would alias in the load unit
 
 # rows of the block array: what a contact is resolved from ...
@@ -228,7 +228,8 @@ def _list_block(b0, b1, top, mode, c, sparse, x, radius, pi, pj, hist, radius_ad
     cheaper than listing every pair).  Returns (how many, c)."""
     mc = radius_add.shape[0] > 0
     weigh = touch.shape[0] > 0
-    # no pair is close without a reach beyond touching
+    # with factor 1 and extra 0 (no multicontact, so radius sums are positive) only a touching pair
+    # would be within reach: no pair is close
     has_close = close[0] != 1.0 or close[1] != 0.0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
     count = 0
