@@ -1,9 +1,11 @@
-"""The binned half list and the history transfer against brute-force constructions."""
+"""The binned half list, what a rebuild learns of its pairs and the history transfer against
+brute-force constructions, on one thread and cut into parts for the threads."""
 
 import numpy as np
 import pytest
 
-from pyliggghts.engine.neighbor import build_half_list, transfer_history
+from pyliggghts.engine.neighbor import build_half_list, pair_facts, transfer_history
+from pyliggghts.engine.threads import chunk_bounds, dealt
 
 
 def brute_pairs(x, radius, skin, factor, extra):
@@ -54,7 +56,8 @@ def test_half_list_of_atoms_numbered_through_space_equals_brute_force(numbering)
     assert len(want) > 2 * len(x)
 
 
-def test_history_follows_its_pair_across_a_rebuild():
+@pytest.mark.parametrize("chunks", [1, 3, 8])
+def test_history_follows_its_pair_across_a_rebuild(chunks):
     rng = np.random.default_rng(3)
     old_keys = rng.choice(10_000, size=300, replace=False).astype(np.int64)
     old_hist = rng.random((300, 3))
@@ -64,9 +67,69 @@ def test_history_follows_its_pair_across_a_rebuild():
     new_keys = rng.permutation(np.concatenate([kept, fresh])).astype(np.int64)
     overlapping = rng.random(new_keys.size) < 0.7
     new_hist = np.zeros((new_keys.size, 3))
-    transfer_history(old_keys, np.argsort(old_keys), old_hist, new_keys, np.argsort(new_keys), overlapping, new_hist)
+    transfer_history(old_keys, np.argsort(old_keys), old_hist, new_keys, np.argsort(new_keys), overlapping, new_hist,
+                     chunks)
     row_of = {int(k): old_hist[m] for m, k in enumerate(old_keys)}
     want = np.array([row_of[int(k)] if ov and int(k) in row_of else np.zeros(3)
                      for k, ov in zip(new_keys, overlapping, strict=True)])
     assert np.array_equal(new_hist, want)
     assert 50 < np.count_nonzero(new_hist[:, 0]) < new_keys.size
+
+
+@pytest.mark.parametrize("chunks", [1, 3, 8])
+def test_keys_that_ascend_need_no_order(chunks):
+    # an order without rows stands for keys that ascend as they are, on either side of the merge
+    rng = np.random.default_rng(4)
+    old_keys = np.sort(rng.choice(5_000, size=400, replace=False)).astype(np.int64)
+    old_hist = rng.random((400, 2))
+    new_keys = np.sort(np.concatenate([rng.choice(old_keys, 200, replace=False), np.arange(5_000, 5_050)]))
+    overlapping = rng.random(new_keys.size) < 0.8
+    want = np.zeros((new_keys.size, 2))
+    transfer_history(old_keys, np.argsort(old_keys), old_hist, new_keys, np.argsort(new_keys), overlapping, want)
+    assert np.count_nonzero(want[:, 0]) > 100
+    none = np.empty(0, np.int64)
+    for old_order, new_order in [(none, none), (np.argsort(old_keys), none), (none, np.argsort(new_keys))]:
+        got = np.zeros_like(want)
+        transfer_history(old_keys, old_order, old_hist, new_keys, new_order, overlapping, got, chunks)
+        assert np.array_equal(got, want)
+
+
+@pytest.mark.parametrize("chunks", [1, 3, 8])
+@pytest.mark.parametrize("tags", ["in index order", "shuffled", "one descent at a part's start"])
+def test_pair_facts_equal_their_definitions(chunks, tags):
+    rng = np.random.default_rng(6)
+    n = 400
+    x = rng.random((n, 3)) * 0.012
+    radius = rng.uniform(0.0008, 0.0015, n)
+    pi, pj = build_half_list(x, radius, n, 0.0005, 1.0, 0.0001)
+    tag = np.arange(1, n + 1)
+    if tags == "shuffled":
+        tag = rng.permutation(tag)
+    elif tags == "one descent at a part's start":
+        # the pairs either side of where the second part starts swapped: the keys descend there
+        # and nowhere else, which only the check across the parts' bounds can see
+        start = chunk_bounds(len(pi), chunks, 1)[0] if chunks > 1 else len(pi) // 2
+        pi[[start - 1, start]] = pi[[start, start - 1]]
+        pj[[start - 1, start]] = pj[[start, start - 1]]
+    keys, overlapping, span, ascending = pair_facts(tag, pi, pj, x, radius, 1.0, 0.0001, chunks)
+    lo, hi = np.minimum(tag[pi], tag[pj]), np.maximum(tag[pi], tag[pj])
+    assert np.array_equal(keys, lo * 2**32 + hi)
+    d = x[pi] - x[pj]
+    reach = radius[pi] + radius[pj] + 0.0001
+    assert np.array_equal(overlapping, np.einsum("ij,ij->i", d, d) < reach * reach)
+    assert 0 < overlapping.sum() < len(pi)
+    assert span == (pj - pi).max()
+    assert ascending == bool((np.diff(keys) >= 0).all())
+    assert ascending == (tags == "in index order")
+    if tags == "one descent at a part's start":
+        assert np.flatnonzero(np.diff(keys) < 0).tolist() == [start - 1]
+
+
+@pytest.mark.parametrize("count, threads", [(8, 2), (32, 2), (12, 3), (5, 1)])
+def test_parts_are_dealt_to_the_threads_in_turn(count, threads):
+    # numba hands each thread one contiguous block of a prange's iterations
+    block = count // threads
+    dealt_to = [[dealt(t, count, threads) for t in range(p * block, (p + 1) * block)] for p in range(threads)]
+    assert sorted(sum(dealt_to, [])) == list(range(count))
+    for p, pieces in enumerate(dealt_to):
+        assert pieces == list(range(p, count, threads))

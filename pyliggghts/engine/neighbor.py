@@ -10,23 +10,16 @@ it still overlaps, exactly as LIGGGHTS' contact history does.
 import numpy as np
 from numba import njit, prange
 
-from .threads import atom_chunks, chunk_bounds, thread_chunks
+from .threads import atom_chunks, chunk_bounds, dealt, thread_chunks, threads_of
 
 
 @njit(cache=True)
-def bin_atoms(x, n, lo, cell, nbins):
-    """Atoms sorted by bin (in increasing index order within a bin): returns (order, bin_start,
-    coord), the atoms of bin b being ``order[bin_start[b]:bin_start[b + 1]]`` and ``coord[i]``
-    the bin of atom i along x, y and z.  Bins are numbered x fastest, so the three bins of a
-    stencil row are one contiguous range."""
-    nb = nbins[0] * nbins[1] * nbins[2]
-    coord = np.empty((n, 3), dtype=np.int64)
-    cell_of = np.empty(n, dtype=np.int64)
-    bin_start = np.zeros(nb + 1, dtype=np.int64)
-    for i in range(n):
+def _bin_rows(x, lo, hi, blo, cell, nbins, coord, cell_of):
+    """The bin of atoms lo..hi-1 along x, y and z (coord) and as one number (cell_of)."""
+    for i in range(lo, hi):
         b = 0
         for d in range(2, -1, -1):
-            k = int(np.floor((x[i, d] - lo[d]) / cell))
+            k = int(np.floor((x[i, d] - blo[d]) / cell))
             if k < 0:
                 k = 0
             if k >= nbins[d]:
@@ -34,7 +27,32 @@ def bin_atoms(x, n, lo, cell, nbins):
             coord[i, d] = k
             b = b * nbins[d] + k
         cell_of[i] = b
-        bin_start[b + 1] += 1
+
+
+@njit(cache=True, parallel=True)
+def _bin_chunks(x, n, blo, cell, nbins, coord, cell_of, chunks):
+    for c in prange(chunks):
+        lo, hi = chunk_bounds(n, chunks, c)
+        _bin_rows(x, lo, hi, blo, cell, nbins, coord, cell_of)
+
+
+@njit(cache=True)
+def bin_atoms(x, n, lo, cell, nbins, chunks=1):
+    """Atoms sorted by bin (in increasing index order within a bin): returns (order, bin_start,
+    coord), the atoms of bin b being ``order[bin_start[b]:bin_start[b + 1]]`` and ``coord[i]``
+    the bin of atom i along x, y and z.  Bins are numbered x fastest, so the three bins of a
+    stencil row are one contiguous range.  With ``chunks`` > 1 the bins of the atoms are found on
+    the threads (the divisions are most of the work; the counting sort stays one loop)."""
+    nb = nbins[0] * nbins[1] * nbins[2]
+    coord = np.empty((n, 3), dtype=np.int64)
+    cell_of = np.empty(n, dtype=np.int64)
+    if chunks > 1:
+        _bin_chunks(x, n, lo, cell, nbins, coord, cell_of, chunks)
+    else:
+        _bin_rows(x, 0, n, lo, cell, nbins, coord, cell_of)
+    bin_start = np.zeros(nb + 1, dtype=np.int64)
+    for i in range(n):
+        bin_start[cell_of[i] + 1] += 1
     for b in range(nb):
         bin_start[b + 1] += bin_start[b]
     fill = bin_start[:nb].copy()
@@ -85,7 +103,7 @@ def build_half_list(x, radius, n, skin, factor, extra, chunks=1):
     nbins = np.empty(3, dtype=np.int64)
     for d in range(3):
         nbins[d] = int(extent[d] / cell) + 1
-    order, bin_start, coord = bin_atoms(x, n, blo, cell, nbins)
+    order, bin_start, coord = bin_atoms(x, n, blo, cell, nbins, chunks)
     nbx, nby, nbz = nbins[0], nbins[1], nbins[2]
     # the highest atom index in each bin (its last entry, as a bin lists its atoms in index
     # order), and the most atoms a bin holds
@@ -109,17 +127,32 @@ def build_half_list(x, radius, n, skin, factor, extra, chunks=1):
     # positions and radii in bin order: each stencil row is read as one contiguous run
     xs = np.empty((n, 3))
     rs = np.empty(n)
-    for k in range(n):
+    if chunks > 1:
+        _in_bin_order_chunks(x, radius, order, xs, rs, chunks)
+    else:
+        _in_bin_order(x, radius, order, xs, rs, 0, n)
+
+    grid = (nbx, nby, nbz, min(27 * most, n))  # (the most a stencil can hold)
+    if chunks > 1:
+        return _scan_chunks(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid, chunks)
+    return _scan_growing(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid)
+
+
+@njit(cache=True)
+def _in_bin_order(x, radius, order, xs, rs, lo, hi):
+    for k in range(lo, hi):
         j = order[k]
         xs[k, 0] = x[j, 0]
         xs[k, 1] = x[j, 1]
         xs[k, 2] = x[j, 2]
         rs[k] = radius[j]
 
-    grid = (nbx, nby, nbz, min(27 * most, n))  # (the most a stencil can hold)
-    if chunks > 1:
-        return _scan_chunks(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid, chunks)
-    return _scan_growing(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid)
+
+@njit(cache=True, parallel=True)
+def _in_bin_order_chunks(x, radius, order, xs, rs, chunks):
+    for c in prange(chunks):
+        lo, hi = chunk_bounds(order.shape[0], chunks, c)
+        _in_bin_order(x, radius, order, xs, rs, lo, hi)
 
 
 @njit(cache=True)
@@ -147,19 +180,29 @@ def _scan_growing(x, radius, n, skin, factor, extra, coord, order, bin_start, ro
     return pi[:npair], pj[:npair]
 
 
+# parts of the scan per chunk: small parts dealt out to the threads in turn balance a list whose
+# cost drifts through the atoms (box_100000 settled: the first eighth of the atoms, at the
+# bottom, costs 2.7 times the last, and halves cost 14.7 against 8.7 ms)
+SCAN_PARTS = 4
+
+
 @njit(cache=True, parallel=True)
 def _scan_chunks(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid, chunks):
-    """The atoms cut into ``chunks`` parts scanned on the threads, each into its own stretch of a
-    buffer (32 pairs an atom), then joined in order: the same list as one scan.  A part that
-    does not fit sends the whole list to ``_scan_growing``."""
-    size = (n + chunks - 1) // chunks
+    """The atoms cut into parts scanned on the threads (``dealt`` out in turn), each into its own
+    stretch of a buffer (32 pairs an atom), then joined in order: the same list as one scan.  A
+    part that does not fit sends the whole list to ``_scan_growing``."""
+    threads = threads_of(chunks)
+    parts = SCAN_PARTS * chunks
+    parts -= parts % threads
+    size = (n + parts - 1) // parts
     room = 32 * size
-    bi = np.empty(chunks * room, dtype=np.int64)
-    bj = np.empty(chunks * room, dtype=np.int64)
-    count = np.zeros(chunks, dtype=np.int64)
-    full = np.zeros(chunks, dtype=np.bool_)
-    for c in prange(chunks):
-        lo, hi = chunk_bounds(n, chunks, c)
+    bi = np.empty(parts * room, dtype=np.int64)
+    bj = np.empty(parts * room, dtype=np.int64)
+    count = np.zeros(parts, dtype=np.int64)
+    full = np.zeros(parts, dtype=np.bool_)
+    for t in prange(parts):
+        c = dealt(t, parts, threads)
+        lo, hi = chunk_bounds(n, parts, c)
         written, stop = _scan_rows(lo, hi, x, radius, skin, factor, extra, coord, order, bin_start, row_top, xs, rs,
                                    grid, bi, bj, c * room, room)
         count[c] = written
@@ -169,7 +212,7 @@ def _scan_chunks(x, radius, n, skin, factor, extra, coord, order, bin_start, row
     ends = np.cumsum(count)
     pi = np.empty(ends[-1], dtype=np.int64)
     pj = np.empty(ends[-1], dtype=np.int64)
-    for c in prange(chunks):
+    for c in prange(parts):
         begin = ends[c] - count[c]
         pi[begin:ends[c]] = bi[c * room:c * room + count[c]]
         pj[begin:ends[c]] = bj[c * room:c * room + count[c]]
@@ -231,51 +274,110 @@ def _scan_rows(lo, hi, x, radius, skin, factor, extra, coord, order, bin_start, 
     return npair, hi
 
 
+@njit(cache=True, inline="always")
+def _sorted_at(order, q):
+    """The q-th index in key order: ``order[q]``, or q where the keys ascend by themselves
+    (``order`` then has no rows)."""
+    return q if order.shape[0] == 0 else order[q]
+
+
 @njit(cache=True)
-def transfer_history(old_keys, old_order, old_hist, new_keys, new_order, overlapping, new_hist):
-    """Copy the history row of each new pair that overlaps now from the old pair of the same
-    (tag, tag) key; every other new row starts at zero.  ``old_order`` and ``new_order`` sort the
-    keys (each key is one pair, so no two are equal): one merge of the two sorted sequences."""
+def _transfer_rows(old_keys, old_order, old_hist, new_keys, new_order, overlapping, new_hist, lo, hi):
+    """The merge of ``transfer_history`` for the new pairs lo..hi-1 in key order, started at the
+    first old key not below theirs."""
+    if lo >= hi:
+        return
     nold = old_keys.shape[0]
-    a = 0
-    for q in range(new_keys.shape[0]):
-        m = new_order[q]
+    first = new_keys[_sorted_at(new_order, lo)]
+    a, b = 0, nold
+    while a < b:
+        mid = (a + b) // 2
+        if old_keys[_sorted_at(old_order, mid)] < first:
+            a = mid + 1
+        else:
+            b = mid
+    for q in range(lo, hi):
+        m = _sorted_at(new_order, q)
         key = new_keys[m]
-        while a < nold and old_keys[old_order[a]] < key:
+        while a < nold and old_keys[_sorted_at(old_order, a)] < key:
             a += 1
         if a == nold:
             break
-        k = old_order[a]
+        k = _sorted_at(old_order, a)
         if old_keys[k] == key and overlapping[m]:
             for d in range(old_hist.shape[1]):
                 new_hist[m, d] = old_hist[k, d]
 
 
+@njit(cache=True, parallel=True)
+def _transfer_chunks(old_keys, old_order, old_hist, new_keys, new_order, overlapping, new_hist, chunks):
+    for c in prange(chunks):
+        lo, hi = chunk_bounds(new_keys.shape[0], chunks, c)
+        _transfer_rows(old_keys, old_order, old_hist, new_keys, new_order, overlapping, new_hist, lo, hi)
+
+
 @njit(cache=True)
-def pair_keys(tag, pi, pj):
-    keys = np.empty(pi.shape[0], dtype=np.int64)
-    for m in range(pi.shape[0]):
-        a = tag[pi[m]]
-        b = tag[pj[m]]
+def transfer_history(old_keys, old_order, old_hist, new_keys, new_order, overlapping, new_hist, chunks=1):
+    """Copy the history row of each new pair that overlaps now from the old pair of the same
+    (tag, tag) key; every other new row starts at zero.  ``old_order`` and ``new_order`` sort the
+    keys (each key is one pair, so no two are equal; an order without rows: the keys ascend as
+    they are): one merge of the two sorted sequences, cut into ``chunks`` parts for the threads."""
+    if chunks > 1:
+        _transfer_chunks(old_keys, old_order, old_hist, new_keys, new_order, overlapping, new_hist, chunks)
+    else:
+        _transfer_rows(old_keys, old_order, old_hist, new_keys, new_order, overlapping, new_hist, 0,
+                       new_keys.shape[0])
+
+
+@njit(cache=True)
+def _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, lo, hi):
+    span = 0
+    ascending = True
+    for m in range(lo, hi):
+        i = pi[m]
+        j = pj[m]
+        a = tag[i]
+        b = tag[j]
         if a > b:
             a, b = b, a
         keys[m] = a * 4294967296 + b
-    return keys
-
-
-@njit(cache=True)
-def overlaps(x, radius, pi, pj, factor, extra):
-    """Pairs closer than (ri+rj)*factor + extra: the ones whose history a rebuild keeps."""
-    out = np.zeros(pi.shape[0], dtype=np.bool_)
-    for m in range(pi.shape[0]):
-        i = pi[m]
-        j = pj[m]
+        if m > lo and keys[m] < keys[m - 1]:
+            ascending = False
+        span = max(span, j - i)
         dx = x[i, 0] - x[j, 0]
         dy = x[i, 1] - x[j, 1]
         dz = x[i, 2] - x[j, 2]
         rs = (radius[i] + radius[j]) * factor + extra
-        out[m] = dx * dx + dy * dy + dz * dz < rs * rs
-    return out
+        overlapping[m] = dx * dx + dy * dy + dz * dz < rs * rs
+    return span, ascending
+
+
+@njit(cache=True, parallel=True)
+def _facts_chunks(tag, pi, pj, x, radius, factor, extra, keys, overlapping, chunks):
+    spans = np.zeros(chunks, dtype=np.int64)
+    ascending = np.zeros(chunks, dtype=np.bool_)
+    for c in prange(chunks):
+        lo, hi = chunk_bounds(pi.shape[0], chunks, c)
+        spans[c], ascending[c] = _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, lo, hi)
+    for c in range(1, chunks):
+        lo = chunk_bounds(pi.shape[0], chunks, c)[0]
+        if 0 < lo < pi.shape[0] and keys[lo] < keys[lo - 1]:
+            ascending[c] = False
+    return spans.max(), ascending.all()
+
+
+@njit(cache=True)
+def pair_facts(tag, pi, pj, x, radius, factor, extra, chunks=1):
+    """What a rebuild needs to know of its new pairs, in one pass: each pair's (tag, tag) key, whether
+    it overlaps (closer than (ri+rj)*factor + extra: the pairs whose history a rebuild keeps), the
+    largest j - i (0 when empty) and whether the keys already ascend (then they sort themselves)."""
+    keys = np.empty(pi.shape[0], dtype=np.int64)
+    overlapping = np.empty(pi.shape[0], dtype=np.bool_)
+    if chunks > 1:
+        span, ascending = _facts_chunks(tag, pi, pj, x, radius, factor, extra, keys, overlapping, chunks)
+    else:
+        span, ascending = _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, 0, pi.shape[0])
+    return keys, overlapping, span, ascending
 
 
 @njit(cache=True)
@@ -286,24 +388,6 @@ def outside_fixed_box(x, lo, hi, fixed):
             if fixed[d] and not (lo[d] <= x[i, d] < hi[d]):
                 return True
     return False
-
-
-@njit(cache=True)
-def largest_span(pi, pj):
-    """The largest j - i of a pair list (0 when empty)."""
-    span = 0
-    for m in range(pi.shape[0]):
-        span = max(span, pj[m] - pi[m])
-    return span
-
-
-@njit(cache=True)
-def keys_in_order(keys):
-    """Whether ``keys`` already ascend (then they sort themselves)."""
-    for m in range(1, keys.shape[0]):
-        if keys[m] < keys[m - 1]:
-            return False
-    return True
 
 
 @njit(cache=True)
@@ -342,7 +426,7 @@ class PairList:
         self.pi = np.empty(0, np.int64)
         self.pj = np.empty(0, np.int64)
         self.keys = np.empty(0, np.int64)
-        self.order = np.empty(0, np.int64)  # sorts ``keys``
+        self.order = np.empty(0, np.int64)  # sorts ``keys`` (no rows: they ascend as they are)
         self.hist = np.zeros((0, max(dnum, 1)))
         self.work = np.zeros((0, 10))  # rows of the pairs the force routine resolves ahead
         self.cross = np.zeros(0, np.int64)  # and their indices
@@ -352,21 +436,19 @@ class PairList:
     def rebuild(self, atoms, skin, factor, extra=0.0):
         x, r, n = atoms.x, atoms.radius, atoms.n
         pi, pj = build_half_list(x, r, n, skin, factor, extra, atom_chunks(thread_chunks(), n))
-        keys = pair_keys(atoms.tag, pi, pj)
+        chunks = atom_chunks(thread_chunks(), pi.shape[0])
+        keys, overlapping, span, ascending = pair_facts(atoms.tag, pi, pj, x, r, factor, extra, chunks)
         hist = np.zeros((pi.shape[0], self.hist.shape[1]))
-        # keys come out sorted when tags grow with the index (the usual case): then the order is
-        # the identity; it is kept for the next rebuild's transfer
-        if self.dnum <= 0:
+        # keys come out sorted when tags grow with the index (the usual case): then no order is
+        # kept (an order without rows stands for the identity), for this and the next rebuild
+        if self.dnum <= 0 or ascending:
             order = self.order[:0]
-        elif keys_in_order(keys):
-            order = np.arange(keys.shape[0])
         else:
             order = np.argsort(keys, kind="stable")
         if self.dnum > 0 and self.keys.shape[0] > 0:
-            transfer_history(self.keys, self.order, self.hist, keys, order, overlaps(x, r, pi, pj, factor, extra),
-                             hist)
+            transfer_history(self.keys, self.order, self.hist, keys, order, overlapping, hist, chunks)
         self.pi, self.pj, self.keys, self.order, self.hist = pi, pj, keys, order, hist
         self.work = np.empty((pi.shape[0], 10))
         self.cross = np.empty(pi.shape[0], np.int64)
         self.touch = np.zeros(pi.shape[0], np.uint8)
-        self.span = largest_span(pi, pj)
+        self.span = span

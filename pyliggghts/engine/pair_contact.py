@@ -20,7 +20,7 @@ from .models.granular_model import (
     resolve_contact,
     store_shear,
 )
-from .threads import threads_of
+from .threads import dealt, threads_of
 
 # history columns of a pair with ``surface multicontact``: the surface model's record comes first
 # (radius of i, corrected radius of j, |F.n|), then the tangential model's shear
@@ -135,9 +135,8 @@ def _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, ma
     # (the crossing rows go to ``work`` only: it stands in for the forces, which they do not touch)
     parts = cut.shape[1] - 1
     nslice = slices.shape[0]
-    block = nslice // parts  # the iterations numba gives each thread, one block after the other
     for t in prange(nslice):
-        s = (t % block) * parts + t // block  # thread p takes slices p, p + parts, p + 2 parts, ...
+        s = dealt(t, nslice, parts)
         lo = slices[s, 0]
         ncross[s] = _resolve_rows(lo, slices[s, 1], cut[1, s // (parts * CROSSING_SLICES) + 1], CROSSING, lo,
                                   x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,

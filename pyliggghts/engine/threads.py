@@ -30,6 +30,17 @@ def chunk_bounds(n, chunks, c):
     return c * size, min(n, (c + 1) * size)
 
 
+@njit(cache=True, inline="always")
+def dealt(t, count, threads):
+    """The piece that iteration t of ``prange(count)`` stands for, so that the pieces are dealt out
+    to the threads in turn: numba gives each thread one contiguous block of the iterations, and
+    thread p then takes pieces p, p + threads, p + 2 threads, ... (``count`` a multiple of
+    ``threads``).  Where the cost of the pieces drifts along them, as the atoms of a settled bed
+    numbered from its bottom up, every thread gets its share of each end."""
+    block = count // threads
+    return (t % block) * threads + t // block
+
+
 # below this many atoms a whole-array pass costs less than the few microseconds a parallel
 # region takes to start and join (and the start waits for the interpreter lock, see above)
 PARALLEL_ATOMS = 8192
