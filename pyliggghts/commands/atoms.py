@@ -69,15 +69,30 @@ def parse_data_file(path, cmd):
             count = int(header.get("atom types", [0])[0])
         else:
             raise cmd.error(f"Data file section '{name}' is not supported by pyliggghts")
-        start = i = i + 1
-        found = 0
-        while i < len(lines) and found < count:
-            found += bool(_strip(lines[i]))
-            i += 1
-        if found < count:
-            raise DeckError("Unexpected end of data file")
+        start = i + 1
+        i = _section_end(lines, start, count)
         sections[name] = _table(lines[start:i], name) if count else np.zeros((0, 0))
     return header, sections
+
+
+def _section_end(lines, start, count):
+    """The line after a section's ``count`` rows from ``start`` on (blank and comment lines do not
+    count)."""
+    i = start
+    while i < len(lines) and not _strip(lines[i]):  # the blank line after the section's name
+        i += 1
+    block = lines[i:i + count]
+    # the usual file, one row a line and nothing between them, checked by C loops (a Python test of
+    # each line cost a 100 000-atom file 50 ms of its 1.3 s start-up)
+    if len(block) == count and all(map(str.strip, block)) and "#" not in "\n".join(block):
+        return i + count
+    found = 0
+    while i < len(lines) and found < count:
+        found += bool(_strip(lines[i]))
+        i += 1
+    if found < count:
+        raise DeckError("Unexpected end of data file")
+    return i
 
 
 def _table(lines, name):
