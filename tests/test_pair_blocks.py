@@ -129,7 +129,7 @@ def test_blocks_add_what_one_pair_after_the_other_adds(packing, case, chunks):
             if call == "blocks":
                 pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, f, torque, lst.pi, lst.pj, hist,
                                   flags, pair.mat, char_vel, 1e-5, True, radius_add, close, lst.work,
-                                  lst.cross, lst.touch, lst.span, chunks)
+                                  lst.cross, lst.touch, lst.span, lst.cut, lst.cut_age, chunks)
             else:
                 one_pair_after_the_other(a.x, a.v, a.omega, a.radius, a.rmass, a.type, lst.pi, lst.pj, hist, flags,
                                          pair.mat, char_vel, 1e-5, radius_add, close, f, torque)

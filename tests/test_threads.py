@@ -63,7 +63,7 @@ def test_pair_forces_cut_into_parts_add_in_list_order(run_text, chunks, through_
     # atoms of a part can have pairs crossing out of it
     from test_engine_contacts import data_file, deck
 
-    from pyliggghts.engine.pair_contact import pair_gran_compute
+    from pyliggghts.engine.pair_contact import RECUT, pair_gran_compute, part_cuts
     from pyliggghts.engine.threads import threads_of
 
     rng = np.random.default_rng(11)
@@ -82,16 +82,33 @@ def test_pair_forces_cut_into_parts_add_in_list_order(run_text, chunks, through_
     assert threads_of(chunks) == chunks // 4
     assert np.count_nonzero(lst.pj >= lst.pi[len(lst.pi) // 2]) > (10 if through_space else len(lst.pi) // 4)
     results = []
-    for c in (1, chunks):
+    # the parts' cut is made at the first call and kept (the contacts change between calls); a
+    # cut made for another thread count is made anew at each call
+    cuts = [(np.zeros((2, threads_of(chunks) + 1), np.int64), np.full(1, -1, np.int64)),
+            (np.zeros((2, 1), np.int64), np.full(1, -1, np.int64))]
+    for c, (cut, cut_age) in [(1, cuts[0]), (chunks, cuts[0]), (chunks, cuts[1])]:
         f, torque, hist = np.zeros_like(a.f), np.zeros_like(a.torque), np.zeros_like(lst.hist)
+        lst.touch[:] = 0
         for _ in range(3):  # the history the first call leaves is what the next reads
             pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, f, torque, lst.pi, lst.pj, hist,
                               pair.flags, pair.mat, pair.char_vel, 1e-5, True, pair.radius_add, pair.close,
-                              lst.work, lst.cross, lst.touch, lst.span, c)
+                              lst.work, lst.cross, lst.touch, lst.span, cut, cut_age, c)
         results.append((f, torque, hist))
+    assert cuts[0][1][0] == 3 and cuts[1][1][0] == -1
+    # made at the first call, before any pair had touched (every pair then costs the same)
+    untouched = np.zeros_like(lst.touch)
+    assert np.array_equal(cuts[0][0], part_cuts(lst.pi, untouched, n, threads_of(chunks)))
     assert np.count_nonzero(results[0][2]) > 100
-    for serial, parts in zip(*results, strict=True):
-        assert np.array_equal(serial, parts)
+    for serial, kept, fresh in zip(*results, strict=True):
+        assert np.array_equal(serial, kept) and np.array_equal(serial, fresh)
+    # and made again, from the pairs that touch, once it has served RECUT calls
+    cut, cut_age = cuts[0]
+    for _ in range(RECUT - 2):
+        pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, f, torque, lst.pi, lst.pj, hist,
+                          pair.flags, pair.mat, pair.char_vel, 1e-5, True, pair.radius_add, pair.close,
+                          lst.work, lst.cross, lst.touch, lst.span, cut, cut_age, chunks)
+    assert cut_age[0] == 1 and lst.touch.any()
+    assert np.array_equal(cut, part_cuts(lst.pi, lst.touch, n, threads_of(chunks)))
 
 
 @pytest.mark.parametrize("chunks", [1, 8])

@@ -56,8 +56,8 @@ def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
 
 @njit(cache=True, nogil=True)
 def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
-                has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_flags, pair_mat, char_vel,
-                ops, grav,
+                has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age,
+                pair_flags, pair_mat, char_vel, ops, grav,
                 pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
                 has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
                 cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_used, m_hist,
@@ -91,7 +91,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         # (np.bool_: a bare True would have numba compile the pair kernels once more, see pair_contact)
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
                           pair_flags, pair_mat, char_vel, dt, np.bool_(True), pair_add, pair_close, pair_work,
-                          pair_cross, pair_touch, pair_span, chunks)
+                          pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, chunks)
     for k in range(ops.shape[0]):
         kind = ops[k, 0]
         w = ops[k, 1]
@@ -131,8 +131,9 @@ def mesh_moved(nodes, last, dist):
 @njit(cache=True, nogil=True)
 def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, every, check,
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
-            has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_flags, pair_mat, char_vel,
-            ops, grav, pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
+            has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age,
+            pair_flags, pair_mat, char_vel, ops, grav, pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat,
+            pw_hist, pw_near_ptr, pw_near,
             has_mesh, mesh_first_mover, mesh_vel, mesh_moving, nodes, nodes_last, node_vel, ev, el, normal,
             rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx, cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat,
             partner, keep, m_used, m_hist, f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
@@ -175,8 +176,9 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
         own_end = k + 1 == nsteps or nve_bits.shape[0] != 1
         worst, owner = second_half(
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
-            has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_flags, pair_mat, char_vel,
-            ops, grav, pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
+            has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age,
+            pair_flags, pair_mat, char_vel, ops, grav, pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat,
+            pw_hist, pw_near_ptr, pw_near,
             has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
             cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_used, m_hist,
             f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
@@ -350,13 +352,14 @@ class FastRunner:
                 c.fix_mesh.reference_point, p.stress is not None and p.stress.mesh is m)
 
     def _pair_list(self):
-        """(pi, pj, hist, work, cross, touch, span) of the pair style's current list."""
+        """(pi, pj, hist, work, cross, touch, span, cut, cut_age) of the pair style's current list."""
         pair = self.sim.pair
         if pair is None:
             return (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 1)), np.zeros((0, 10)),
-                    np.zeros(0, np.int64), np.zeros(0, np.uint8), 0)
+                    np.zeros(0, np.int64), np.zeros(0, np.uint8), 0, np.zeros((2, 1), np.int64),
+                    np.zeros(1, np.int64))
         lst = pair.list
-        return lst.pi, lst.pj, lst.hist, lst.work, lst.cross, lst.touch, lst.span
+        return lst.pi, lst.pj, lst.hist, lst.work, lst.cross, lst.touch, lst.span, lst.cut, lst.cut_age
 
     def _mesh_add(self):
         p = self.plan

@@ -431,6 +431,7 @@ class PairList:
         self.work = np.zeros((0, 10))  # rows of the pairs the force routine resolves ahead
         self.cross = np.zeros(0, np.int64)  # and their indices
         self.touch = np.zeros(0, np.uint8)  # which pairs touched at the last force call (on threads)
+        self._fresh_cut()
         self.span = 0  # the largest j - i of a pair
 
     def rebuild(self, atoms, skin, factor, extra=0.0):
@@ -452,3 +453,9 @@ class PairList:
         self.cross = np.empty(pi.shape[0], np.int64)
         self.touch = np.zeros(pi.shape[0], np.uint8)
         self.span = span
+        self._fresh_cut()
+
+    def _fresh_cut(self):
+        """The list's cut into parts for the threads (``pair_contact.pair_gran_compute``), to be made."""
+        self.cut = np.zeros((2, threads_of(thread_chunks()) + 1), np.int64)
+        self.cut_age = np.full(1, -1, np.int64)

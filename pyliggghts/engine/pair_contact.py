@@ -30,14 +30,17 @@ MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = 0, 1, 2, 3
 @njit(cache=True)
 def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
                       flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, touch, span,
-                      chunks):
+                      cut, cut_age, chunks):
     """Add contact forces and torques of all touching pairs to ``f`` and ``torque``.
 
     Every atom adds its contacts in list order, as a serial loop (and LIGGGHTS) does: the same
     bits with any number of threads.  On several threads the list (sorted by i, with i < j) is cut
     at i boundaries into one part per thread, balanced by their cost (a pair that touched at the
     last call, ``touch``, costs about TOUCH_COST untouching ones); a part owns the atoms from its
-    first i to the next part's first.  A pair that crosses into a later part (j beyond the
+    first i to the next part's first.  The cut is kept in ``cut`` (made for the list, one column
+    per part and one more) and made again every RECUT calls (``cut_age[0]`` counts them, -1 for a
+    list not cut yet): any cut at i boundaries gives the same bits, and the contacts change
+    little from one step to the next.  A pair that crosses into a later part (j beyond the
     part's atoms) is resolved first, into its row of ``work`` (force, torque on i, torque on j,
     touching), and its index kept in ``cross``; then each part adds the crossing rows of the parts
     before it to its own atoms (they come first in list order) and resolves and adds its own pairs
@@ -60,7 +63,13 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
     npair = pi.shape[0]
     parts = threads_of(chunks)
     if parts > 1 and npair > parts:
-        cut = part_cuts(pi, touch, x.shape[0], parts)
+        if cut.shape[1] != parts + 1:
+            cut = part_cuts(pi, touch, x.shape[0], parts)  # a list cut for another thread count
+        else:
+            if cut_age[0] < 0 or cut_age[0] >= RECUT:
+                cut[:, :] = part_cuts(pi, touch, x.shape[0], parts)
+                cut_age[0] = 0
+            cut_age[0] += 1
         slices = crossing_slices(pi, cut, span)
         ncross = np.zeros(slices.shape[0], np.int64)
         _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
@@ -73,6 +82,9 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
                       touch[:0], f, torque)
 
 
+# calls between two cuts of the list into parts: the cut scans every pair's flag (box_100000,
+# two threads: 0.13 ms of a 3.7 ms pair step)
+RECUT = 10
 # a touching pair's contact law costs about this many distance checks of pairs that do not touch
 # (box_100000 late in its run, one thread: 77 against 10 ns)
 TOUCH_COST = 8
