@@ -111,13 +111,17 @@ def test_pair_facts_equal_their_definitions(chunks, tags):
         start = chunk_bounds(len(pi), chunks, 1)[0] if chunks > 1 else len(pi) // 2
         pi[[start - 1, start]] = pi[[start, start - 1]]
         pj[[start - 1, start]] = pj[[start, start - 1]]
-    keys, overlapping, span, ascending = pair_facts(tag, pi, pj, x, radius, 1.0, 0.0001, chunks)
+    keys, overlapping, gap, span, ascending = pair_facts(tag, pi, pj, x, radius, 1.0, 0.0001, chunks)
     lo, hi = np.minimum(tag[pi], tag[pj]), np.maximum(tag[pi], tag[pj])
     assert np.array_equal(keys, lo * 2**32 + hi)
     d = x[pi] - x[pj]
     reach = radius[pi] + radius[pj] + 0.0001
     assert np.array_equal(overlapping, np.einsum("ij,ij->i", d, d) < reach * reach)
     assert 0 < overlapping.sum() < len(pi)
+    # how much closer the atoms must come to touch or be close, less a margin far below the gaps
+    dist = np.sqrt(np.einsum("ij,ij->i", d, d))
+    reach_max = np.maximum(radius[pi] + radius[pj], reach)
+    assert np.all(gap <= dist - reach_max) and np.allclose(gap, dist - reach_max, rtol=0, atol=1e-11)
     assert span == (pj - pi).max()
     assert ascending == bool((np.diff(keys) >= 0).all())
     assert ascending == (tags == "in index order")

@@ -129,7 +129,7 @@ def test_blocks_add_what_one_pair_after_the_other_adds(packing, case, chunks):
             if call == "blocks":
                 pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, f, torque, lst.pi, lst.pj, hist,
                                   flags, pair.mat, char_vel, 1e-5, True, radius_add, close, lst.work,
-                                  lst.cross, lst.touch, lst.span, lst.cut, lst.cut_age, chunks)
+                                  lst.cross, lst.touch, lst.span, lst.cut, lst.cut_age, lst.gap, np.inf, chunks)
             else:
                 one_pair_after_the_other(a.x, a.v, a.omega, a.radius, a.rmass, a.type, lst.pi, lst.pj, hist, flags,
                                          pair.mat, char_vel, 1e-5, radius_add, close, f, torque)
@@ -138,3 +138,34 @@ def test_blocks_add_what_one_pair_after_the_other_adds(packing, case, chunks):
     assert np.array_equal(want[2], hist0) == (case == "hooke no history")  # only a history model writes
     for g, w in zip(got, want, strict=True):
         assert np.array_equal(g, w)
+
+
+@pytest.mark.parametrize("chunks", [1, 8])
+def test_pairs_left_out_by_their_gap_are_those_that_cannot_touch(packing, chunks):
+    # the atoms moved by up to `moved` since the list was built: a pair whose gap at the build is
+    # more than twice that is left out unseen, and the forces are those of looking at every pair
+    from pyliggghts.engine.neighbor import pair_facts
+
+    a, pair = packing.atoms, packing.pair
+    lst = pair.list
+    x0 = a.x.copy()
+    _, _, gap, _, _ = pair_facts(a.tag, lst.pi, lst.pj, x0, a.radius, 1.0, 0.0)
+    rng = np.random.default_rng(8)
+    moved = 1e-4
+    step = rng.normal(size=x0.shape)
+    x = x0 + step * (moved * rng.random(len(x0)) / np.linalg.norm(step, axis=1))[:, None]
+    touching = np.sum((x[lst.pi] - x[lst.pj]) ** 2, axis=1) < (a.radius[lst.pi] + a.radius[lst.pj]) ** 2
+    touched = np.sum((x0[lst.pi] - x0[lst.pj]) ** 2, axis=1) < (a.radius[lst.pi] + a.radius[lst.pj]) ** 2
+    assert (touching & ~touched).sum() > 10  # pairs the move brought into contact
+    assert 0.3 < (gap > 2 * moved).mean() < 0.95
+    out = {}
+    for reach_moved in (np.inf, 2 * moved, 0.0):
+        f, torque, hist = np.zeros_like(a.f), np.zeros_like(a.torque), np.zeros_like(lst.hist)
+        pair_gran_compute(x, a.v, a.omega, a.radius, a.rmass, a.type, f, torque, lst.pi, lst.pj, hist,
+                          pair.flags, pair.mat, pair.char_vel, 1e-5, True, np.zeros((0, 2)), np.array([1.0, 0.0]),
+                          lst.work, lst.cross, lst.touch, lst.span, lst.cut, lst.cut_age, gap, reach_moved, chunks)
+        out[reach_moved] = (f, torque, hist)
+    for every, bounded in zip(out[np.inf], out[2 * moved], strict=True):
+        assert np.array_equal(every, bounded)
+    # a bound that ignores the move misses the contacts it made
+    assert not np.array_equal(out[np.inf][0], out[0.0][0])

@@ -92,7 +92,7 @@ def test_pair_forces_cut_into_parts_add_in_list_order(run_text, chunks, through_
         for _ in range(3):  # the history the first call leaves is what the next reads
             pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, f, torque, lst.pi, lst.pj, hist,
                               pair.flags, pair.mat, pair.char_vel, 1e-5, True, pair.radius_add, pair.close,
-                              lst.work, lst.cross, lst.touch, lst.span, cut, cut_age, c)
+                              lst.work, lst.cross, lst.touch, lst.span, cut, cut_age, lst.gap, np.inf, c)
         results.append((f, torque, hist))
     assert cuts[0][1][0] == 3 and cuts[1][1][0] == -1
     # made at the first call, before any pair had touched (every pair then costs the same)
@@ -106,7 +106,7 @@ def test_pair_forces_cut_into_parts_add_in_list_order(run_text, chunks, through_
     for _ in range(RECUT - 2):
         pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, f, torque, lst.pi, lst.pj, hist,
                           pair.flags, pair.mat, pair.char_vel, 1e-5, True, pair.radius_add, pair.close,
-                          lst.work, lst.cross, lst.touch, lst.span, cut, cut_age, chunks)
+                          lst.work, lst.cross, lst.touch, lst.span, cut, cut_age, lst.gap, np.inf, chunks)
     assert cut_age[0] == 1 and lst.touch.any()
     assert np.array_equal(cut, part_cuts(lst.pi, lst.touch, n, threads_of(chunks)))
 
@@ -129,10 +129,13 @@ def test_the_seam_between_two_steps_equals_the_passes_it_joins(chunks):
     nve_sphere_final(sep[1], sep[2], sep[3], sep[4], radius, rmass, mask, 2, 0.5 * dt)
     assert first_non_finite(sep[0], sep[1], sep[3]) == -1
     nve_sphere_initial(*sep, radius, rmass, mask, 2, dt, 0.5 * dt)
+    farthest = np.max(np.sum((sep[0] - xhold) ** 2, axis=1))
     for trigger, want in ((1e-6, True), (1.0, False)):
         assert max_displacement_exceeds(sep[0], xhold, n, trigger, 1) == want
+        assert (farthest > trigger) == want
+    for check, far in ((True, farthest), (False, np.inf)):
         one = [a.copy() for a in (x, v, omega, f, torque)]
-        assert final_then_initial(*one, radius, rmass, mask, 2, dt, xhold, trigger, True, chunks) == (-1, want)
+        assert final_then_initial(*one, radius, rmass, mask, 2, dt, xhold, check, chunks) == (-1, far)
         for a, b in zip(sep[:3], one[:3], strict=True):
             assert np.array_equal(a, b)
         assert not one[3].any() and not one[4].any()
@@ -140,7 +143,7 @@ def test_the_seam_between_two_steps_equals_the_passes_it_joins(chunks):
         bad = [a.copy() for a in (x, v, omega, f, torque)]
         bad[arr][atom, 1] = np.nan
         bad[arr][atom + 1 if atom < n - 1 else 0, 2] = np.inf
-        got, _ = final_then_initial(*bad, radius, rmass, mask, 2, dt, xhold, 1.0, True, chunks)
+        got, _ = final_then_initial(*bad, radius, rmass, mask, 2, dt, xhold, True, chunks)
         assert got == (0 if atom == n - 1 else atom)
         assert first_non_finite(bad[0], bad[1], bad[3]) == got
 

@@ -17,6 +17,8 @@ that step from its forces (``resume``).  Each step records the mesh's total forc
 of one step and the start of the next are one pass over the atoms (``step_seam``).
 """
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -56,13 +58,13 @@ def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
 
 @njit(cache=True, nogil=True)
 def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
-                has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age,
+                has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, pair_gap,
                 pair_flags, pair_mat, char_vel, ops, grav,
                 pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
                 has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
                 cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_used, m_hist,
                 f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
-                mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add, clear, final):
+                mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add, reach_moved, clear, final):
     """pre_force (multicontact), force clear (with ``clear``), forces, walls in deck order,
     final_integrate (with ``final``).
 
@@ -91,7 +93,7 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         # (np.bool_: a bare True would have numba compile the pair kernels once more, see pair_contact)
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
                           pair_flags, pair_mat, char_vel, dt, np.bool_(True), pair_add, pair_close, pair_work,
-                          pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, chunks)
+                          pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, pair_gap, reach_moved, chunks)
     for k in range(ops.shape[0]):
         kind = ops[k, 0]
         w = ops[k, 1]
@@ -131,7 +133,7 @@ def mesh_moved(nodes, last, dist):
 @njit(cache=True, nogil=True)
 def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, every, check,
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
-            has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age,
+            has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, pair_gap,
             pair_flags, pair_mat, char_vel, ops, grav, pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat,
             pw_hist, pw_near_ptr, pw_near,
             has_mesh, mesh_first_mover, mesh_vel, mesh_moving, nodes, nodes_last, node_vel, ev, el, normal,
@@ -148,6 +150,9 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
     ac = atom_chunks(chunks, x.shape[0])
     seam = False  # whether the last step's end already began this one (step_seam)
     moved = False
+    # how far two atoms can have come closer since the list was built (pair_contact's skip of the
+    # pairs that cannot touch): nothing yet on resuming after a rebuild, unknown otherwise
+    reach_moved = 0.0 if resume else np.inf
     for k in range(nsteps):
         if k > 0 or not resume:
             step += 1
@@ -167,6 +172,8 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
                         rebuild = max_displacement_exceeds(x, xhold, x.shape[0], triggersq, ac)
             if rebuild:
                 return NEED_REBUILD, k, step, next_reneighbor, ago
+            if not seam:
+                reach_moved = np.inf
             # pre_force: a mesh that moved half the skin asks for a rebuild on the next step
             if has_mesh and mesh_moving and mesh_moved(nodes, nodes_last, 0.5 * skin):
                 if next_reneighbor < step or step + 1 < next_reneighbor:
@@ -176,13 +183,13 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
         own_end = k + 1 == nsteps or nve_bits.shape[0] != 1
         worst, owner = second_half(
             x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
-            has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age,
+            has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, pair_gap,
             pair_flags, pair_mat, char_vel, ops, grav, pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat,
             pw_hist, pw_near_ptr, pw_near,
             has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
             cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_used, m_hist,
             f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
-            mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add, not seam, own_end)
+            mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add, reach_moved, not seam, own_end)
         if owner >= 0 and not worst < 1.0:
             runaway[0] = worst
             runaway[1] = owner
@@ -195,10 +202,12 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
             if first_non_finite(x, v, f, ac) >= 0:
                 return NON_FINITE, k + 1, step, next_reneighbor, ago
         else:
-            bad, moved = final_then_initial(x, v, omega, f, torque, radius, rmass, mask, nve_bits[0], dt, xhold,
-                                            triggersq, check, ac)
+            bad, far = final_then_initial(x, v, omega, f, torque, radius, rmass, mask, nve_bits[0], dt, xhold, check,
+                                          ac)
             if bad >= 0:
                 return NON_FINITE, k + 1, step, next_reneighbor, ago
+            moved = far > triggersq
+            reach_moved = 2.0 * math.sqrt(far)
             seam = True
     return DONE, nsteps, step, next_reneighbor, ago
 
@@ -352,14 +361,14 @@ class FastRunner:
                 c.fix_mesh.reference_point, p.stress is not None and p.stress.mesh is m)
 
     def _pair_list(self):
-        """(pi, pj, hist, work, cross, touch, span, cut, cut_age) of the pair style's current list."""
+        """(pi, pj, hist, work, cross, touch, span, cut, cut_age, gap) of the pair style's current list."""
         pair = self.sim.pair
         if pair is None:
             return (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 1)), np.zeros((0, 10)),
                     np.zeros(0, np.int64), np.zeros(0, np.uint8), 0, np.zeros((2, 1), np.int64),
-                    np.zeros(1, np.int64))
+                    np.zeros(1, np.int64), np.zeros(0))
         lst = pair.list
-        return lst.pi, lst.pj, lst.hist, lst.work, lst.cross, lst.touch, lst.span, lst.cut, lst.cut_age
+        return lst.pi, lst.pj, lst.hist, lst.work, lst.cross, lst.touch, lst.span, lst.cut, lst.cut_age, lst.gap
 
     def _mesh_add(self):
         p = self.plan

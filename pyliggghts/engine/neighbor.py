@@ -7,6 +7,8 @@ the skin since the last build (LIGGGHTS' ``neigh_modify check yes``), or when a 
 it still overlaps, exactly as LIGGGHTS' contact history does.
 """
 
+import math
+
 import numpy as np
 from numba import njit, prange
 
@@ -330,7 +332,7 @@ def transfer_history(old_keys, old_order, old_hist, new_keys, new_order, overlap
 
 
 @njit(cache=True)
-def _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, lo, hi):
+def _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, gap, lo, hi):
     span = 0
     ascending = True
     for m in range(lo, hi):
@@ -347,18 +349,24 @@ def _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, lo, hi
         dx = x[i, 0] - x[j, 0]
         dy = x[i, 1] - x[j, 1]
         dz = x[i, 2] - x[j, 2]
+        rsq = dx * dx + dy * dy + dz * dz
         rs = (radius[i] + radius[j]) * factor + extra
-        overlapping[m] = dx * dx + dy * dy + dz * dz < rs * rs
+        overlapping[m] = rsq < rs * rs
+        # less by far more than the rounding of the distances (of positions up to ~1e5 reaches
+        # from the origin), so that a pair is never left out that could touch
+        reach = max(radius[i] + radius[j], rs)
+        margin = 1e-9 * reach + 1e-14 * (abs(x[i, 0]) + abs(x[i, 1]) + abs(x[i, 2]))
+        gap[m] = math.sqrt(rsq) - reach - margin
     return span, ascending
 
 
 @njit(cache=True, parallel=True)
-def _facts_chunks(tag, pi, pj, x, radius, factor, extra, keys, overlapping, chunks):
+def _facts_chunks(tag, pi, pj, x, radius, factor, extra, keys, overlapping, gap, chunks):
     spans = np.zeros(chunks, dtype=np.int64)
     ascending = np.zeros(chunks, dtype=np.bool_)
     for c in prange(chunks):
         lo, hi = chunk_bounds(pi.shape[0], chunks, c)
-        spans[c], ascending[c] = _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, lo, hi)
+        spans[c], ascending[c] = _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, gap, lo, hi)
     for c in range(1, chunks):
         lo = chunk_bounds(pi.shape[0], chunks, c)[0]
         if 0 < lo < pi.shape[0] and keys[lo] < keys[lo - 1]:
@@ -369,15 +377,18 @@ def _facts_chunks(tag, pi, pj, x, radius, factor, extra, keys, overlapping, chun
 @njit(cache=True)
 def pair_facts(tag, pi, pj, x, radius, factor, extra, chunks=1):
     """What a rebuild needs to know of its new pairs, in one pass: each pair's (tag, tag) key, whether
-    it overlaps (closer than (ri+rj)*factor + extra: the pairs whose history a rebuild keeps), the
-    largest j - i (0 when empty) and whether the keys already ascend (then they sort themselves)."""
+    it overlaps (closer than (ri+rj)*factor + extra: the pairs whose history a rebuild keeps), its
+    gap (how much closer its atoms must come before they touch or are close, less a margin for
+    rounding), the largest j - i (0 when empty) and whether the keys already ascend (then they
+    sort themselves)."""
     keys = np.empty(pi.shape[0], dtype=np.int64)
     overlapping = np.empty(pi.shape[0], dtype=np.bool_)
+    gap = np.empty(pi.shape[0])
     if chunks > 1:
-        span, ascending = _facts_chunks(tag, pi, pj, x, radius, factor, extra, keys, overlapping, chunks)
+        span, ascending = _facts_chunks(tag, pi, pj, x, radius, factor, extra, keys, overlapping, gap, chunks)
     else:
-        span, ascending = _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, 0, pi.shape[0])
-    return keys, overlapping, span, ascending
+        span, ascending = _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, gap, 0, pi.shape[0])
+    return keys, overlapping, gap, span, ascending
 
 
 @njit(cache=True)
@@ -431,6 +442,7 @@ class PairList:
         self.work = np.zeros((0, 10))  # rows of the pairs the force routine resolves ahead
         self.cross = np.zeros(0, np.int64)  # and their indices
         self.touch = np.zeros(0, np.uint8)  # which pairs touched at the last force call (on threads)
+        self.gap = np.zeros(0)  # how much closer each pair's atoms must come to touch (pair_facts)
         self._fresh_cut()
         self.span = 0  # the largest j - i of a pair
 
@@ -438,7 +450,7 @@ class PairList:
         x, r, n = atoms.x, atoms.radius, atoms.n
         pi, pj = build_half_list(x, r, n, skin, factor, extra, atom_chunks(thread_chunks(), n))
         chunks = atom_chunks(thread_chunks(), pi.shape[0])
-        keys, overlapping, span, ascending = pair_facts(atoms.tag, pi, pj, x, r, factor, extra, chunks)
+        keys, overlapping, gap, span, ascending = pair_facts(atoms.tag, pi, pj, x, r, factor, extra, chunks)
         hist = np.zeros((pi.shape[0], self.hist.shape[1]))
         # keys come out sorted when tags grow with the index (the usual case): then no order is
         # kept (an order without rows stands for the identity), for this and the next rebuild
@@ -448,7 +460,7 @@ class PairList:
             order = np.argsort(keys, kind="stable")
         if self.dnum > 0 and self.keys.shape[0] > 0:
             transfer_history(self.keys, self.order, self.hist, keys, order, overlapping, hist, chunks)
-        self.pi, self.pj, self.keys, self.order, self.hist = pi, pj, keys, order, hist
+        self.pi, self.pj, self.keys, self.order, self.hist, self.gap = pi, pj, keys, order, hist, gap
         self.work = np.empty((pi.shape[0], 10))
         self.cross = np.empty(pi.shape[0], np.int64)
         self.touch = np.zeros(pi.shape[0], np.uint8)

@@ -30,7 +30,7 @@ MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = 0, 1, 2, 3
 @njit(cache=True)
 def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
                       flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, touch, span,
-                      cut, cut_age, chunks):
+                      cut, cut_age, gap, reach_moved, chunks):
     """Add contact forces and torques of all touching pairs to ``f`` and ``torque``.
 
     Every atom adds its contacts in list order, as a serial loop (and LIGGGHTS) does: the same
@@ -50,6 +50,12 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
     On one thread (``chunks`` 1) no parallel region is entered: numba enters each by taking the
     interpreter lock for a moment, and a one-thread run would wait there at every step while the
     dump writer formats.
+
+    ``gap[m]`` (from the rebuild, ``neighbor.pair_facts``) is how much closer pair m's atoms must come
+    before it touches or is close; ``reach_moved`` bounds how much closer any two atoms have come
+    since (twice the largest displacement; inf where it is not known).  A pair whose gap is larger
+    is left out without looking at it: the same bits.  Not with ``surface multicontact``, whose
+    corrections change the radii at every step.
 
     ``close = (factor, extra)``: a pair whose centre distance is below ``radsum*factor + extra``
     but that does not touch is "close": its shear spring is released (LIGGGHTS' surfacesClose);
@@ -73,13 +79,14 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
         slices = crossing_slices(pi, cut, span)
         ncross = np.zeros(slices.shape[0], np.int64)
         _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                          update_history, radius_add, close, work, cross, touch, cut, slices, ncross)
+                          update_history, radius_add, close, work, cross, touch, gap, reach_moved, cut, slices, ncross)
         _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                   update_history, radius_add, close, work, cross, touch, cut, slices, ncross, f, torque)
+                   update_history, radius_add, close, work, cross, touch, gap, reach_moved, cut, slices, ncross, f,
+                   torque)
     else:
         _resolve_rows(np.int64(0), npair, x.shape[0], OWN, np.int64(0), x, v, omega, radius, rmass, atype,
                       pi, pj, hist, flags, mat, char_vel, dt, update_history, radius_add, close, work, cross,
-                      touch[:0], f, torque)
+                      touch[:0], gap, reach_moved, f, torque)
 
 
 # calls between two cuts of the list into parts: the cut scans every pair's flag (box_100000,
@@ -143,7 +150,7 @@ def crossing_slices(pi, cut, span):
 
 @njit(cache=True, parallel=True)
 def _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                      update_history, radius_add, close, work, cross, touch, cut, slices, ncross):
+                      update_history, radius_add, close, work, cross, touch, gap, reach_moved, cut, slices, ncross):
     # (the crossing rows go to ``work`` only: it stands in for the forces, which they do not touch)
     parts = cut.shape[1] - 1
     nslice = slices.shape[0]
@@ -152,12 +159,12 @@ def _resolve_crossing(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, ma
         lo = slices[s, 0]
         ncross[s] = _resolve_rows(lo, slices[s, 1], cut[1, s // (parts * CROSSING_SLICES) + 1], CROSSING, lo,
                                   x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-                                  update_history, radius_add, close, work, cross, touch, work, work)
+                                  update_history, radius_add, close, work, cross, touch, gap, reach_moved, work, work)
 
 
 @njit(cache=True, parallel=True)
 def _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel, dt,
-               update_history, radius_add, close, work, cross, touch, cut, slices, ncross, f, torque):
+               update_history, radius_add, close, work, cross, touch, gap, reach_moved, cut, slices, ncross, f, torque):
     parts = cut.shape[1] - 1
     for k in prange(parts):
         lo = cut[1, k]
@@ -175,8 +182,8 @@ def _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char
                     torque[j, 1] += work[m, 7]
                     torque[j, 2] += work[m, 8]
         _resolve_rows(cut[0, k], cut[0, k + 1], top, OWN, np.int64(0), x, v, omega, radius, rmass, atype, pi,
-                      pj, hist, flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, touch, f,
-                      torque)
+                      pj, hist, flags, mat, char_vel, dt, update_history, radius_add, close, work, cross, touch, gap,
+                      reach_moved, f, torque)
 
 
 # (numba compiles _resolve_rows once for each literal value handed to it: ``mode`` is one on
@@ -210,7 +217,7 @@ SPARSE = 10
 # non-finite check with a deck-level message) instead of raising, and the loop runs faster
 @njit(cache=True, error_model="numpy")
 def _resolve_rows(lo, hi, top, mode, c, x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel,
-                  dt, update_history, radius_add, close, work, cross, touch, f, torque):
+                  dt, update_history, radius_add, close, work, cross, touch, gap, reach_moved, f, torque):
     """Pairs lo..hi-1 as ``mode`` says; CROSSING lists its pairs in ``cross`` from index c on and
     returns how many it listed.  ``touch`` (when it has rows) keeps which pairs touched."""
     listed = np.empty(BLOCK, np.int64)
@@ -220,7 +227,7 @@ def _resolve_rows(lo, hi, top, mode, c, x, v, omega, radius, rmass, atype, pi, p
     for b0 in range(lo, hi, BLOCK):
         b1 = min(b0 + BLOCK, hi)
         count, c = _list_block(b0, b1, top, mode, c, sparse, x, radius, pi, pj, hist, radius_add, close, work,
-                               cross, touch, update_history, listed)
+                               cross, touch, gap, reach_moved, update_history, listed)
         # the list runs through space: the next block touches about as much as this one
         sparse = SPARSE * count < b1 - b0
         _gather_block(count, listed, x, v, omega, radius, rmass, atype, pi, pj, hist, mat, radius_add, rows)
@@ -232,7 +239,7 @@ def _resolve_rows(lo, hi, top, mode, c, x, v, omega, radius, rmass, atype, pi, p
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _list_block(b0, b1, top, mode, c, sparse, x, radius, pi, pj, hist, radius_add, close, work, cross, touch,
-                update_history, listed):
+                gap, reach_moved, update_history, listed):
     """The pairs of b0..b1-1 to resolve, in list order, and (OWN) the crossing ones to add from
     ``work``, listed as ~m; a pair that does not touch but is close has its shear released here.
     ``sparse``: few pairs are expected to touch (then a branch on each is well predicted and
@@ -243,6 +250,7 @@ def _list_block(b0, b1, top, mode, c, sparse, x, radius, pi, pj, hist, radius_ad
     # would be within reach: no pair is close
     has_close = close[0] != 1.0 or close[1] != 0.0
     shear = hist[:, MC_SHEAR:] if mc else hist[:, 0:]
+    bounded = not mc and gap.shape[0] == pi.shape[0] and reach_moved < np.inf
     count = 0
     for m in range(b0, b1):
         i = pi[m]
@@ -258,6 +266,10 @@ def _list_block(b0, b1, top, mode, c, sparse, x, radius, pi, pj, hist, radius_ad
             c += 1
             work[m, 9] = 0.0
         elif mode == CROSSING:
+            continue
+        if bounded and gap[m] > reach_moved:
+            if weigh:
+                touch[m] = 0
             continue
         delx = x[i, 0] - x[j, 0]
         dely = x[i, 1] - x[j, 1]

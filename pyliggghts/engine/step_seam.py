@@ -17,14 +17,14 @@ from .threads import chunk_bounds
 
 
 @njit(cache=True)
-def _seam_rows(lo, hi, x, v, omega, f, torque, radius, rmass, mask, groupbit, dt, xhold, triggersq, check):
-    """Atoms lo..hi-1; returns (the first atom whose step k ended non-finite, or -1; whether an
-    atom moved beyond the trigger distance).  An atom found non-finite stops the pass there (a
+def _seam_rows(lo, hi, x, v, omega, f, torque, radius, rmass, mask, groupbit, dt, xhold, check):
+    """Atoms lo..hi-1; returns (the first atom whose step k ended non-finite, or -1; the largest
+    squared displacement since ``xhold``, inf without ``check``).  An atom found non-finite stops the pass there (a
     non-finite number stays one through the kicks, so the error still finds it; the atoms after it
     stay at the end of step k)."""
     dtf = 0.5 * dt
     dtfrotate = dtf / INERTIA
-    moved = False
+    far = 0.0 if check else np.inf
     for i in range(lo, hi):
         # inf * 0 and NaN * 0 are NaN, every finite number times 0 is 0: no overflow, no branch
         s = 0.0
@@ -44,42 +44,40 @@ def _seam_rows(lo, hi, x, v, omega, f, torque, radius, rmass, mask, groupbit, dt
                 td = torque[i, d]
                 omega[i, d] = (omega[i, d] + dtirotate * td) + dtirotate * td
         if s != s:
-            return i, moved
+            return i, far
         if check:
             dx = x[i, 0] - xhold[i, 0]
             dy = x[i, 1] - xhold[i, 1]
             dz = x[i, 2] - xhold[i, 2]
-            moved |= dx * dx + dy * dy + dz * dz > triggersq
+            far = max(far, dx * dx + dy * dy + dz * dz)
         for d in range(3):
             f[i, d] = 0.0
             torque[i, d] = 0.0
-    return -1, moved
+    return -1, far
 
 
 @njit(cache=True, parallel=True)
-def _seam_chunks(x, v, omega, f, torque, radius, rmass, mask, groupbit, dt, xhold, triggersq, check, chunks):
+def _seam_chunks(x, v, omega, f, torque, radius, rmass, mask, groupbit, dt, xhold, check, chunks):
     bad = np.full(chunks, -1, np.int64)
-    moved = np.zeros(chunks, np.bool_)
+    far = np.zeros(chunks)
     for c in prange(chunks):
         lo, hi = chunk_bounds(x.shape[0], chunks, c)
-        bad[c], moved[c] = _seam_rows(lo, hi, x, v, omega, f, torque, radius, rmass, mask, groupbit, dt,
-                                      xhold, triggersq, check)
+        bad[c], far[c] = _seam_rows(lo, hi, x, v, omega, f, torque, radius, rmass, mask, groupbit, dt,
+                                      xhold, check)
     first = -1
     for c in range(chunks):
         if bad[c] >= 0:
             first = bad[c]
             break
-    return first, moved.any()
+    return first, far.max()
 
 
 @njit(cache=True)
-def final_then_initial(x, v, omega, f, torque, radius, rmass, mask, groupbit, dt, xhold, triggersq, check,
-                       chunks):
+def final_then_initial(x, v, omega, f, torque, radius, rmass, mask, groupbit, dt, xhold, check, chunks):
     """final_integrate of the one fix nve/sphere (of group ``groupbit``), the non-finite check,
     its initial_integrate, the displacement check (with ``check``) and the force clear, atom by
-    atom.  Returns (first non-finite atom or -1, moved)."""
+    atom.  Returns (first non-finite atom or -1, the largest squared displacement since ``xhold``:
+    inf without ``check``)."""
     if chunks > 1:
-        return _seam_chunks(x, v, omega, f, torque, radius, rmass, mask, groupbit, dt, xhold, triggersq, check,
-                            chunks)
-    return _seam_rows(0, x.shape[0], x, v, omega, f, torque, radius, rmass, mask, groupbit, dt, xhold, triggersq,
-                      check)
+        return _seam_chunks(x, v, omega, f, torque, radius, rmass, mask, groupbit, dt, xhold, check, chunks)
+    return _seam_rows(0, x.shape[0], x, v, omega, f, torque, radius, rmass, mask, groupbit, dt, xhold, check)

@@ -67,7 +67,7 @@ class PairGran:
         pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, a.f, a.torque,
                           lst.pi, lst.pj, lst.hist, self.flags, self.mat, self.char_vel,
                           self.sim.dt, update_history, self.radius_add, self.close, lst.work, lst.cross, lst.touch,
-                          lst.span, lst.cut, lst.cut_age, thread_chunks())
+                          lst.span, lst.cut, lst.cut_age, lst.gap, np.inf, thread_chunks())
 
 
 @command("pair_coeff")
