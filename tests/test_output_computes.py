@@ -30,7 +30,10 @@ def test_group_and_halfstep():
     a = sim.atoms
     i = int(np.flatnonzero(a.tag == 2)[0])
     ke = make_compute(sim, "k2", "two", "ke")
-    assert ke.scalar() == 0.5 * (a.rmass[i] * np.dot(a.v[i], a.v[i]))
+    # (v.v term by term, as LIGGGHTS sums it: np.dot may fuse a multiply into an add on CPUs with
+    # FMA and round once less)
+    vx, vy, vz = a.v[i]
+    assert ke.scalar() == 0.5 * (a.rmass[i] * (vx * vx + vy * vy + vz * vz))
     rot = make_compute(sim, "r2", "two", "erotate/sphere")
     inertia = 0.4 * a.rmass[i] * a.radius[i] ** 2
     assert np.isclose(rot.scalar(), 0.5 * inertia * np.dot(a.omega[i], a.omega[i]), rtol=1e-15)
