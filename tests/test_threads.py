@@ -148,6 +148,68 @@ def test_the_seam_between_two_steps_equals_the_passes_it_joins(chunks):
         assert first_non_finite(bad[0], bad[1], bad[3]) == got
 
 
+@pytest.mark.parametrize("chunks", [1, 8])
+def test_gravity_and_primitive_walls_in_one_region_give_the_bits_of_their_own_passes(run_text, chunks):
+    # post_force.post_force: a run of gravity and primitive walls, part of the atoms after part
+    from test_engine_contacts import data_file, deck
+
+    from pyliggghts.engine.integrate import add_gravity
+    from pyliggghts.engine.post_force import OP_GRAVITY, OP_PRIMITIVE, post_force
+    from pyliggghts.engine.wall_primitive import wall_primitive_compute
+
+    rng = np.random.default_rng(5)
+    n = 3000
+    r = 0.0015
+    # a floor and a side wall at x = 0, each within reach of a part of the spheres in every chunk
+    pos = np.column_stack([rng.random(n) * 0.02, rng.random(n) * 0.04 - 0.02, rng.uniform(0.6 * r, 5 * r, n)])
+    atoms = [(k + 1, 1, 2 * r, 1000, *pos[k]) for k in range(n)]
+    vel = [(k + 1, *rng.normal(0, 0.1, 3), *rng.normal(0, 5, 3)) for k in range(n)]
+    body = ("fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n"
+            "fix floor all wall/gran model hertz tangential history primitive type 1 zplane 0.0\n"
+            "fix side all wall/gran model hertz tangential history primitive type 1 xplane 0.0\n"
+            "run 0\n")
+    sim = run_text(deck(body), {"data.spheres": data_file(atoms, vel)}).sim
+    a = sim.atoms
+    walls = sim.fixes_of_style("wall/gran")
+    assert all(n // 10 < len(w.near) < n // 2 for w in walls)
+    g = sim.fixes_of_style("gravity")[0]
+    dt = 1e-5
+    # gravity between the walls: each atom must get the three in the deck's order
+    ops = np.array([(OP_PRIMITIVE, 0), (OP_GRAVITY, 0), (OP_PRIMITIVE, 1)], np.int64)
+    grav = np.array([(g.groupbit, *g.acc)], np.float64)
+    prim = [w.primitive for w in walls]
+    near = np.concatenate([w.near for w in walls]).astype(np.int64)
+    near_ptr = np.array([0, len(walls[0].near), len(near)], np.int64)
+    pair_f = rng.normal(scale=1e-3, size=(n, 3))
+    results = []
+    for own_passes in (True, False):
+        f, torque, hist = pair_f.copy(), np.zeros((n, 3)), np.stack([w.hist for w in walls])
+        for _ in range(2):  # the second call reads the history of the first
+            if own_passes:
+                for kind, w in ops:
+                    if kind == OP_GRAVITY:
+                        add_gravity(f, a.rmass, a.mask, g.groupbit, *g.acc)
+                        continue
+                    k, axis, param, _ = prim[w]
+                    wall = walls[w]
+                    wall_primitive_compute(k, axis, param, a.x, a.v, a.omega, a.radius, a.rmass, a.type, a.mask,
+                                           wall.groupbit, f, torque, hist[w], wall.flags, wall.mat, wall.char_vel,
+                                           wall.wall_type, dt, True, wall.radius_add, wall.close, wall.near, 1)
+            else:
+                post_force(ops, grav, np.array([p[0] for p in prim], np.int64),
+                           np.array([p[1] for p in prim], np.int64),
+                           np.array([np.pad(p[2], (0, 3 - len(p[2]))) for p in prim]),
+                           np.array([w.wall_type for w in walls], np.int64),
+                           np.array([w.groupbit for w in walls], np.int64), np.stack([w.flags for w in walls]),
+                           np.stack([w.mat for w in walls]), hist, near_ptr, near, np.zeros((2, 0)), walls[0].close,
+                           walls[0].char_vel, a.x, a.v, a.omega, f, torque, a.radius, a.rmass, a.type, a.mask, dt,
+                           chunks)
+        results.append((f, torque, hist))
+    assert np.count_nonzero(results[0][2]) > n // 10 and np.count_nonzero(results[0][1]) > n // 10
+    for own, together in zip(*results, strict=True):
+        assert np.array_equal(own, together)
+
+
 @pytest.mark.parametrize("parts", [2, 3, 5])
 def test_parts_of_the_pair_list_cost_about_the_same_and_cut_between_atoms(parts):
     from pyliggghts.engine.pair_contact import TOUCH_COST, part_cuts

@@ -22,17 +22,16 @@ import math
 import numpy as np
 from numba import njit
 
-from .integrate import add_gravity, clear_forces, nve_sphere_final, nve_sphere_initial
+from .integrate import clear_forces, nve_sphere_final, nve_sphere_initial
 from .multicontact_lists import TO_MESH, TO_PRIMITIVE, multicontact_update, runaway_error
 from .neighbor import max_displacement_exceeds
 from .pair_contact import pair_gran_compute
+from .post_force import OP_GRAVITY, OP_MESH, OP_PRIMITIVE, by_atoms_until, post_force
 from .stability import first_non_finite
 from .step_seam import final_then_initial
 from .threads import atom_chunks, thread_chunks
 from .wall_mesh import wall_mesh_compute
-from .wall_primitive import wall_primitive_compute
 
-OP_GRAVITY, OP_PRIMITIVE, OP_MESH = 0, 1, 2
 DONE, NEED_REBUILD, NON_FINITE, RUNAWAY = 0, 1, 2, 3
 
 
@@ -94,23 +93,23 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
                           pair_flags, pair_mat, char_vel, dt, np.bool_(True), pair_add, pair_close, pair_work,
                           pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, pair_gap, reach_moved, chunks)
-    for k in range(ops.shape[0]):
-        kind = ops[k, 0]
-        w = ops[k, 1]
-        if kind == OP_GRAVITY:
-            add_gravity(f, rmass, mask, np.int64(grav[w, 0]), grav[w, 1], grav[w, 2], grav[w, 3], ac)
-        elif kind == OP_PRIMITIVE:
-            wall_primitive_compute(pw_kind[w], pw_axis[w], pw_param[w], x, v, omega, radius, rmass, atype,
-                                   mask, pw_bit[w], f, torque, pw_hist[w], pw_flags[w], pw_mat[w],
-                                   char_vel, pw_type[w], dt, True, pw_add[w], wall_close,
-                                   pw_near[pw_near_ptr[w]:pw_near_ptr[w + 1]], chunks)
-        else:
-            bad = wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
-                                    cand_ptr, cand_idx, sweep, x, v, omega, radius, rmass, atype, mask, m_bit,
-                                    f, torque, partner, keep, m_used, m_hist, m_flags, m_mat, char_vel, m_type, dt,
-                                    True, f_tri, f_total, torque_total, p_ref, m_add, wall_close)
-            if bad >= 0:
-                raise RuntimeError("mesh contact slots overflowed")
+    k = 0
+    while k < ops.shape[0]:
+        if ops[k, 0] != OP_MESH:
+            # gravity and primitive walls, as many as follow one another in the deck, in one region
+            end = by_atoms_until(ops, k)
+            post_force(ops[k:end], grav, pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
+                       pw_near_ptr, pw_near, pw_add, wall_close, char_vel, x, v, omega, f, torque, radius, rmass,
+                       atype, mask, dt, ac)
+            k = end
+            continue
+        bad = wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
+                                cand_ptr, cand_idx, sweep, x, v, omega, radius, rmass, atype, mask, m_bit,
+                                f, torque, partner, keep, m_used, m_hist, m_flags, m_mat, char_vel, m_type, dt,
+                                True, f_tri, f_total, torque_total, p_ref, m_add, wall_close)
+        if bad >= 0:
+            raise RuntimeError("mesh contact slots overflowed")
+        k += 1
     if final:
         for b in nve_bits:
             nve_sphere_final(v, omega, f, torque, radius, rmass, mask, b, 0.5 * dt, ac)

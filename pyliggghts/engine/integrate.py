@@ -74,8 +74,9 @@ def nve_sphere_final(v, omega, f, torque, radius, rmass, mask, groupbit, dtf, ch
         _final_rows(0, v.shape[0], v, omega, f, torque, radius, rmass, mask, groupbit, dtf)
 
 
-@njit(cache=True)
-def _gravity_rows(lo, hi, f, rmass, mask, groupbit, xacc, yacc, zacc):
+@njit(cache=True, inline="always")
+def gravity_rows(lo, hi, f, rmass, mask, groupbit, xacc, yacc, zacc):
+    """fix gravity's post_force on atoms lo..hi-1."""
     for i in range(lo, hi):
         if mask[i] & groupbit:
             massone = rmass[i]
@@ -88,7 +89,7 @@ def _gravity_rows(lo, hi, f, rmass, mask, groupbit, xacc, yacc, zacc):
 def _gravity_chunks(chunks, f, rmass, mask, groupbit, xacc, yacc, zacc):
     for c in prange(chunks):
         lo, hi = chunk_bounds(f.shape[0], chunks, c)
-        _gravity_rows(lo, hi, f, rmass, mask, groupbit, xacc, yacc, zacc)
+        gravity_rows(lo, hi, f, rmass, mask, groupbit, xacc, yacc, zacc)
 
 
 @njit(cache=True)
@@ -96,7 +97,7 @@ def add_gravity(f, rmass, mask, groupbit, xacc, yacc, zacc, chunks=1):
     if chunks > 1:
         _gravity_chunks(chunks, f, rmass, mask, groupbit, xacc, yacc, zacc)
     else:
-        _gravity_rows(0, f.shape[0], f, rmass, mask, groupbit, xacc, yacc, zacc)
+        gravity_rows(0, f.shape[0], f, rmass, mask, groupbit, xacc, yacc, zacc)
 
 
 @njit(cache=True, parallel=True)

@@ -147,6 +147,17 @@ def _wall_parts(kind, axis, param, x, v, omega, radius, rmass, atype, mask, grou
                     mat, char_vel, wall_type, dt, update_history, radius_add, close, near[lo:hi])
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def wall_primitive_rows(lo, hi, kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit, f, torque,
+                        hist, flags, mat, char_vel, wall_type, dt, update_history, radius_add, close, near):
+    """The forces of ``wall_primitive_compute`` on the atoms of ``near`` (ascending, as
+    ``near_atoms`` lists them) from lo to hi-1, on one thread."""
+    a = np.searchsorted(near, lo)
+    b = np.searchsorted(near, hi)
+    _wall_atoms(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit, f, torque, hist, flags, mat,
+                char_vel, wall_type, dt, update_history, radius_add, close, near[a:b])
+
+
 # inlined: a call that hands over arrays takes and drops a reference count on each of them, at
 # every step of every wall
 @njit(cache=True, error_model="numpy", inline="always")
