@@ -210,6 +210,27 @@ def test_gravity_and_primitive_walls_in_one_region_give_the_bits_of_their_own_pa
         assert np.array_equal(own, together)
 
 
+
+@pytest.mark.parametrize("chunks", [2, 8, 13])
+def test_a_primitive_walls_near_list_made_on_the_threads_is_the_one_loops(chunks):
+    from pyliggghts.engine.wall_primitive import CYLINDER, PLANE, near_atoms
+
+    rng = np.random.default_rng(chunks)
+    n = 5000
+    x = rng.random((n, 3))
+    radius = rng.uniform(0.01, 0.02, n)
+    close = np.array([1.0, 0.0])
+    for kind, axis, param in ((PLANE, 2, np.array([0.1, 0.0, 0.0])), (CYLINDER, 0, np.array([0.4, 0.5, 0.5]))):
+        hist = rng.normal(size=(n, 3))
+        one, parts = hist.copy(), hist.copy()
+        near = near_atoms(kind, axis, param, x, radius, n, close, 0.05, one, 1)
+        assert 0 < len(near) < n // 2 and np.all(np.diff(near) > 0)
+        assert np.array_equal(near_atoms(kind, axis, param, x, radius, n, close, 0.05, parts, chunks), near)
+        assert np.array_equal(one, parts) and not one.any(axis=1).all()
+        kept = np.zeros(n, bool)
+        kept[near] = True
+        assert np.array_equal(one[kept], hist[kept]) and not one[~kept].any()
+
 @pytest.mark.parametrize("parts", [2, 3, 5])
 def test_parts_of_the_pair_list_cost_about_the_same_and_cut_between_atoms(parts):
     from pyliggghts.engine.pair_contact import TOUCH_COST, part_cuts

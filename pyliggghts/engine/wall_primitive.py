@@ -91,22 +91,48 @@ def primitive_gap(kind, axis, param, x, i, r):
 
 
 @njit(cache=True)
-def near_atoms(kind, axis, param, x, radius, n, close, skin, hist):
-    """The atoms a static primitive wall can reach before the next neighbour rebuild: those whose
-    gap now is below their close reach (r*factor + extra) plus the skin.  Until the next rebuild
-    no atom moves more than half the skin, so every other atom stays beyond reach, where the wall
-    keeps no history: their rows are cleared here, as the force routine would clear them.
-    """
-    near = np.empty(n, dtype=np.int64)
-    k = 0
-    for i in range(n):
+def _near_rows(kind, axis, param, x, radius, lo, hi, close, skin, hist, near, k):
+    """Atoms lo..hi-1 within reach written to near[k:], the others' rows cleared; returns the
+    index after the last one written."""
+    for i in range(lo, hi):
         if primitive_gap(kind, axis, param, x, i, radius[i]) < radius[i] * close[0] + close[1] + skin:
             near[k] = i
             k += 1
         else:
             for d in range(hist.shape[1]):
                 hist[i, d] = 0.0
-    return near[:k].copy()
+    return k
+
+
+@njit(cache=True, parallel=True)
+def _near_chunks(kind, axis, param, x, radius, n, close, skin, hist, near, chunks):
+    # each chunk lists its atoms from its own first atom on, so the chunks write apart
+    count = np.zeros(chunks, np.int64)
+    for c in prange(chunks):
+        lo, hi = chunk_bounds(n, chunks, c)
+        count[c] = _near_rows(kind, axis, param, x, radius, lo, hi, close, skin, hist, near, lo) - lo
+    return count
+
+
+@njit(cache=True)
+def near_atoms(kind, axis, param, x, radius, n, close, skin, hist, chunks=1):
+    """The atoms a static primitive wall can reach before the next neighbour rebuild: those whose
+    gap now is below their close reach (r*factor + extra) plus the skin, ascending.  Until the
+    next rebuild no atom moves more than half the skin, so every other atom stays beyond reach,
+    where the wall keeps no history: their rows are cleared here, as the force routine would clear
+    them.  With ``chunks`` > 1 the atoms are cut into parts on the threads (the same list).
+    """
+    near = np.empty(n, dtype=np.int64)
+    if chunks <= 1:
+        return near[:_near_rows(kind, axis, param, x, radius, 0, n, close, skin, hist, near, 0)].copy()
+    count = _near_chunks(kind, axis, param, x, radius, n, close, skin, hist, near, chunks)
+    out = np.empty(count.sum(), dtype=np.int64)
+    k = 0
+    for c in range(chunks):
+        lo, _ = chunk_bounds(n, chunks, c)
+        out[k:k + count[c]] = near[lo:lo + count[c]]
+        k += count[c]
+    return out
 
 
 # a listed atom costs about 10 ns apart and up to ten times that in contact: from this many on
