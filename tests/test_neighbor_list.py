@@ -1,10 +1,13 @@
 """The binned half list, what a rebuild learns of its pairs and the history transfer against
 brute-force constructions, on one thread and cut into parts for the threads."""
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
-from pyliggghts.engine.neighbor import build_half_list, pair_facts, transfer_history
+from pyliggghts.engine import neighbor
+from pyliggghts.engine.neighbor import PairList, build_half_list, pair_facts, transfer_history
 from pyliggghts.engine.threads import chunk_bounds, dealt
 
 
@@ -137,3 +140,37 @@ def test_parts_are_dealt_to_the_threads_in_turn(count, threads):
     assert sorted(sum(dealt_to, [])) == list(range(count))
     for p, pieces in enumerate(dealt_to):
         assert pieces == list(range(p, count, threads))
+
+
+@pytest.mark.parametrize("chunks", [1, 8])  # (8: the builder's parts on the threads, from 8192 atoms on)
+def test_a_list_rebuilt_into_kept_buffers_is_the_one_made_afresh(chunks, monkeypatch):
+    # a rebuild writes into the arrays of the rebuilds before it: whatever they held must not show,
+    # the history of the pairs that go on must follow them, and the arrays must be the same ones
+    monkeypatch.setattr(neighbor, "thread_chunks", lambda: chunks)
+    rng = np.random.default_rng(11)
+    n, skin = 9000, 0.0005
+    x = rng.random((n, 3)) * 0.07
+    radius = rng.uniform(0.0008, 0.0015, n)
+    atoms = SimpleNamespace(x=x, radius=radius, n=n, tag=np.arange(1, n + 1))
+    lst = PairList(3)
+    old_keys, old_hist, none = np.empty(0, np.int64), np.zeros((0, 3)), np.empty(0, np.int64)
+    buffers = []
+    for _ in range(5):
+        lst.rebuild(atoms, skin, 1.0, 0.0)
+        pi, pj = build_half_list(x, radius, n, skin, 1.0, 0.0)
+        keys, overlapping, gap, span, _ = pair_facts(atoms.tag, pi, pj, x, radius, 1.0, 0.0)
+        hist = np.zeros((len(pi), 3))
+        transfer_history(old_keys, none, old_hist, keys, none, overlapping, hist)
+        assert np.array_equal(lst.pi, pi) and np.array_equal(lst.pj, pj)
+        assert np.array_equal(lst.keys, keys) and np.array_equal(lst.gap, gap) and lst.span == span
+        assert np.array_equal(lst.hist, hist) and not lst.touch.any()
+        assert overlapping.sum() > 1000 and ((hist != 0).any(axis=1).sum() > 500 or len(old_keys) == 0)
+        buffers.append((lst.pi.base, lst.keys.base, lst.hist.base))
+        # what the forces would leave in every row, then the atoms move a little
+        lst.hist[:] = rng.random(lst.hist.shape)
+        lst.touch[:] = 1
+        old_keys, old_hist = lst.keys.copy(), lst.hist.copy()
+        x += rng.normal(0.0, skin / 4, x.shape)
+    # (the pair count changes by less than the room a buffer is grown by)
+    assert all(b[0] is buffers[0][0] for b in buffers)
+    assert buffers[2][1] is buffers[0][1] and buffers[3][2] is buffers[1][2] and buffers[1][1] is not buffers[0][1]

@@ -43,26 +43,43 @@ def bin_atoms(x, n, lo, cell, nbins, chunks=1):
     """Atoms sorted by bin (in increasing index order within a bin): returns (order, bin_start,
     coord), the atoms of bin b being ``order[bin_start[b]:bin_start[b + 1]]`` and ``coord[i]``
     the bin of atom i along x, y and z.  Bins are numbered x fastest, so the three bins of a
-    stencil row are one contiguous range.  With ``chunks`` > 1 the bins of the atoms are found on
-    the threads (the divisions are most of the work; the counting sort stays one loop)."""
+    stencil row are one contiguous range."""
     nb = nbins[0] * nbins[1] * nbins[2]
     coord = np.empty((n, 3), dtype=np.int64)
-    cell_of = np.empty(n, dtype=np.int64)
+    order = np.empty(n, dtype=np.int64)
+    bin_start = np.empty(nb + 1, dtype=np.int64)
+    bin_atoms_into(x, n, lo, cell, nbins, chunks, coord, np.empty(n, dtype=np.int64), order, bin_start,
+                   np.empty(nb, dtype=np.int64))
+    return order, bin_start, coord
+
+
+@njit(cache=True)
+def bin_atoms_into(x, n, lo, cell, nbins, chunks, coord, cell_of, order, bin_start, fill):
+    """``bin_atoms`` into arrays of the caller's (``cell_of`` and ``fill`` are working space).  With
+    ``chunks`` > 1 the bins of the atoms are found on the threads (the divisions are most of the
+    work; the counting sort stays one loop)."""
+    nb = nbins[0] * nbins[1] * nbins[2]
     if chunks > 1:
         _bin_chunks(x, n, lo, cell, nbins, coord, cell_of, chunks)
     else:
         _bin_rows(x, 0, n, lo, cell, nbins, coord, cell_of)
-    bin_start = np.zeros(nb + 1, dtype=np.int64)
+    bin_start[:] = 0
     for i in range(n):
         bin_start[cell_of[i] + 1] += 1
     for b in range(nb):
         bin_start[b + 1] += bin_start[b]
-    fill = bin_start[:nb].copy()
-    order = np.empty(n, dtype=np.int64)
+    fill[:] = bin_start[:nb]
     for i in range(n):
         order[fill[cell_of[i]]] = i
         fill[cell_of[i]] += 1
-    return order, bin_start, coord
+
+
+@njit(cache=True)
+def at_least(a, need):
+    """``a`` where it has room for ``need`` items, else a new array of its type with a quarter more."""
+    if a.shape[0] >= need:
+        return a
+    return np.empty(need + need // 4, a.dtype)
 
 
 @njit(cache=True)
@@ -81,8 +98,88 @@ def insertion_sort(a, n):
 def build_half_list(x, radius, n, skin, factor, extra, chunks=1):
     """Pairs (i<j) with |xi-xj| <= (ri+rj)*factor + extra + skin, sorted by i then j; with
     ``chunks`` > 1 the scan runs on the threads."""
+    pi, pj, npair, _ = build_half_list_into(x, radius, n, skin, factor, extra, chunks, new_build_work(),
+                                            np.empty(0, np.int64), np.empty(0, np.int64))
+    return pi[:npair], pj[:npair]
+
+
+@njit(cache=True)
+def new_build_work():
+    """Empty working arrays for ``build_half_list_into``: (bins along x, y and z of each atom,
+    flat; bin of each atom; atoms in bin order; bin starts; counting-sort fill; highest atom of
+    each bin; of each stencil row; positions and radii in bin order; the scan's pairs, i and j)."""
+    e = np.empty(0, np.int64)
+    return e, e.copy(), e.copy(), e.copy(), e.copy(), e.copy(), e.copy(), np.empty(0), np.empty(0), e.copy(), e.copy()
+
+
+@njit(cache=True)
+def build_half_list_into(x, radius, n, skin, factor, extra, chunks, work, pi, pj):
+    """``build_half_list`` with the working arrays ``work`` (``new_build_work``) and into the
+    buffers pi, pj; each is grown where it is too short.  Returns (pi, pj, pair count, work): the
+    list is ``pi[:count]``, ``pj[:count]``."""
     if n == 0:
-        return np.empty(0, np.int64), np.empty(0, np.int64)
+        return pi, pj, 0, work
+    blo, cell, nbins = _bins_of(x, radius, n, skin, factor, extra)
+    nbx, nby, nbz = nbins[0], nbins[1], nbins[2]
+    nb = nbx * nby * nbz
+    coord_f, cell_of, order, bin_start, fill, top, row_top, xs_f, rs, bi, bj = work
+    coord_f = at_least(coord_f, 3 * n)
+    cell_of = at_least(cell_of, n)
+    order = at_least(order, n)
+    bin_start = at_least(bin_start, nb + 1)
+    fill = at_least(fill, nb)
+    top = at_least(top, nb)
+    row_top = at_least(row_top, nb)
+    xs_f = at_least(xs_f, 3 * n)
+    rs = at_least(rs, n)
+    coord = coord_f[:3 * n].reshape((n, 3))
+    xs = xs_f[:3 * n].reshape((n, 3))
+    bin_atoms_into(x, n, blo, cell, nbins, chunks, coord, cell_of[:n], order[:n], bin_start[:nb + 1], fill[:nb])
+    # the highest atom index in each bin (its last entry, as a bin lists its atoms in index
+    # order), and the most atoms a bin holds
+    most = 0
+    for b in range(nb):
+        top[b] = -1
+        if bin_start[b + 1] > bin_start[b]:
+            top[b] = order[bin_start[b + 1] - 1]
+            most = max(most, bin_start[b + 1] - bin_start[b])
+    # and in each stencil row: the bin and its neighbours along x (one lookup per row in the scan
+    # instead of three, and no branch on how many neighbours a bin at the edge has)
+    for b in range(nb):
+        cx = b % nbx
+        t = top[b]
+        if cx > 0:
+            t = max(t, top[b - 1])
+        if cx < nbx - 1:
+            t = max(t, top[b + 1])
+        row_top[b] = t
+    # positions and radii in bin order: each stencil row is read as one contiguous run
+    if chunks > 1:
+        _in_bin_order_chunks(x, radius, order[:n], xs, rs, chunks)
+    else:
+        _in_bin_order(x, radius, order, xs, rs, 0, n)
+
+    grid = (nbx, nby, nbz, min(27 * most, n))  # (the most a stencil can hold)
+    args = (x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid)
+    if chunks > 1:
+        parts, room = _scan_layout(n, chunks)
+        bi = at_least(bi, parts * room)
+        bj = at_least(bj, parts * room)
+        count = np.zeros(parts, dtype=np.int64)
+        if _scan_chunks(*args, chunks, bi, bj, count):
+            npair = count.sum()
+            pi = at_least(pi, npair)
+            pj = at_least(pj, npair)
+            _join_parts(bi, bj, count, room, pi, pj)
+            return pi, pj, npair, (coord_f, cell_of, order, bin_start, fill, top, row_top, xs_f, rs, bi, bj)
+    pi, pj, npair = _scan_growing(*args, pi, pj)
+    return pi, pj, npair, (coord_f, cell_of, order, bin_start, fill, top, row_top, xs_f, rs, bi, bj)
+
+
+@njit(cache=True)
+def _bins_of(x, radius, n, skin, factor, extra):
+    """The bins of a build: (origin, width, how many along x, y and z).  A bin is as wide as the
+    farthest reach of a pair, so every partner of an atom lies in its bin or the next ones."""
     rmax = 0.0
     for i in range(n):
         if radius[i] > rmax:
@@ -105,39 +202,7 @@ def build_half_list(x, radius, n, skin, factor, extra, chunks=1):
     nbins = np.empty(3, dtype=np.int64)
     for d in range(3):
         nbins[d] = int(extent[d] / cell) + 1
-    order, bin_start, coord = bin_atoms(x, n, blo, cell, nbins, chunks)
-    nbx, nby, nbz = nbins[0], nbins[1], nbins[2]
-    # the highest atom index in each bin (its last entry, as a bin lists its atoms in index
-    # order), and the most atoms a bin holds
-    top = np.full(nbx * nby * nbz, -1, dtype=np.int64)
-    most = 0
-    for b in range(top.shape[0]):
-        if bin_start[b + 1] > bin_start[b]:
-            top[b] = order[bin_start[b + 1] - 1]
-            most = max(most, bin_start[b + 1] - bin_start[b])
-    # and in each stencil row: the bin and its neighbours along x (one lookup per row in the scan
-    # instead of three, and no branch on how many neighbours a bin at the edge has)
-    row_top = np.empty_like(top)
-    for b in range(top.shape[0]):
-        cx = b % nbx
-        t = top[b]
-        if cx > 0:
-            t = max(t, top[b - 1])
-        if cx < nbx - 1:
-            t = max(t, top[b + 1])
-        row_top[b] = t
-    # positions and radii in bin order: each stencil row is read as one contiguous run
-    xs = np.empty((n, 3))
-    rs = np.empty(n)
-    if chunks > 1:
-        _in_bin_order_chunks(x, radius, order, xs, rs, chunks)
-    else:
-        _in_bin_order(x, radius, order, xs, rs, 0, n)
-
-    grid = (nbx, nby, nbz, min(27 * most, n))  # (the most a stencil can hold)
-    if chunks > 1:
-        return _scan_chunks(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid, chunks)
-    return _scan_growing(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid)
+    return blo, cell, nbins
 
 
 @njit(cache=True)
@@ -158,28 +223,26 @@ def _in_bin_order_chunks(x, radius, order, xs, rs, chunks):
 
 
 @njit(cache=True)
-def _scan_growing(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid):
-    """The list of all atoms into buffers that grow as needed."""
-    cap = 16 * n
-    pi = np.empty(cap, dtype=np.int64)
-    pj = np.empty(cap, dtype=np.int64)
+def _scan_growing(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid, pi, pj):
+    """The list of all atoms into the buffers pi, pj, grown as needed: returns (pi, pj, count)."""
+    if pi.shape[0] < 4 * n:
+        pi = np.empty(16 * n, dtype=np.int64)
+        pj = np.empty(16 * n, dtype=np.int64)
     npair = 0
     i = 0
     while True:
         written, i = _scan_rows(i, n, x, radius, skin, factor, extra, coord, order, bin_start, row_top, xs, rs,
-                                grid, pi, pj, npair, cap - npair)
+                                grid, pi, pj, npair, pi.shape[0] - npair)
         npair += written
         if i == n:
             break
-        cap = 2 * cap
+        cap = 2 * pi.shape[0]
         pi2 = np.empty(cap, dtype=np.int64)
         pj2 = np.empty(cap, dtype=np.int64)
         pi2[:npair] = pi[:npair]
         pj2[:npair] = pj[:npair]
         pi, pj = pi2, pj2
-    # the prefixes, not copies: the pages of the buffer past them are never touched, so they take
-    # no memory, and a copy would hold both at once
-    return pi[:npair], pj[:npair]
+    return pi, pj, npair
 
 
 # parts of the scan per chunk: small parts dealt out to the threads in turn balance a list whose
@@ -188,19 +251,24 @@ def _scan_growing(x, radius, n, skin, factor, extra, coord, order, bin_start, ro
 SCAN_PARTS = 4
 
 
-@njit(cache=True, parallel=True)
-def _scan_chunks(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid, chunks):
-    """The atoms cut into parts scanned on the threads (``dealt`` out in turn), each into its own
-    stretch of a buffer (32 pairs an atom), then joined in order: the same list as one scan.  A
-    part that does not fit sends the whole list to ``_scan_growing``."""
+@njit(cache=True)
+def _scan_layout(n, chunks):
+    """(parts, room): the scan on the threads cuts the atoms into ``parts`` parts, each written
+    into its own stretch of ``room`` pairs (32 an atom)."""
     threads = threads_of(chunks)
     parts = SCAN_PARTS * chunks
     parts -= parts % threads
-    size = (n + parts - 1) // parts
-    room = 32 * size
-    bi = np.empty(parts * room, dtype=np.int64)
-    bj = np.empty(parts * room, dtype=np.int64)
-    count = np.zeros(parts, dtype=np.int64)
+    return parts, 32 * ((n + parts - 1) // parts)
+
+
+@njit(cache=True, parallel=True)
+def _scan_chunks(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid, chunks,
+                 bi, bj, count):
+    """The atoms cut into parts (``_scan_layout``) scanned on the threads, ``dealt`` out in turn,
+    part c into bi, bj from c * room on, its pair count into count[c].  Returns whether every part
+    fit (else the list is to be made by ``_scan_growing``)."""
+    threads = threads_of(chunks)
+    parts, room = _scan_layout(n, chunks)
     full = np.zeros(parts, dtype=np.bool_)
     for t in prange(parts):
         c = dealt(t, parts, threads)
@@ -209,16 +277,17 @@ def _scan_chunks(x, radius, n, skin, factor, extra, coord, order, bin_start, row
                                    grid, bi, bj, c * room, room)
         count[c] = written
         full[c] = stop < hi
-    if full.any():
-        return _scan_growing(x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid)
+    return not full.any()
+
+
+@njit(cache=True, parallel=True)
+def _join_parts(bi, bj, count, room, pi, pj):
+    """The parts' pairs one after the other from pi[0], pj[0] on: the same list as one scan."""
     ends = np.cumsum(count)
-    pi = np.empty(ends[-1], dtype=np.int64)
-    pj = np.empty(ends[-1], dtype=np.int64)
-    for c in prange(parts):
+    for c in prange(count.shape[0]):
         begin = ends[c] - count[c]
         pi[begin:ends[c]] = bi[c * room:c * room + count[c]]
         pj[begin:ends[c]] = bj[c * room:c * room + count[c]]
-    return pi, pj
 
 
 @njit(cache=True)
@@ -303,12 +372,13 @@ def _transfer_rows(old_keys, old_order, old_hist, new_keys, new_order, overlappi
         key = new_keys[m]
         while a < nold and old_keys[_sorted_at(old_order, a)] < key:
             a += 1
-        if a == nold:
-            break
-        k = _sorted_at(old_order, a)
-        if old_keys[k] == key and overlapping[m]:
-            for d in range(old_hist.shape[1]):
+        k = _sorted_at(old_order, a) if a < nold else 0
+        if a < nold and old_keys[k] == key and overlapping[m]:
+            for d in range(new_hist.shape[1]):
                 new_hist[m, d] = old_hist[k, d]
+        else:
+            for d in range(new_hist.shape[1]):
+                new_hist[m, d] = 0.0
 
 
 @njit(cache=True, parallel=True)
@@ -321,9 +391,10 @@ def _transfer_chunks(old_keys, old_order, old_hist, new_keys, new_order, overlap
 @njit(cache=True)
 def transfer_history(old_keys, old_order, old_hist, new_keys, new_order, overlapping, new_hist, chunks=1):
     """Copy the history row of each new pair that overlaps now from the old pair of the same
-    (tag, tag) key; every other new row starts at zero.  ``old_order`` and ``new_order`` sort the
-    keys (each key is one pair, so no two are equal; an order without rows: the keys ascend as
-    they are): one merge of the two sorted sequences, cut into ``chunks`` parts for the threads."""
+    (tag, tag) key; every other new row is set to zero (``new_hist`` may hold anything before).
+    ``old_order`` and ``new_order`` sort the keys (each key is one pair, so no two are equal; an
+    order without rows: the keys ascend as they are): one merge of the two sorted sequences, cut
+    into ``chunks`` parts for the threads."""
     if chunks > 1:
         _transfer_chunks(old_keys, old_order, old_hist, new_keys, new_order, overlapping, new_hist, chunks)
     else:
@@ -384,11 +455,16 @@ def pair_facts(tag, pi, pj, x, radius, factor, extra, chunks=1):
     keys = np.empty(pi.shape[0], dtype=np.int64)
     overlapping = np.empty(pi.shape[0], dtype=np.bool_)
     gap = np.empty(pi.shape[0])
-    if chunks > 1:
-        span, ascending = _facts_chunks(tag, pi, pj, x, radius, factor, extra, keys, overlapping, gap, chunks)
-    else:
-        span, ascending = _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, gap, 0, pi.shape[0])
+    span, ascending = pair_facts_into(tag, pi, pj, x, radius, factor, extra, chunks, keys, overlapping, gap)
     return keys, overlapping, gap, span, ascending
+
+
+@njit(cache=True)
+def pair_facts_into(tag, pi, pj, x, radius, factor, extra, chunks, keys, overlapping, gap):
+    """``pair_facts`` into the caller's arrays (one row per pair); returns (span, ascending)."""
+    if chunks > 1:
+        return _facts_chunks(tag, pi, pj, x, radius, factor, extra, keys, overlapping, gap, chunks)
+    return _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, gap, 0, pi.shape[0])
 
 
 @njit(cache=True)
@@ -430,7 +506,13 @@ def max_displacement_exceeds(x, xhold, n, triggersq, chunks=1):
 
 
 class PairList:
-    """The half list plus its history rows (``hist``, ``dnum`` values per pair)."""
+    """The half list plus its history rows (``hist``, ``dnum`` values per pair).
+
+    Its arrays are views of buffers kept from one rebuild to the next (``_Buffers``), as are the
+    builder's working arrays: a fresh array costs a page fault on each 4 KiB page it touches, and
+    a rebuild's large ones would be fresh each time.  Those the rebuild reads from the list before
+    (keys and history, for the transfer) have a second buffer each, which the two lists take in
+    turn."""
 
     def __init__(self, dnum):
         self.dnum = dnum
@@ -445,29 +527,67 @@ class PairList:
         self.gap = np.zeros(0)  # how much closer each pair's atoms must come to touch (pair_facts)
         self._fresh_cut()
         self.span = 0  # the largest j - i of a pair
+        self._build_work = new_build_work()
+        self._bufs = _Buffers()
 
     def rebuild(self, atoms, skin, factor, extra=0.0):
         x, r, n = atoms.x, atoms.radius, atoms.n
-        pi, pj = build_half_list(x, r, n, skin, factor, extra, atom_chunks(thread_chunks(), n))
-        chunks = atom_chunks(thread_chunks(), pi.shape[0])
-        keys, overlapping, gap, span, ascending = pair_facts(atoms.tag, pi, pj, x, r, factor, extra, chunks)
-        hist = np.zeros((pi.shape[0], self.hist.shape[1]))
+        b = self._bufs
+        b.pi, b.pj, npair, self._build_work = build_half_list_into(
+            x, r, n, skin, factor, extra, atom_chunks(thread_chunks(), n), self._build_work, b.pi, b.pj)
+        pi, pj = b.pi[:npair], b.pj[:npair]
+        width = self.hist.shape[1]
+        keys, overlapping, gap, hist, touch = b.room(npair, width)
+        chunks = atom_chunks(thread_chunks(), npair)
+        span, ascending = pair_facts_into(atoms.tag, pi, pj, x, r, factor, extra, chunks, keys, overlapping, gap)
         # keys come out sorted when tags grow with the index (the usual case): then no order is
         # kept (an order without rows stands for the identity), for this and the next rebuild
         if self.dnum <= 0 or ascending:
             order = self.order[:0]
         else:
             order = np.argsort(keys, kind="stable")
-        if self.dnum > 0 and self.keys.shape[0] > 0:
-            transfer_history(self.keys, self.order, self.hist, keys, order, overlapping, hist, chunks)
-        self.pi, self.pj, self.keys, self.order, self.hist, self.gap = pi, pj, keys, order, hist, gap
-        self.work = np.empty((pi.shape[0], 10))
-        self.cross = np.empty(pi.shape[0], np.int64)
-        self.touch = np.zeros(pi.shape[0], np.uint8)
+        old = (self.keys, self.order, self.hist) if self.dnum > 0 else (self.keys[:0], self.order[:0], self.hist[:0])
+        transfer_history(*old, keys, order, overlapping, hist, chunks)  # (rows it does not copy it zeroes)
+        touch[:] = 0
+        self.pi, self.pj, self.keys, self.order, self.hist, self.gap, self.touch = pi, pj, keys, order, hist, gap, touch
+        # fresh, not kept: only the rows of pairs that cross between the threads' parts are written,
+        # and which those are moves with the cut, so a kept buffer would come to be resident whole
+        self.work = np.empty((npair, 10))
+        self.cross = np.empty(npair, np.int64)
         self.span = span
         self._fresh_cut()
+        b.turn()
 
     def _fresh_cut(self):
         """The list's cut into parts for the threads (``pair_contact.pair_gran_compute``), to be made."""
         self.cut = np.zeros((2, threads_of(thread_chunks()) + 1), np.int64)
         self.cut_age = np.full(1, -1, np.int64)
+
+
+class _Buffers:
+    """The arrays a ``PairList`` is made in, each grown as a list needs; keys and history two each."""
+
+    def __init__(self):
+        self.pi = np.empty(0, np.int64)
+        self.pj = np.empty(0, np.int64)
+        self.overlapping = np.empty(0, np.bool_)
+        self.gap = np.empty(0)
+        self.touch = np.empty(0, np.uint8)
+        self.keys = [np.empty(0, np.int64), np.empty(0, np.int64)]  # [the next list's, the current one's]
+        self.hist = [np.empty(0), np.empty(0)]  # rows of ``width`` values, flat
+
+    def room(self, npair, width):
+        """(keys, overlapping, gap, hist, touch) of ``npair`` pairs (hist rows of ``width``), views of
+        the buffers (grown where they are too short)."""
+        self.overlapping = at_least(self.overlapping, npair)
+        self.gap = at_least(self.gap, npair)
+        self.touch = at_least(self.touch, npair)
+        self.keys[0] = at_least(self.keys[0], npair)
+        self.hist[0] = at_least(self.hist[0], npair * width)
+        return (self.keys[0][:npair], self.overlapping[:npair], self.gap[:npair],
+                self.hist[0][:npair * width].reshape(npair, width), self.touch[:npair])
+
+    def turn(self):
+        """The list just made is the current one: the next one takes the other keys and history."""
+        self.keys.reverse()
+        self.hist.reverse()
