@@ -106,10 +106,11 @@ def build_half_list(x, radius, n, skin, factor, extra, chunks=1):
 @njit(cache=True)
 def new_build_work():
     """Empty working arrays for ``build_half_list_into``: (bins along x, y and z of each atom,
-    flat; bin of each atom; atoms in bin order; bin starts; counting-sort fill; highest atom of
-    each bin; of each stencil row; positions and radii in bin order; the scan's pairs, i and j)."""
+    flat; bin of each atom; atoms in bin order; bin starts; highest atom of each bin (first the
+    counting sort's fill); of each stencil row; positions and radii in bin order; the scan's
+    pairs, i and j)."""
     e = np.empty(0, np.int64)
-    return e, e.copy(), e.copy(), e.copy(), e.copy(), e.copy(), e.copy(), np.empty(0), np.empty(0), e.copy(), e.copy()
+    return e, e.copy(), e.copy(), e.copy(), e.copy(), e.copy(), np.empty(0), np.empty(0), e.copy(), e.copy()
 
 
 @njit(cache=True)
@@ -122,19 +123,18 @@ def build_half_list_into(x, radius, n, skin, factor, extra, chunks, work, pi, pj
     blo, cell, nbins = _bins_of(x, radius, n, skin, factor, extra)
     nbx, nby, nbz = nbins[0], nbins[1], nbins[2]
     nb = nbx * nby * nbz
-    coord_f, cell_of, order, bin_start, fill, top, row_top, xs_f, rs, bi, bj = work
+    coord_f, cell_of, order, bin_start, top, row_top, xs_f, rs, bi, bj = work
     coord_f = at_least(coord_f, 3 * n)
     cell_of = at_least(cell_of, n)
     order = at_least(order, n)
     bin_start = at_least(bin_start, nb + 1)
-    fill = at_least(fill, nb)
     top = at_least(top, nb)
     row_top = at_least(row_top, nb)
     xs_f = at_least(xs_f, 3 * n)
     rs = at_least(rs, n)
     coord = coord_f[:3 * n].reshape((n, 3))
     xs = xs_f[:3 * n].reshape((n, 3))
-    bin_atoms_into(x, n, blo, cell, nbins, chunks, coord, cell_of[:n], order[:n], bin_start[:nb + 1], fill[:nb])
+    bin_atoms_into(x, n, blo, cell, nbins, chunks, coord, cell_of[:n], order[:n], bin_start[:nb + 1], top[:nb])
     # the highest atom index in each bin (its last entry, as a bin lists its atoms in index
     # order), and the most atoms a bin holds
     most = 0
@@ -171,9 +171,9 @@ def build_half_list_into(x, radius, n, skin, factor, extra, chunks, work, pi, pj
             pi = at_least(pi, npair)
             pj = at_least(pj, npair)
             _join_parts(bi, bj, count, room, pi, pj)
-            return pi, pj, npair, (coord_f, cell_of, order, bin_start, fill, top, row_top, xs_f, rs, bi, bj)
+            return pi, pj, npair, (coord_f, cell_of, order, bin_start, top, row_top, xs_f, rs, bi, bj)
     pi, pj, npair = _scan_growing(*args, pi, pj)
-    return pi, pj, npair, (coord_f, cell_of, order, bin_start, fill, top, row_top, xs_f, rs, bi, bj)
+    return pi, pj, npair, (coord_f, cell_of, order, bin_start, top, row_top, xs_f, rs, bi, bj)
 
 
 @njit(cache=True)
