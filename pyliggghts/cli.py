@@ -9,6 +9,7 @@ Without ``-in`` the deck is read from standard input.  ``-suffix``, ``-partition
 """
 
 import ctypes
+import gc
 import os
 import sys
 
@@ -167,6 +168,21 @@ def main(argv=None):
     return run(opts)
 
 
+def console_main():
+    """The ``pyliggghts`` command: ``main()``, then an exit that skips the interpreter's last
+    garbage collection.
+
+    At exit Python collects every object still alive; numba's compiler and type registries are
+    about 120 000 of them by the time a deck's kernels are loaded, and the collection took 0.4 s
+    of a 2.2 s start-up deck here (a script that loads one cached kernel: 1.8 s, 1.4 s without
+    it).  Everything the run wrote is closed by then; frozen objects are not collected, the rest
+    of the exit (atexit, flushing the standard streams) runs as before.
+    """
+    status = main()
+    gc.freeze()
+    return status
+
+
 def _load_numba_without_scipy_or_cffi():
     """Import numba's array functions and its cffi typing with SciPy and cffi out of sight, when
     numba is not loaded yet.
@@ -281,4 +297,4 @@ def _close(interp, screen, raise_errors=False):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(console_main())

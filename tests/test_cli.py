@@ -138,7 +138,21 @@ def test_error_is_also_written_to_the_log(tmp_path):
 
 def test_console_script_is_declared():
     text = (REPO / "pyproject.toml").read_text()
-    assert 'pyliggghts = "pyliggghts.cli:main"' in text
+    assert 'pyliggghts = "pyliggghts.cli:console_main"' in text
+
+
+def test_the_command_leaves_without_collecting_numbas_objects(tmp_path):
+    """The command's status is main()'s, its log is complete, and the objects alive at its end are
+    frozen (out of the interpreter's last collection)."""
+    (tmp_path / "in.deck").write_text(
+        "atom_style sphere\nunits si\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
+        "create_atoms 1 single 0.5 0.5 0.5\nfix i all nve/sphere\nrun 3\nbogus_cmd\n")
+    code = ("import gc, sys\nfrom pyliggghts.cli import console_main\nsys.argv = ['pyliggghts', '-in', 'in.deck']\n"
+            "before = gc.get_freeze_count()\nrc = console_main()\n"
+            "print('frozen', before, gc.get_freeze_count() > 10000)\nsys.exit(rc)\n")
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 1 and "frozen 0 True" in proc.stdout
+    assert (tmp_path / "log.liggghts").read_text().splitlines()[-1] == "ERROR: Unknown command: bogus_cmd (in.deck:8)"
 
 
 def test_wheel_ships_the_grammar_and_works_outside_the_checkout(tmp_path):
