@@ -183,19 +183,26 @@ def console_main():
     return status
 
 
-def _load_numba_without_scipy_or_cffi():
-    """Import numba's array functions and its cffi typing with SciPy and cffi out of sight, when
-    numba is not loaded yet.
+def _load_numba():
+    """Import numba's array functions and its cffi typing with what no kernel needs out of sight,
+    and take numba's objects out of the garbage collector's rounds, when numba is not loaded yet.
 
     numba imports SciPy, when it is installed, only to find BLAS for ``np.dot`` and
-    ``np.linalg`` inside compiled code (0.3 s of a run's start-up here), and cffi with its C
-    parser to type cffi functions (25 ms and 1.5 MB before the first kernel loads).  No kernel of
-    the engine calls either, so the command line hides them for those imports; both can be
-    imported normally afterwards.
+    ``np.linalg`` inside compiled code (0.3 s of a run's start-up here), cffi with its C parser to
+    type cffi functions (25 ms and 1.5 MB before the first kernel loads), and PyYAML to read a
+    ``.numba_config.yaml`` (24 ms), which is only hidden where the folder has no such file.  No
+    kernel of the engine calls the first two, so the command line hides them for those imports;
+    all can be imported normally afterwards.
+
+    The objects numba made by then live as long as the process.  Frozen, they are no longer
+    traversed by each full collection of the start-up (two of 30-80 ms each while the deck's
+    kernels load, one of 20-40 ms after).
     """
     if "numba" in sys.modules:
         return
     hidden = [name for name in ("scipy", "cffi") if name not in sys.modules]
+    if "yaml" not in sys.modules and not os.path.exists(".numba_config.yaml"):
+        hidden.append("yaml")
     for name in hidden:
         sys.modules[name] = None  # makes "import scipy" fail at once
     try:
@@ -204,6 +211,7 @@ def _load_numba_without_scipy_or_cffi():
     finally:
         for name in hidden:
             del sys.modules[name]
+    gc.freeze()
 
 
 def _pin_mmap_threshold():
@@ -228,7 +236,7 @@ def _pin_mmap_threshold():
 
 def run(opts):
     _pin_mmap_threshold()
-    _load_numba_without_scipy_or_cffi()
+    _load_numba()
     from .deck.interpreter import BANNER, Interpreter
 
     interp = None

@@ -181,9 +181,9 @@ def test_wheel_ships_the_grammar_and_works_outside_the_checkout(tmp_path):
     assert where.startswith(str(site)) and words == "['a', 'b c']" and tree == "add"
 
 
-def test_command_line_keeps_scipy_cffi_and_meshio_out_of_start_up(tmp_path):
+def test_command_line_keeps_scipy_cffi_yaml_and_meshio_out_of_start_up(tmp_path):
     # a stand-in SciPy and cffi that announce their import: numba imports them when present
-    for name in ("scipy", "cffi"):
+    for name in ("scipy", "cffi", "yaml"):
         fake = tmp_path / "site" / name
         fake.mkdir(parents=True)
         (fake / "__init__.py").write_text(f"import sys\nsys.stderr.write('{name.upper()}-IMPORTED\\n')\n"
@@ -196,6 +196,10 @@ def test_command_line_keeps_scipy_cffi_and_meshio_out_of_start_up(tmp_path):
                               "import numba.core.typing.cffi_utils"], env=env, capture_output=True, text=True,
                              timeout=120)
     assert "CFFI-IMPORTED" in control.stderr
+    control = subprocess.run([sys.executable, "-c", "import sys; sys.modules['scipy'] = None; "
+                              "import numba.core.config"],
+                             env=env, capture_output=True, text=True, timeout=120)
+    assert "YAML-IMPORTED" in control.stderr
     (tmp_path / "in.deck").write_text(
         "atom_style sphere\nunits si\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
         "create_atoms 1 single 0.5 0.5 0.5\nfix i all nve/sphere\nrun 3\n"
@@ -203,6 +207,7 @@ def test_command_line_keeps_scipy_cffi_and_meshio_out_of_start_up(tmp_path):
     code = ("import sys\nfrom pyliggghts.cli import main\nrc = main(['-in', 'in.deck', '-log', 'none'])\n"
             "print('meshio loaded:', 'meshio' in sys.modules)\n"
             "print('cffi loaded:', 'cffi' in sys.modules)\n"
+            "print('yaml loaded:', 'yaml' in sys.modules)\n"
             "import scipy\nprint('numba loaded:', 'numba.np.arraymath' in sys.modules)\nsys.exit(rc)\n")
     proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
                           timeout=300)
@@ -214,6 +219,8 @@ def test_command_line_keeps_scipy_cffi_and_meshio_out_of_start_up(tmp_path):
     # nor are cffi (numba types cffi functions, which no kernel calls) and meshio (0.1 s, for a deck
     # that reads no mesh)
     assert "cffi loaded: False" in proc.stdout and "CFFI-IMPORTED" not in proc.stderr
+    # nor PyYAML (numba reads a .numba_config.yaml with it, and the folder has none)
+    assert "yaml loaded: False" in proc.stdout and "YAML-IMPORTED" not in proc.stderr
     assert "meshio loaded: False" in proc.stdout
 
 

@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .threads import atom_chunks, chunk_bounds, dealt, thread_chunks, threads_of
+from .threads import chunk_bounds, chunks_for_atoms, dealt, thread_count, threads_of
 
 
 @njit(cache=True)
@@ -527,18 +527,18 @@ class PairList:
         self.gap = np.zeros(0)  # how much closer each pair's atoms must come to touch (pair_facts)
         self._fresh_cut()
         self.span = 0  # the largest j - i of a pair
-        self._build_work = new_build_work()
+        self._build_work = new_build_work.py_func()  # (Python's: see threads.chunks_for_atoms)
         self._bufs = _Buffers()
 
     def rebuild(self, atoms, skin, factor, extra=0.0):
         x, r, n = atoms.x, atoms.radius, atoms.n
         b = self._bufs
         b.pi, b.pj, npair, self._build_work = build_half_list_into(
-            x, r, n, skin, factor, extra, atom_chunks(thread_chunks(), n), self._build_work, b.pi, b.pj)
+            x, r, n, skin, factor, extra, chunks_for_atoms(n), self._build_work, b.pi, b.pj)
         pi, pj = b.pi[:npair], b.pj[:npair]
         width = self.hist.shape[1]
         keys, overlapping, gap, hist, touch = b.room(npair, width)
-        chunks = atom_chunks(thread_chunks(), npair)
+        chunks = chunks_for_atoms(npair)
         span, ascending = pair_facts_into(atoms.tag, pi, pj, x, r, factor, extra, chunks, keys, overlapping, gap)
         # keys come out sorted when tags grow with the index (the usual case): then no order is
         # kept (an order without rows stands for the identity), for this and the next rebuild
@@ -560,7 +560,7 @@ class PairList:
 
     def _fresh_cut(self):
         """The list's cut into parts for the threads (``pair_contact.pair_gran_compute``), to be made."""
-        self.cut = np.zeros((2, threads_of(thread_chunks()) + 1), np.int64)
+        self.cut = np.zeros((2, thread_count() + 1), np.int64)
         self.cut_age = np.full(1, -1, np.int64)
 
 
@@ -579,11 +579,12 @@ class _Buffers:
     def room(self, npair, width):
         """(keys, overlapping, gap, hist, touch) of ``npair`` pairs (hist rows of ``width``), views of
         the buffers (grown where they are too short)."""
-        self.overlapping = at_least(self.overlapping, npair)
-        self.gap = at_least(self.gap, npair)
-        self.touch = at_least(self.touch, npair)
-        self.keys[0] = at_least(self.keys[0], npair)
-        self.hist[0] = at_least(self.hist[0], npair * width)
+        grown = at_least.py_func  # (Python's: see threads.chunks_for_atoms)
+        self.overlapping = grown(self.overlapping, npair)
+        self.gap = grown(self.gap, npair)
+        self.touch = grown(self.touch, npair)
+        self.keys[0] = grown(self.keys[0], npair)
+        self.hist[0] = grown(self.hist[0], npair * width)
         return (self.keys[0][:npair], self.overlapping[:npair], self.gap[:npair],
                 self.hist[0][:npair * width].reshape(npair, width), self.touch[:npair])
 

@@ -50,3 +50,16 @@ PARALLEL_ATOMS = 8192
 def atom_chunks(chunks, n):
     """The parts a pass over n atoms is cut into: ``chunks`` for a large system, else 1."""
     return chunks if n >= PARALLEL_ATOMS else 1
+
+
+# The same answers for callers in Python, from the functions' Python source: a kernel costs a
+# cache load at start-up (4-9 ms each here), more than these calls ever take.
+
+def chunks_for_atoms(n):
+    """``atom_chunks(thread_chunks(), n)``, without a kernel."""
+    return atom_chunks.py_func(thread_chunks(), n)
+
+
+def thread_count():
+    """``threads_of(thread_chunks())``, without a kernel."""
+    return threads_of.py_func(thread_chunks())

@@ -64,13 +64,20 @@ def topology(nodes, normal, edge_vec):
     entry = np.arange(3 * ntri)
     by_edge = np.lexsort((entry, hi, lo))
     by_node = np.argsort(node_id.ravel(), kind="stable")
-    edge_active = _edge_activity(lo, hi, by_edge, normal)
-    corner_active = _corner_activity(node_id, by_node, edge_vec, edge_active)
-    pairs = _coplanar_pairs(node_id.ravel(), by_node, normal)
+    edge_active, corner_active, pairs = _activity_and_pairs(lo, hi, by_edge, node_id, by_node, edge_vec, normal)
     pairs = np.unique(pairs[:, 0] * ntri + pairs[:, 1])
     ptr = np.zeros(ntri + 1, dtype=np.int64)
     ptr[1:] = np.cumsum(np.bincount(pairs // ntri, minlength=ntri)) if ntri else 0
     return edge_active, corner_active, ptr, (pairs % max(ntri, 1)).astype(np.int64)
+
+
+@njit(cache=True)
+def _activity_and_pairs(lo, hi, by_edge, node_id, by_node, edge_vec, normal):
+    """(edge activity, corner activity, coplanar pairs) in one kernel: one cache load at start-up
+    instead of three."""
+    edge_active = _edge_activity(lo, hi, by_edge, normal)
+    corner_active = _corner_activity(node_id, by_node, edge_vec, edge_active)
+    return edge_active, corner_active, _coplanar_pairs(node_id.ravel(), by_node, normal)
 
 
 @njit(cache=True)

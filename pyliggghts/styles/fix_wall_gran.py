@@ -5,7 +5,7 @@ import numpy as np
 
 from ..engine import materials
 from ..engine.models.granular_args import parse_model_words
-from ..engine.threads import atom_chunks, thread_chunks
+from ..engine.threads import chunks_for_atoms, thread_chunks
 from ..engine.wall_mesh import mesh_candidates, sweep_atoms, wall_mesh_compute
 from ..engine.wall_primitive import CYLINDER, MC_SHEAR, PLANE, near_atoms, wall_primitive_compute
 from ..registry import style
@@ -183,7 +183,7 @@ class FixWallGran(Fix):
             return np.arange(a.n, dtype=np.int64)
         kind, axis, params, _ = self.primitive
         return near_atoms(kind, axis, params, a.x, a.radius, a.n, self.close, sim.neighbor_skin, self.hist,
-                          atom_chunks(thread_chunks(), a.n))
+                          chunks_for_atoms(a.n))
 
     def atoms_removed(self, keep):
         self.hist = self.hist[keep]
