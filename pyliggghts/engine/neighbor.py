@@ -94,11 +94,15 @@ def insertion_sort(a, n):
         a[m + 1] = v
 
 
-@njit(cache=True)
 def build_half_list(x, radius, n, skin, factor, extra, chunks=1):
     """Pairs (i<j) with |xi-xj| <= (ri+rj)*factor + extra + skin, sorted by i then j; with
-    ``chunks`` > 1 the scan runs on the threads."""
-    pi, pj, npair, _ = build_half_list_into(x, radius, n, skin, factor, extra, chunks, new_build_work(),
+    ``chunks`` > 1 the scan runs on the threads.
+
+    A Python function, as ``pair_facts``: a cached kernel that calls a cached kernel holding
+    parallel loops, compiled in a process that had loaded the callee from numba's cache, crashes
+    when it is loaded from the cache itself (numba 0.68; numba's issue 8578).  Every deck loads
+    the builder, so a compiled wrapper compiled later by another process met that."""
+    pi, pj, npair, _ = build_half_list_into(x, radius, n, skin, factor, extra, chunks, new_build_work.py_func(),
                                             np.empty(0, np.int64), np.empty(0, np.int64))
     return pi[:npair], pj[:npair]
 
@@ -445,13 +449,12 @@ def _facts_chunks(tag, pi, pj, x, radius, factor, extra, keys, overlapping, gap,
     return spans.max(), ascending.all()
 
 
-@njit(cache=True)
 def pair_facts(tag, pi, pj, x, radius, factor, extra, chunks=1):
     """What a rebuild needs to know of its new pairs, in one pass: each pair's (tag, tag) key, whether
     it overlaps (closer than (ri+rj)*factor + extra: the pairs whose history a rebuild keeps), its
     gap (how much closer its atoms must come before they touch or are close, less a margin for
     rounding), the largest j - i (0 when empty) and whether the keys already ascend (then they
-    sort themselves)."""
+    sort themselves).  (In Python: see ``build_half_list``.)"""
     keys = np.empty(pi.shape[0], dtype=np.int64)
     overlapping = np.empty(pi.shape[0], dtype=np.bool_)
     gap = np.empty(pi.shape[0])
