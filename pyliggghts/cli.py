@@ -196,7 +196,7 @@ def _load_numba():
 
     The objects numba made by then live as long as the process.  Frozen, they are no longer
     traversed by each full collection of the start-up (two of 30-80 ms each while the deck's
-    kernels load, one of 20-40 ms after).
+    kernels load, one of 17-39 ms instead).
     """
     if "numba" in sys.modules:
         return

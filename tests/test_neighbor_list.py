@@ -6,7 +6,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from pyliggghts.engine import threads
+from pyliggghts.engine import threads as engine_threads
 from pyliggghts.engine.neighbor import PairList, build_half_list, pair_facts, transfer_history
 from pyliggghts.engine.threads import chunk_bounds, dealt
 
@@ -146,7 +146,7 @@ def test_parts_are_dealt_to_the_threads_in_turn(count, threads):
 def test_a_list_rebuilt_into_kept_buffers_is_the_one_made_afresh(chunks, monkeypatch):
     # a rebuild writes into the arrays of the rebuilds before it: whatever they held must not show,
     # the history of the pairs that go on must follow them, and the arrays must be the same ones
-    monkeypatch.setattr(threads, "thread_chunks", lambda: chunks)
+    monkeypatch.setattr(engine_threads, "thread_chunks", lambda: chunks)
     rng = np.random.default_rng(11)
     n, skin = 9000, 0.0005
     x = rng.random((n, 3)) * 0.07
