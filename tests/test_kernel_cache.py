@@ -2,6 +2,8 @@
 into a caller in another file would otherwise stay stale in the caller's cache)."""
 
 import os
+import subprocess
+import sys
 
 from pyliggghts.engine import kernel_cache
 
@@ -50,3 +52,44 @@ def test_a_fresh_numba_cache_dir_is_kept_by_the_second_run(tmp_path, monkeypatch
     kernel_cache.refresh()
     with open(compiled, "rb") as f:
         assert f.read() == b"compiled by the first run"
+
+
+BINNING = """
+import sys
+import numpy as np
+from pyliggghts.engine.neighbor import bin_atoms, bin_atoms_into
+rng = np.random.default_rng(1)
+n = 300
+x = rng.random((n, 3))
+nbins = np.array([10, 10, 10])
+for step in sys.argv[1:]:
+    if step == "into":
+        e = lambda k: np.empty(k, np.int64)
+        order = e(n)
+        bin_atoms_into(x, n, np.zeros(3), 0.1, nbins, 8, np.empty((n, 3), np.int64), e(n), order, e(1001), e(1000))
+    else:
+        order = bin_atoms(x, n, np.zeros(3), 0.1, nbins, 8)[0]
+    print(step, order[:3].tolist(), flush=True)
+"""
+
+
+def test_a_kernel_compiled_after_its_parallel_callee_was_loaded_is_cached_sound(tmp_path):
+    """``bin_atoms`` calls ``bin_atoms_into``, which holds parallel loops.  Compiled in a process
+    that took ``bin_atoms_into`` from the cache and cached so, it crashed when the next process
+    loaded it (numba 0.68).  The guard compiles afresh, once, what that process had loaded."""
+    (tmp_path / "binning.py").write_text(BINNING)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+
+    def run(*steps):
+        return subprocess.run([sys.executable, "binning.py", *steps], cwd=tmp_path, env=env, capture_output=True,
+                              text=True, timeout=600)
+
+    first = run("into")  # caches bin_atoms_into alone
+    assert first.returncode == 0, first.stderr
+    second = run("into", "binned")  # takes it from the cache, then has to compile bin_atoms
+    assert second.returncode == 0, second.stderr
+    assert "compiling the engine's kernels afresh" in second.stderr
+    assert second.stdout.splitlines() == [first.stdout.strip(), first.stdout.strip().replace("into", "binned")]
+    third = run("binned")  # loads what the second cached: it crashed here (signal 11) unguarded
+    assert third.returncode == 0, third.stderr
+    assert third.stdout.strip() == second.stdout.splitlines()[1] and "afresh" not in third.stderr

@@ -10,4 +10,5 @@ _numba_config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
 from . import kernel_cache as _kernel_cache  # noqa: E402
 
 _kernel_cache.refresh()
+_kernel_cache.guard()
 
