@@ -5,6 +5,9 @@ another file (every kernel is, into the compiled time loop) stays in the caller'
 kernel's source changed, and the stale machine code can crash.  So the engine stamps its cache
 folders with a hash of all engine sources and empties them when the sources differ from the
 stamp (after an upgrade or an edit); the next run recompiles and says so.
+
+The kernels must also agree with each other: a process that has to compile one compiles afresh
+every engine kernel it uses (``guard``, below).
 """
 
 import glob
