@@ -652,7 +652,9 @@ def write_results(path: Path, results: list[SceneResult], args, info: dict, vers
         f"- Versions: pyliggghts {vers['pyliggghts']} (commit {vers['git']}), numba {vers['numba']}, "
         f"numpy {vers['numpy']}, Python {vers['python']}; LIGGGHTS 3.8.0 (Debian package {vers['liggghts']})",
         f"- Each engine run as a whole process in a fresh copy of the scene, alternately, "
-        f"{args.repeats} time(s); the table gives medians. pyliggghts ran once untimed before (warm numba cache).",
+        f"{args.repeats} time(s); the table gives medians. "
+        + ("pyliggghts was not run before the timed runs (--no-warmup): its numba cache was as the run found it."
+           if args.no_warmup else "pyliggghts ran once untimed before (warm numba cache)."),
         "",
         "Wall = whole process (start-up, reading, writing included); CPU = the child's user + system time "
         "(all ranks of an mpirun); loop = the engine's own `Loop time` lines summed; particle-steps/s = "
@@ -800,7 +802,8 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--scene-root", type=Path, default=make_scenes.SCENES, help="where generated scenes live")
     ap.add_argument("--scratch", type=Path, help="folder for the runs' copies (default: a temporary one)")
     ap.add_argument("--keep", action="store_true", help="keep the runs' folders")
-    ap.add_argument("--no-warmup", action="store_true")
+    ap.add_argument("--no-warmup", action="store_true",
+                    help="no untimed pyliggghts run before the timed ones (its numba cache as found)")
     return ap
 
 

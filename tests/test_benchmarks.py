@@ -61,6 +61,8 @@ def test_rows_and_plot_with_pyliggghts_standing_in_for_liggghts(tmp_path):
     text = results.read_text()
     for fact in ("Machine:", "cores", "Load average", "numba", "numpy", "LIGGGHTS 3.8.0"):
         assert fact in text
+    # the header says that no untimed run filled numba's cache first (--no-warmup)
+    assert "not run before the timed runs (--no-warmup)" in text and "ran once untimed" not in text
     assert plot.is_file() and plot.read_bytes()[:4] == b"\x89PNG"
     # the scratch copies are removed once checked
     assert not any((tmp_path / "scratch").iterdir())
