@@ -153,8 +153,8 @@ def test_gravity_and_primitive_walls_in_one_region_give_the_bits_of_their_own_pa
     # post_force.post_force: a run of gravity and primitive walls, part of the atoms after part
     from test_engine_contacts import data_file, deck
 
-    from pyliggghts.engine.integrate import add_gravity
-    from pyliggghts.engine.post_force import OP_GRAVITY, OP_PRIMITIVE, post_force
+    from pyliggghts.engine.post_force import OP_KERNEL, OP_PRIMITIVE, post_force
+    from pyliggghts.engine.stage_kernels import kernel_table
     from pyliggghts.engine.wall_primitive import wall_primitive_compute
 
     rng = np.random.default_rng(5)
@@ -175,8 +175,10 @@ def test_gravity_and_primitive_walls_in_one_region_give_the_bits_of_their_own_pa
     g = sim.fixes_of_style("gravity")[0]
     dt = 1e-5
     # gravity between the walls: each atom must get the three in the deck's order
-    ops = np.array([(OP_PRIMITIVE, 0), (OP_GRAVITY, 0), (OP_PRIMITIVE, 1)], np.int64)
-    grav = np.array([(g.groupbit, *g.acc)], np.float64)
+    ops = np.array([(OP_PRIMITIVE, 0), (OP_KERNEL, 0), (OP_PRIMITIVE, 1)], np.int64)
+    table, ids = kernel_table()
+    kernel = type(g).compiled_kernel
+    kernels = (table, np.array([ids[kernel]], np.int64), np.array([[g.groupbit]], np.int64), np.array([g.acc]))
     prim = [w.primitive for w in walls]
     near = np.concatenate([w.near for w in walls]).astype(np.int64)
     near_ptr = np.array([0, len(walls[0].near), len(near)], np.int64)
@@ -187,8 +189,9 @@ def test_gravity_and_primitive_walls_in_one_region_give_the_bits_of_their_own_pa
         for _ in range(2):  # the second call reads the history of the first
             if own_passes:
                 for kind, w in ops:
-                    if kind == OP_GRAVITY:
-                        add_gravity(f, a.rmass, a.mask, g.groupbit, *g.acc)
+                    if kind == OP_KERNEL:
+                        kernel(0, n, a.x, a.v, a.omega, f, torque, a.radius, a.rmass, a.type, a.mask, dt,
+                               kernels[2][0], kernels[3][0])
                         continue
                     k, axis, param, _ = prim[w]
                     wall = walls[w]
@@ -196,14 +199,14 @@ def test_gravity_and_primitive_walls_in_one_region_give_the_bits_of_their_own_pa
                                            wall.groupbit, f, torque, hist[w], wall.flags, wall.mat, wall.char_vel,
                                            wall.wall_type, dt, True, wall.radius_add, wall.close, wall.near, 1)
             else:
-                post_force(ops, grav, np.array([p[0] for p in prim], np.int64),
-                           np.array([p[1] for p in prim], np.int64),
-                           np.array([np.pad(p[2], (0, 3 - len(p[2]))) for p in prim]),
-                           np.array([w.wall_type for w in walls], np.int64),
-                           np.array([w.groupbit for w in walls], np.int64), np.stack([w.flags for w in walls]),
-                           np.stack([w.mat for w in walls]), hist, near_ptr, near, np.zeros((2, 0)), walls[0].close,
-                           walls[0].char_vel, a.x, a.v, a.omega, f, torque, a.radius, a.rmass, a.type, a.mask, dt,
-                           chunks)
+                walls_bundle = (np.array([p[0] for p in prim], np.int64), np.array([p[1] for p in prim], np.int64),
+                                np.array([np.pad(p[2], (0, 3 - len(p[2]))) for p in prim]),
+                                np.array([w.wall_type for w in walls], np.int64),
+                                np.array([w.groupbit for w in walls], np.int64), np.stack([w.flags for w in walls]),
+                                np.stack([w.mat for w in walls]), np.array([w.char_vel for w in walls]), hist,
+                                near_ptr, near, np.zeros((2, 0)), walls[0].close)
+                post_force(ops, kernels, walls_bundle, (a.x, a.v, a.omega, f, torque, a.radius, a.rmass, a.type,
+                                                        a.mask), dt, chunks)
         results.append((f, torque, hist))
     assert np.count_nonzero(results[0][2]) > n // 10 and np.count_nonzero(results[0][1]) > n // 10
     for own, together in zip(*results, strict=True):

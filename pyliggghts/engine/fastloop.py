@@ -1,20 +1,24 @@
 """The time loop in compiled code, between outputs.
 
-A deck whose fixes are all of the kinds below runs its steps inside one compiled function instead
-of one Python call per fix per step (at 514 spheres a Python step costs as much as its physics):
-
-    nve/sphere, gravity (constant), wall/gran primitive and mesh (one mesh), mesh/surface(/stress),
-    move/mesh linear, property/global, ave/time of f_ values of a mesh/surface/stress,
-    multicontact/halfspace (its pre_force, ``multicontact_update``, runs first in each step's forces)
-
-Every other deck uses the Python step (``Verlet.step``); both call the same kernels in the same
-order, so they give the same numbers to the last bit (tests/test_fastloop.py).
+A deck whose styles all bring a compiled part runs its steps inside one compiled function instead
+of one Python call per fix per step (at 514 spheres a Python step costs as much as its physics).
+Each style hands ``FastPlan`` its part (``compiled_part``): an integrator's group, an atom kernel
+at a stage (stage_kernels.py: fix gravity, fix viscous, …), a primitive or mesh wall, a mesh
+motion, a stress mesh, a mesh-force average, the multicontact corrections; a style with none says
+why, and the deck takes the Python step (``Verlet.step``).  Both call the same kernels in the same
+order, so they give the same numbers to the last bit (tests/test_fastloop.py).  What the compiled
+step cannot take yet: more than one mesh wall, mesh motions other than one ``linear``, atom
+kernels at stages other than post_force.
 
 The compiled ``advance`` returns early when a step needs a neighbour rebuild (which reallocates
 the list) or an atom went non-finite; Python rebuilds and calls ``advance`` again, which completes
 that step from its forces (``resume``).  Each step records the mesh's total force and torque, so that
 ``fix ave/time`` can sample them afterwards as if it had run at every step.  Inside a call, the end
 of one step and the start of the next are one pass over the atoms (``step_seam``).
+
+Its arguments are bundles (tuples of arrays) of one kind each, unpacked in the kernels: the atoms,
+the pair style, the atom kernels, the primitive walls, the mesh wall, the multicontact settings.
+Their types do not depend on the deck, so one compilation serves every deck.
 """
 
 import math
@@ -23,11 +27,13 @@ import numpy as np
 from numba import njit
 
 from .integrate import clear_forces, nve_sphere_final, nve_sphere_initial
+from .models.granular_model import N_FLAGS, N_MAT
 from .multicontact_lists import TO_MESH, TO_PRIMITIVE, multicontact_update, runaway_error
 from .neighbor import max_displacement_exceeds
 from .pair_contact import pair_gran_compute
-from .post_force import OP_GRAVITY, OP_MESH, OP_PRIMITIVE, by_atoms_until, post_force
+from .post_force import OP_KERNEL, OP_MESH, OP_PRIMITIVE, by_atoms_until, post_force
 from .stability import first_non_finite
+from .stage_kernels import POST_FORCE, kernel_table, settings_rows
 from .step_seam import final_then_initial
 from .threads import atom_chunks, thread_chunks
 from .wall_mesh import wall_mesh_compute
@@ -37,12 +43,14 @@ DONE, NEED_REBUILD, NON_FINITE, RUNAWAY = 0, 1, 2, 3
 
 
 @njit(cache=True)
-def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
-               has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref, chunks, atoms):
-    """initial_integrate of the mesh motion and (with ``atoms``) of every integrator."""
-    if atoms:
+def first_half(atoms, nve_bits, dt, mesh, chunks, integrate):
+    """initial_integrate of the mesh motion and (with ``integrate``) of every integrator."""
+    x, v, omega, f, torque, radius, rmass, atype, mask = atoms
+    if integrate:
         for b in nve_bits:
             nve_sphere_initial(x, v, omega, f, torque, radius, rmass, mask, b, dt, 0.5 * dt, chunks)
+    has_mesh, mesh_first_mover, mesh_vel, _moving, nodes, _last, node_vel = mesh[:7]
+    p_ref = mesh[32]
     if has_mesh and mesh_first_mover >= 0:
         if mesh_first_mover == 1:
             node_vel[:, :, :] = 0.0
@@ -56,20 +64,22 @@ def first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
 
 
 @njit(cache=True, nogil=True)
-def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
-                has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, pair_gap,
-                pair_flags, pair_mat, char_vel, ops, grav,
-                pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist, pw_near_ptr, pw_near,
-                has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
-                cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_used, m_hist,
-                f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
-                mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add, reach_moved, clear, final):
-    """pre_force (multicontact), force clear (with ``clear``), forces, walls in deck order,
-    final_integrate (with ``final``).
+def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, mesh, mc, reach_moved, clear, final):
+    """pre_force (multicontact), force clear (with ``clear``), forces, post_force fixes in deck
+    order, final_integrate (with ``final``).
 
     Returns (worst, owner) of the multicontact runaway check (-1: no correction computed).
-    With ``mc_on`` False the correction arrays have no rows and the kernels use the base law.
+    With multicontact off the correction arrays have no rows and the kernels use the base law.
     """
+    x, v, omega, f, torque, radius, rmass, atype, mask = atoms
+    (has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, pair_gap,
+     pair_flags, pair_mat, char_vel, pair_close, pair_add) = pair
+    (has_mesh, _first, _vel, _moving, nodes, _last, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out,
+     cp_ptr, cp_idx, cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, m_char_vel, partner, keep, m_used,
+     m_hist, f_tri, f_total, torque_total, p_ref, mesh_stress, m_add) = mesh
+    mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr = mc
+    pw_kind, pw_axis, pw_param = walls[0], walls[1], walls[2]
+    pw_hist, pw_add, wall_close = walls[8], walls[11], walls[12]
     worst = 0.0
     owner = -1
     if mc_on:
@@ -96,16 +106,14 @@ def second_half(x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt
     k = 0
     while k < ops.shape[0]:
         if ops[k, 0] != OP_MESH:
-            # gravity and primitive walls, as many as follow one another in the deck, in one region
+            # atom kernels and primitive walls, as many as follow one another in the deck, in one region
             end = by_atoms_until(ops, k)
-            post_force(ops[k:end], grav, pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat, pw_hist,
-                       pw_near_ptr, pw_near, pw_add, wall_close, char_vel, x, v, omega, f, torque, radius, rmass,
-                       atype, mask, dt, ac)
+            post_force(ops[k:end], kernels, walls, atoms, dt, ac)
             k = end
             continue
         bad = wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
                                 cand_ptr, cand_idx, sweep, x, v, omega, radius, rmass, atype, mask, m_bit,
-                                f, torque, partner, keep, m_used, m_hist, m_flags, m_mat, char_vel, m_type, dt,
+                                f, torque, partner, keep, m_used, m_hist, m_flags, m_mat, m_char_vel, m_type, dt,
                                 True, f_tri, f_total, torque_total, p_ref, m_add, wall_close)
         if bad >= 0:
             raise RuntimeError("mesh contact slots overflowed")
@@ -130,21 +138,19 @@ def mesh_moved(nodes, last, dist):
 
 
 @njit(cache=True, nogil=True)
-def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, every, check,
-            x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
-            has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, pair_gap,
-            pair_flags, pair_mat, char_vel, ops, grav, pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat,
-            pw_hist, pw_near_ptr, pw_near,
-            has_mesh, mesh_first_mover, mesh_vel, mesh_moving, nodes, nodes_last, node_vel, ev, el, normal,
-            rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx, cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat,
-            partner, keep, m_used, m_hist, f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
-            mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add, rec, rec0, runaway):
+def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bits, dt, chunks, pair, ops, kernels,
+            walls, mesh, mc, rec, rec0, runaway):
     """Up to ``nsteps`` whole steps.  Returns (status, steps done, step, next_reneighbor, ago).
 
-    With NEED_REBUILD the last step stopped after its first half; Python rebuilds and calls again
-    with ``resume``, and the first step of that call starts at its forces.
+    ``neighbor`` is (xhold, skin, delay, every, check); the other bundles are those of
+    ``second_half``.  With NEED_REBUILD the last step stopped after its first half; Python rebuilds
+    and calls again with ``resume``, and the first step of that call starts at its forces.
     With RUNAWAY the last step stopped in its pre_force; ``runaway`` holds (worst, owner).
     """
+    xhold, skin, delay, every, check = neighbor
+    x, v, omega, f, torque, radius, rmass, atype, mask = atoms
+    has_mesh, mesh_moving, nodes, nodes_last = mesh[0], mesh[3], mesh[4], mesh[5]
+    f_total, torque_total = mesh[30], mesh[31]
     triggersq = 0.25 * skin * skin
     ac = atom_chunks(chunks, x.shape[0])
     seam = False  # whether the last step's end already began this one (step_seam)
@@ -155,8 +161,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
     for k in range(nsteps):
         if k > 0 or not resume:
             step += 1
-            first_half(x, v, omega, f, torque, radius, rmass, mask, nve_bits, dt,
-                       has_mesh, mesh_first_mover, mesh_vel, nodes, node_vel, p_ref, ac, not seam)
+            first_half(atoms, nve_bits, dt, mesh, ac, not seam)
             rebuild = False
             if step == next_reneighbor:
                 rebuild = True
@@ -180,15 +185,8 @@ def advance(nsteps, resume, step, next_reneighbor, ago, xhold, skin, delay, ever
         # the step's end: its own passes before an output (or with several integrators), else one
         # pass with the next step's start
         own_end = k + 1 == nsteps or nve_bits.shape[0] != 1
-        worst, owner = second_half(
-            x, v, omega, f, torque, radius, rmass, atype, mask, nve_bits, dt, chunks,
-            has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, pair_gap,
-            pair_flags, pair_mat, char_vel, ops, grav, pw_kind, pw_axis, pw_param, pw_type, pw_bit, pw_flags, pw_mat,
-            pw_hist, pw_near_ptr, pw_near,
-            has_mesh, nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
-            cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, partner, keep, m_used, m_hist,
-            f_tri, f_total, torque_total, p_ref, mesh_stress, pair_close, wall_close,
-            mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr, pair_add, pw_add, m_add, reach_moved, not seam, own_end)
+        worst, owner = second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, mesh, mc, reach_moved,
+                                   not seam, own_end)
         if owner >= 0 and not worst < 1.0:
             runaway[0] = worst
             runaway[1] = owner
@@ -220,82 +218,88 @@ def _stack(arrays, shape_tail, dtype=np.float64):
 
 
 class FastPlan:
-    """What the compiled loop needs to know of the deck's fixes, or why it cannot run it."""
+    """The deck's compiled step, gathered from the styles themselves: the pair style and every fix
+    hand the plan their part (``compiled_part``), or say why they have none and the deck takes the
+    Python step (``reason``).  The plan knows kinds of parts, never style names."""
 
     def __init__(self, sim):
         self.sim = sim
         self.reason = None
         self.nve_bits = []
-        self.ops = []
-        self.grav = []
+        self.ops = []  # post_force rows (kind, index), in deck order
+        self.kernel_rows = []  # (kernel, integer settings, float settings)
         self.walls = []  # primitive wall fixes, in op order
         self.mesh_wall = None  # (fix wall/gran, MeshContacts)
         self.mover = None
         self.stress_fixes = []
         self.ave_fixes = []
-        pair = sim.pair
-        surfaces = ("default", "multicontact")
-        if pair is not None and pair.model.surface not in surfaces:
-            self.reason = "pair surface model"
-            return
         self.multicontact = None  # the fix whose corrections the loop computes
+        self.stress = None  # the stress mesh the mesh wall touches
         for fix in sim.fixes:
-            name = fix.style_name
-            if name == "property/global":
-                continue
-            if name == "multicontact/halfspace":
-                if fix.lists is not None:
-                    if self.multicontact is not None or pair is None:
-                        self.reason = "more than one multicontact fix"
-                        return
-                    self.multicontact = fix
-                continue
-            if name == "nve/sphere":
-                self.nve_bits.append(fix.groupbit)
-            elif name == "gravity":
-                self.ops.append((OP_GRAVITY, len(self.grav)))
-                self.grav.append((float(fix.groupbit), *fix.acc))
-            elif name == "wall/gran":
-                if fix.model.surface not in surfaces:
-                    self.reason = "wall surface model"
-                    return
-                if fix.primitive is not None:
-                    self.ops.append((OP_PRIMITIVE, len(self.walls)))
-                    self.walls.append(fix)
-                if fix.contacts:
-                    if self.mesh_wall is not None or len(fix.contacts) > 1:
-                        self.reason = "more than one mesh wall"
-                        return
-                    self.ops.append((OP_MESH, 0))
-                    self.mesh_wall = (fix, fix.contacts[0])
-            elif name in ("mesh/surface", "mesh/surface/stress"):
-                if name == "mesh/surface/stress":
-                    self.stress_fixes.append(fix)
-            elif name == "move/mesh":
-                if fix.kind != "linear" or self.mover is not None:
-                    self.reason = "mesh motion other than one linear move/mesh"
-                    return
-                self.mover = fix
-            elif name == "ave/time":
-                self.ave_fixes.append(fix)
-            else:
-                self.reason = f"fix {name}"
+            self.reason = fix.compiled_part(self)
+            if self.reason is not None:
                 return
+        self.reason = self._check_meshes() or self._check_ave_time()
+
+    # what the styles call --------------------------------------------------------------------------
+    def add_integrator(self, groupbit):
+        self.nve_bits.append(groupbit)
+
+    def add_atom_kernel(self, stage, kernel, ip, fp):
+        if stage != POST_FORCE:
+            return f"an atom kernel at {stage}"
+        self.ops.append((OP_KERNEL, len(self.kernel_rows)))
+        self.kernel_rows.append((kernel, tuple(ip), tuple(fp)))
+        return None
+
+    def add_primitive_wall(self, fix):
+        self.ops.append((OP_PRIMITIVE, len(self.walls)))
+        self.walls.append(fix)
+
+    def add_mesh_walls(self, fix):
+        if self.mesh_wall is not None or len(fix.contacts) > 1:
+            return "more than one mesh wall"
+        self.ops.append((OP_MESH, 0))
+        self.mesh_wall = (fix, fix.contacts[0])
+        return None
+
+    def set_mesh_motion(self, fix):
+        if fix.kind != "linear" or self.mover is not None:
+            return "mesh motion other than one linear move/mesh"
+        self.mover = fix
+        return None
+
+    def add_stress_mesh(self, fix):
+        self.stress_fixes.append(fix)
+
+    def add_mesh_force_average(self, fix):
+        self.ave_fixes.append(fix)
+
+    def set_multicontact(self, fix):
+        if self.multicontact is not None or self.sim.pair is None:
+            return "more than one multicontact fix"
+        self.multicontact = fix
+        return None
+
+    # the checks across parts -----------------------------------------------------------------------
+    def _check_meshes(self):
         mesh = self.mesh_wall[1].mesh if self.mesh_wall else None
         if self.mover is not None and self.mover.mesh is not mesh:
-            self.reason = "moving mesh without a wall"
-            return
+            return "moving mesh without a wall"
         self.stress = None
         for sf in self.stress_fixes:
             if sf.mesh is mesh:
                 self.stress = sf
             # a stress mesh no wall touches keeps zero force: nothing to compute for it
+        return None
+
+    def _check_ave_time(self):
         for av in self.ave_fixes:
             for which, ident, index in zip(av.which, av.ids, av.argindex, strict=True):
                 if (av.mode != "scalar" or which != "f" or self.stress is None or ident != self.stress.id
                         or not 1 <= index <= 6):
-                    self.reason = "fix ave/time of values other than the mesh force"
-                    return
+                    return "fix ave/time of values other than the mesh force"
+        return None
 
     @property
     def ok(self):
@@ -311,43 +315,52 @@ class FastRunner:
         p = plan
         self.nve_bits = np.array(p.nve_bits, dtype=np.int64)
         self.ops = np.array(p.ops, dtype=np.int64).reshape(-1, 2)
-        self.grav = np.array(p.grav, dtype=np.float64).reshape(-1, 4)
+        table, ids = kernel_table()
+        rows = p.kernel_rows
+        self.kernels = (table, np.array([ids[k] for k, _, _ in rows], dtype=np.int64),
+                        settings_rows([ip for _, ip, _ in rows], np.int64),
+                        settings_rows([fp for _, _, fp in rows], np.float64))
         w = p.walls
-        self.pw_kind = np.array([f.primitive[0] for f in w], dtype=np.int64)
-        self.pw_axis = np.array([f.primitive[1] for f in w], dtype=np.int64)
-        self.pw_param = np.array([np.pad(f.primitive[2], (0, 3 - len(f.primitive[2]))) for f in w]).reshape(-1, 3)
-        self.pw_type = np.array([f.wall_type for f in w], dtype=np.int64)
-        self.pw_bit = np.array([f.groupbit for f in w], dtype=np.int64)
         nt = sim.ntypes + 1
-        self.pw_flags = _stack([f.flags for f in w], (5,), np.int64)
-        self.pw_mat = _stack([f.mat for f in w], (5, nt, nt))
+        self.wall_arrays = (
+            np.array([f.primitive[0] for f in w], dtype=np.int64),
+            np.array([f.primitive[1] for f in w], dtype=np.int64),
+            np.array([np.pad(f.primitive[2], (0, 3 - len(f.primitive[2]))) for f in w]).reshape(-1, 3),
+            np.array([f.wall_type for f in w], dtype=np.int64),
+            np.array([f.groupbit for f in w], dtype=np.int64),
+            _stack([f.flags for f in w], (N_FLAGS,), np.int64),
+            _stack([f.mat for f in w], (N_MAT, nt, nt)),
+            np.array([f.char_vel for f in w], dtype=np.float64),
+        )
         pair = sim.pair
         self.has_pair = pair is not None
-        self.pair_flags = pair.flags if pair is not None else np.zeros(5, np.int64)
-        self.pair_mat = pair.mat if pair is not None else np.zeros((5, nt, nt))
-        self.char_vel = pair.char_vel if pair is not None else (w[0].char_vel if w else 0.0)
+        self.pair_flags = pair.flags if pair is not None else np.zeros(N_FLAGS, np.int64)
+        self.pair_mat = pair.mat if pair is not None else np.zeros((N_MAT, nt, nt))
+        self.char_vel = pair.char_vel if pair is not None else 0.0
         self.rec_width = 6 if p.ave_fixes else 0
         reach = sim.contact_reach()
         self.pair_close = np.array(reach[:2])
         self.wall_close = np.array(reach[2:])
         mc = p.multicontact
         self.mc_on = mc is not None
-        self.mc_walls = np.array([(TO_PRIMITIVE, w) if kind == OP_PRIMITIVE else (TO_MESH, 0)
-                                  for kind, w in p.ops if kind != OP_GRAVITY], dtype=np.int64).reshape(-1, 2)
-        self.mc_args = ((mc.youngs, mc.poisson, mc.gamma, mc.mpr) if mc is not None else
-                        (np.zeros(nt), np.zeros(nt), 0.0, 0.0))
+        mc_walls = np.array([(TO_PRIMITIVE, w) if kind == OP_PRIMITIVE else (TO_MESH, 0)
+                             for kind, w in p.ops if kind != OP_KERNEL], dtype=np.int64).reshape(-1, 2)
+        self.mc = (self.mc_on, mc_walls) + ((mc.youngs, mc.poisson, mc.gamma, mc.mpr) if mc is not None else
+                                             (np.zeros(nt), np.zeros(nt), 0.0, 0.0))
 
-    def _mesh_args(self):
+    def _mesh(self):
+        """The mesh bundle of ``second_half``."""
         p = self.plan
         if p.mesh_wall is None:
             z3 = np.zeros((0, 3, 3))
             zi = np.zeros((0, 3), dtype=np.bool_)
+            nt = self.sim.ntypes + 1
             return (False, -1, np.zeros(3), False, z3, z3, z3, z3, np.zeros((0, 3)), np.zeros((0, 3)),
                     np.zeros(0), np.zeros(0, np.int64), zi, zi, z3, np.zeros(1, np.int64), np.zeros(0, np.int64),
-                    np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64), 0, 1, np.zeros(5, np.int64),
-                    np.zeros((5, 1, 1)), np.zeros((0, 1), np.int64), np.zeros((0, 1), np.bool_),
-                    np.zeros(0, np.int64), np.zeros((0, 1, 1)), np.zeros((0, 3)), np.zeros(3), np.zeros(3), np.zeros(3),
-                    False)
+                    np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64), 0, 1,
+                    np.zeros(N_FLAGS, np.int64), np.zeros((N_MAT, nt, nt)), 0.0, np.zeros((0, 1), np.int64),
+                    np.zeros((0, 1), np.bool_), np.zeros(0, np.int64), np.zeros((0, 1, 1)), np.zeros((0, 3)),
+                    np.zeros(3), np.zeros(3), np.zeros(3), False, np.zeros((0, 0)))
         fix, c = p.mesh_wall
         m = c.mesh
         mover = p.mover
@@ -356,32 +369,30 @@ class FastRunner:
         return (True, first, vel, m.moving, m.nodes, m.nodes_last_rebuild, m.node_velocity, m.edge_vec,
                 m.edge_len, m.normal, m.rbound, m.obtuse, m.edge_active, m.corner_active, m.face_out, m.coplanar_ptr,
                 m.coplanar_idx, c.cand_ptr, c.cand_idx, c.sweep, fix.groupbit, c.fix_mesh.atom_type_wall, fix.flags,
-                fix.mat, c.partner, c.keep, c.used, c.hist, m.f_tri, m.f_total, m.torque_total,
-                c.fix_mesh.reference_point, p.stress is not None and p.stress.mesh is m)
+                fix.mat, fix.char_vel, c.partner, c.keep, c.used, c.hist, m.f_tri, m.f_total, m.torque_total,
+                c.fix_mesh.reference_point, p.stress is not None and p.stress.mesh is m, c.radius_add)
 
-    def _pair_list(self):
-        """(pi, pj, hist, work, cross, touch, span, cut, cut_age, gap) of the pair style's current list."""
+    def _pair(self):
+        """The pair bundle of ``second_half``: the pair style's current list and its law."""
         pair = self.sim.pair
         if pair is None:
-            return (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 1)), np.zeros((0, 10)),
-                    np.zeros(0, np.int64), np.zeros(0, np.uint8), 0, np.zeros((2, 1), np.int64),
-                    np.zeros(1, np.int64), np.zeros(0))
-        lst = pair.list
-        return lst.pi, lst.pj, lst.hist, lst.work, lst.cross, lst.touch, lst.span, lst.cut, lst.cut_age, lst.gap
+            lst = (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 1)), np.zeros((0, 10)),
+                   np.zeros(0, np.int64), np.zeros(0, np.uint8), 0, np.zeros((2, 1), np.int64),
+                   np.zeros(1, np.int64), np.zeros(0))
+            add = np.zeros((0, 2))
+        else:
+            s = pair.list
+            lst = (s.pi, s.pj, s.hist, s.work, s.cross, s.touch, s.span, s.cut, s.cut_age, s.gap)
+            add = pair.radius_add
+        return (self.has_pair, *lst, self.pair_flags, self.pair_mat, self.char_vel, self.pair_close, add)
 
-    def _mesh_add(self):
-        p = self.plan
-        return p.mesh_wall[1].radius_add if p.mesh_wall is not None else np.zeros((0, 0))
+    def _walls(self, pw_hist, pw_add):
+        """The primitive-wall bundle of ``post_force``."""
+        return (*self.wall_arrays, pw_hist, *self._pw_near(), pw_add, self.wall_close)
 
     def _pw_add(self):
         n = self.sim.atoms.n
         return _stack([f.radius_add[:n] for f in self.plan.walls], (n if self.mc_on else 0,))
-
-    def _mc(self):
-        """The multicontact arguments of ``advance`` after the mesh ones."""
-        pair = self.sim.pair
-        pair_add = pair.radius_add if pair is not None else np.zeros((0, 2))
-        return (self.mc_on, self.mc_walls, *self.mc_args, pair_add)
 
     def _pw_near(self):
         """Each primitive wall's near atoms (refreshed at rebuilds) as (offsets, indices)."""
@@ -424,17 +435,14 @@ class FastRunner:
             resume = False
             while k0 < target:
                 a = sim.atoms
-                mesh = self._mesh_args()
                 if writer is not None:
                     writer.release()
                 status, k, step, nre, ago = advance(
-                    target - k0, resume, sim.ntimestep, sim.next_reneighbor, integ.ago, integ.xhold,
-                    sim.neighbor_skin, sim.neigh_delay, sim.neigh_every, sim.neigh_check, a.x, a.v, a.omega, a.f,
-                    a.torque, a.radius, a.rmass, a.type, a.mask, self.nve_bits, sim.dt, thread_chunks(),
-                    self.has_pair, *self._pair_list(), self.pair_flags, self.pair_mat, self.char_vel,
-                    self.ops, self.grav, self.pw_kind, self.pw_axis, self.pw_param, self.pw_type, self.pw_bit,
-                    self.pw_flags, self.pw_mat, pw_hist, *self._pw_near(), *mesh, self.pair_close, self.wall_close,
-                    *self._mc(), pw_add, self._mesh_add(), rec, k0, runaway)
+                    target - k0, resume, sim.ntimestep, sim.next_reneighbor, integ.ago,
+                    (integ.xhold, sim.neighbor_skin, sim.neigh_delay, sim.neigh_every, sim.neigh_check),
+                    (a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask), self.nve_bits, sim.dt,
+                    thread_chunks(), self._pair(), self.ops, self.kernels, self._walls(pw_hist, pw_add),
+                    self._mesh(), self.mc, rec, k0, runaway)
                 if writer is not None:
                     writer.hold()
                 sim.ntimestep, sim.next_reneighbor, integ.ago = step, nre, ago

@@ -86,21 +86,6 @@ def gravity_rows(lo, hi, f, rmass, mask, groupbit, xacc, yacc, zacc):
 
 
 @njit(cache=True, parallel=True)
-def _gravity_chunks(chunks, f, rmass, mask, groupbit, xacc, yacc, zacc):
-    for c in prange(chunks):
-        lo, hi = chunk_bounds(f.shape[0], chunks, c)
-        gravity_rows(lo, hi, f, rmass, mask, groupbit, xacc, yacc, zacc)
-
-
-@njit(cache=True)
-def add_gravity(f, rmass, mask, groupbit, xacc, yacc, zacc, chunks=1):
-    if chunks > 1:
-        _gravity_chunks(chunks, f, rmass, mask, groupbit, xacc, yacc, zacc)
-    else:
-        gravity_rows(0, f.shape[0], f, rmass, mask, groupbit, xacc, yacc, zacc)
-
-
-@njit(cache=True, parallel=True)
 def _clear_chunks(chunks, f, torque):
     for c in prange(chunks):
         lo, hi = chunk_bounds(f.shape[0], chunks, c)

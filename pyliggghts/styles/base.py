@@ -27,6 +27,9 @@ HOOKS = (
     "end_of_step",
 )
 
+# the hooks called inside the time loop (the others run once per run, before it)
+STEP_HOOKS = HOOKS[2:]
+
 
 class Fix:
     style_name = None
@@ -46,6 +49,14 @@ class Fix:
 
     def overrides(self, hook):
         return getattr(type(self), hook) is not getattr(Fix, hook)
+
+    def compiled_part(self, plan):
+        """Hand the compiled step (engine/fastloop.py's FastPlan) this fix's part of a step, or
+        return why it has none (the deck then takes the Python step).  A fix that takes part in
+        no stage of the step has nothing to hand over."""
+        if any(self.overrides(h) for h in STEP_HOOKS):
+            return f"fix {self.style_name}"
+        return None
 
     # argument reading with LIGGGHTS' wording (error->fix_error, force->numeric/inumeric)
     def fix_error(self, text):

@@ -276,6 +276,11 @@ class FixAveTime(Fix):
     def setup(self):
         self.end_of_step()
 
+    def compiled_part(self, plan):
+        # the compiled step records the mesh's force at every step; which values it can record for
+        # this fix, the plan checks once every part is in
+        plan.add_mesh_force_average(self)
+
     def end_of_step(self, sample=None):
         """Sample (and at the end of a repeat window, average and write) on a due step.
         ``sample``: the scalar values of this step when the caller already has them (the

@@ -2,13 +2,21 @@
 
 import math
 
-from ..engine.integrate import add_gravity
+from ..engine.integrate import gravity_rows
+from ..engine.stage_kernels import POST_FORCE, atom_kernel, run_atom_kernel
 from ..registry import style
 from .base import Fix
 
 
+@atom_kernel
+def gravity_post_force(lo, hi, x, v, omega, f, torque, radius, rmass, atype, mask, dt, ip, fp):
+    """ip: the group bit; fp: the acceleration."""
+    gravity_rows(lo, hi, f, rmass, mask, ip[0], fp[0], fp[1], fp[2])
+
+
 @style("fix", "gravity")
 class FixGravity(Fix):
+    compiled_kernel = staticmethod(gravity_post_force)
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
         w = self.args
@@ -48,6 +56,8 @@ class FixGravity(Fix):
     def setup(self):
         self.post_force()
 
+    def compiled_part(self, plan):
+        return plan.add_atom_kernel(POST_FORCE, self.compiled_kernel, (self.groupbit,), self.acc)
+
     def post_force(self):
-        a = self.sim.atoms
-        add_gravity(a.f, a.rmass, a.mask, self.groupbit, *self.acc)
+        run_atom_kernel(self.compiled_kernel, self.sim.atoms, self.sim.dt, (self.groupbit,), self.acc)

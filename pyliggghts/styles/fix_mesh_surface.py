@@ -138,6 +138,10 @@ class FixMeshSurface(Fix):
             self.sim.message(f"\nImport and parallelization of mesh {self.id} containing "
                              f"{self.mesh.ntri} triangle(s) successful")
 
+    def compiled_part(self, plan):
+        # the compiled step checks a moving mesh's travel itself (fastloop.mesh_moved)
+        return None
+
     def pre_force(self):
         # a mesh that moved more than half the skin since the last build asks for a rebuild on
         # the next step (LIGGGHTS checks after the move, so the rebuild comes one step late)
@@ -159,6 +163,9 @@ class FixMeshSurfaceStress(FixMeshSurface):
         self.f_total_old = np.zeros(3)
         self.torque_total_old = np.zeros(3)
         self.updated = False
+
+    def compiled_part(self, plan):
+        plan.add_stress_mesh(self)
 
     def pre_force(self):
         super().pre_force()

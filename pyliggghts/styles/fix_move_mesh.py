@@ -46,6 +46,9 @@ class FixMoveMesh(Fix):
         self.mesh.moving = True
         self.mesh.turning = self.mesh.turning or self.kind == "rotate"
 
+    def compiled_part(self, plan):
+        return plan.set_mesh_motion(self)
+
     def setup(self):
         if self.first:
             self.mesh.node_velocity[:] = 0.0

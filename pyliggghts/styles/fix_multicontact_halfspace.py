@@ -103,6 +103,10 @@ class FixMultiContactHalfSpace(Fix):
         # a later run starts from the records the last step left, as the next step would
         self.pre_force()
 
+    def compiled_part(self, plan):
+        # with max_penetration_ratio 0 the fix computes nothing: the base law runs unchanged
+        return plan.set_multicontact(self) if self.lists is not None else None
+
     def pre_force(self):
         if self.lists is not None:
             self.lists.update()

@@ -20,6 +20,9 @@ class FixNVESphere(Fix):
         self.dtv = self.sim.dt
         self.dtf = 0.5 * self.sim.dt
 
+    def compiled_part(self, plan):
+        plan.add_integrator(self.groupbit)
+
     def initial_integrate(self):
         a = self.sim.atoms
         nve_sphere_initial(a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.mask, self.groupbit,

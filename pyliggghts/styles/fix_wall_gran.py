@@ -208,6 +208,11 @@ class FixWallGran(Fix):
             while c.partner.shape[1] < 2 * most:  # stale slots free only at step end
                 c.grow_slots()
 
+    def compiled_part(self, plan):
+        if self.primitive is not None:
+            plan.add_primitive_wall(self)
+        return plan.add_mesh_walls(self) if self.contacts else None
+
     def setup(self):
         self.pre_neighbor()
         self.post_force()
