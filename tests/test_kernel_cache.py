@@ -15,6 +15,7 @@ def test_a_changed_source_empties_the_cache_and_an_unchanged_one_keeps_it(tmp_pa
     cache = src / "__pycache__"
     cache.mkdir()
     monkeypatch.setattr(kernel_cache, "ENGINE", str(src))
+    monkeypatch.setattr(kernel_cache, "STYLES", str(tmp_path / "no styles"))
     monkeypatch.setattr(kernel_cache.config, "CACHE_DIR", "")
     (cache / "kernel.f-1.py311.nbi").write_bytes(b"old")
     kernel_cache.refresh()

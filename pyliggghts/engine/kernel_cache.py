@@ -18,11 +18,14 @@ import sys
 from numba import config
 
 ENGINE = os.path.dirname(os.path.abspath(__file__))
+# the styles' atom kernels (stage_kernels.py) inline engine code, so their caches follow the stamp too
+STYLES = os.path.join(os.path.dirname(ENGINE), "styles")
 STAMP = "pyliggghts-kernels.sha1"
 
 
 def _kernel_dirs():
-    return [d for d, _, files in os.walk(ENGINE) if "__pycache__" not in d and any(f.endswith(".py") for f in files)]
+    return [d for top in (ENGINE, STYLES) for d, _, files in os.walk(top)
+            if "__pycache__" not in d and any(f.endswith(".py") for f in files)]
 
 
 def source_hash():
