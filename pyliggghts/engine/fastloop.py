@@ -33,38 +33,74 @@ from .neighbor import max_displacement_exceeds
 from .pair_contact import pair_gran_compute
 from .post_force import OP_KERNEL, OP_MESH, OP_PRIMITIVE, by_atoms_until, post_force
 from .stability import first_non_finite
-from .stage_kernels import POST_FORCE, kernel_table, settings_rows
+from .stage_kernels import MESH_MOTION, POST_FORCE, kernel_table, settings_rows
 from .step_seam import final_then_initial
 from .threads import atom_chunks, thread_chunks
+from .trimesh import turn_geometry
 from .wall_mesh import wall_mesh_compute
 
 DONE, NEED_REBUILD, NON_FINITE, RUNAWAY = 0, 1, 2, 3
 
 
 
+# the mesh bundle of one mesh-wall slot (``FastRunner._mesh_slot``), by position
+(M_ON, M_TURNING, M_MOVING, M_NODES, M_LAST, M_NODE_VEL, M_EV, M_EL, M_NORMAL, M_RBOUND, M_OBTUSE, M_EA, M_CA,
+ M_FACE_OUT, M_FACE_ONLY, M_CP_PTR, M_CP_IDX, M_CAND_PTR, M_CAND_IDX, M_SWEEP, M_BIT, M_TYPE, M_FLAGS, M_MAT,
+ M_CHAR_VEL, M_PARTNER, M_KEEP, M_USED, M_HIST, M_F_TRI, M_F_TOTAL, M_TORQUE_TOTAL, M_P_REF, M_STRESS,
+ M_ADD) = range(35)
+# mesh walls the compiled step takes (one slot each; a deck with more takes the Python step)
+MESH_SLOTS = 8
+
+
 @njit(cache=True)
-def first_half(atoms, nve_bits, dt, mesh, chunks, integrate):
-    """initial_integrate of the mesh motion and (with ``integrate``) of every integrator."""
+def _first_motion_of(slots, r):
+    for q in range(r):
+        if slots[q] == slots[r]:
+            return False
+    return True
+
+
+@njit(cache=True)
+def move_meshes(meshes, motions, dt):
+    """initial_integrate of the mesh motions, in deck order: the first motion of a mesh zeroes its
+    node velocities, and a mesh that turned gets its directions again after its last motion."""
+    table, slots, kid, fp = motions
+    for r in range(slots.shape[0]):
+        m = meshes[slots[r]]
+        if _first_motion_of(slots, r):
+            m[M_NODE_VEL][:, :, :] = 0.0
+        table[kid[r]](m[M_NODES], m[M_NODE_VEL], m[M_P_REF], dt, fp[r])
+    for s in range(MESH_SLOTS):
+        m = meshes[s]
+        if m[M_ON] and m[M_TURNING]:
+            turn_geometry(m[M_NODES], m[M_EV], m[M_NORMAL], m[M_FACE_OUT], m[M_FACE_ONLY])
+
+
+@njit(cache=True)
+def first_half(atoms, nve_bits, dt, meshes, motions, chunks, integrate):
+    """initial_integrate of the mesh motions and (with ``integrate``) of every integrator."""
     x, v, omega, f, torque, radius, rmass, atype, mask = atoms
     if integrate:
         for b in nve_bits:
             nve_sphere_initial(x, v, omega, f, torque, radius, rmass, mask, b, dt, 0.5 * dt, chunks)
-    has_mesh, mesh_first_mover, mesh_vel, _moving, nodes, _last, node_vel = mesh[:7]
-    p_ref = mesh[32]
-    if has_mesh and mesh_first_mover >= 0:
-        if mesh_first_mover == 1:
-            node_vel[:, :, :] = 0.0
-        for t in range(nodes.shape[0]):
-            for k in range(3):
-                for d in range(3):
-                    nodes[t, k, d] += mesh_vel[d] * dt
-                    node_vel[t, k, d] += mesh_vel[d]
-        for d in range(3):
-            p_ref[d] += mesh_vel[d] * dt
+    if motions[1].shape[0] > 0:
+        move_meshes(meshes, motions, dt)
+
+
+@njit(cache=True)
+def mesh_wall(m, atoms, dt, close):
+    """One mesh wall's forces (slot bundle ``m``); returns the atom whose slots overflowed, or -1."""
+    x, v, omega, f, torque, radius, rmass, atype, mask = atoms
+    return wall_mesh_compute(m[M_NODES], m[M_NODE_VEL], m[M_EV], m[M_EL], m[M_NORMAL], m[M_RBOUND], m[M_OBTUSE],
+                             m[M_EA], m[M_CA], m[M_FACE_OUT], m[M_CP_PTR], m[M_CP_IDX], m[M_CAND_PTR],
+                             m[M_CAND_IDX], m[M_SWEEP], x, v, omega, radius, rmass, atype, mask, m[M_BIT], f, torque,
+                             m[M_PARTNER], m[M_KEEP], m[M_USED], m[M_HIST], m[M_FLAGS], m[M_MAT], m[M_CHAR_VEL],
+                             m[M_TYPE], dt, True, m[M_F_TRI], m[M_F_TOTAL], m[M_TORQUE_TOTAL], m[M_P_REF], m[M_ADD],
+                             close)
 
 
 @njit(cache=True, nogil=True)
-def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, mesh, mc, reach_moved, clear, final):
+def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, mc, reach_moved, clear, final):
     """pre_force (multicontact), force clear (with ``clear``), forces, post_force fixes in deck
     order, final_integrate (with ``final``).
 
@@ -74,15 +110,15 @@ def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, mesh, mc
     x, v, omega, f, torque, radius, rmass, atype, mask = atoms
     (has_pair, pi, pj, hist, pair_work, pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, pair_gap,
      pair_flags, pair_mat, char_vel, pair_close, pair_add) = pair
-    (has_mesh, _first, _vel, _moving, nodes, _last, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out,
-     cp_ptr, cp_idx, cand_ptr, cand_idx, sweep, m_bit, m_type, m_flags, m_mat, m_char_vel, partner, keep, m_used,
-     m_hist, f_tri, f_total, torque_total, p_ref, mesh_stress, m_add) = mesh
     mc_on, mc_walls, youngs_t, poisson_t, gamma, mpr = mc
     pw_kind, pw_axis, pw_param = walls[0], walls[1], walls[2]
     pw_hist, pw_add, wall_close = walls[8], walls[11], walls[12]
     worst = 0.0
     owner = -1
     if mc_on:
+        # with multicontact the plan takes one mesh wall at most, in slot 0
+        m0 = meshes[0]
+        partner, m_hist, m_add = m0[M_PARTNER], m0[M_HIST], m0[M_ADD]
         ns = partner.shape[1]
         worst, owner = multicontact_update(
             x, radius, atype, youngs_t, poisson_t, gamma, mpr, pair_close[0], pair_close[1], pi, pj, hist,
@@ -94,10 +130,12 @@ def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, mesh, mc
     ac = atom_chunks(chunks, x.shape[0])
     if clear:
         clear_forces(f, torque, ac)
-    if has_mesh and mesh_stress:
-        f_tri[:, :] = 0.0
-        f_total[:] = 0.0
-        torque_total[:] = 0.0
+    for s in range(MESH_SLOTS):
+        m = meshes[s]
+        if m[M_ON] and m[M_STRESS]:
+            m[M_F_TRI][:, :] = 0.0
+            m[M_F_TOTAL][:] = 0.0
+            m[M_TORQUE_TOTAL][:] = 0.0
     if has_pair:
         # (np.bool_: a bare True would have numba compile the pair kernels once more, see pair_contact)
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
@@ -111,11 +149,7 @@ def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, mesh, mc
             post_force(ops[k:end], kernels, walls, atoms, dt, ac)
             k = end
             continue
-        bad = wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, face_out, cp_ptr, cp_idx,
-                                cand_ptr, cand_idx, sweep, x, v, omega, radius, rmass, atype, mask, m_bit,
-                                f, torque, partner, keep, m_used, m_hist, m_flags, m_mat, m_char_vel, m_type, dt,
-                                True, f_tri, f_total, torque_total, p_ref, m_add, wall_close)
-        if bad >= 0:
+        if mesh_wall(meshes[ops[k, 1]], atoms, dt, wall_close) >= 0:
             raise RuntimeError("mesh contact slots overflowed")
         k += 1
     if final:
@@ -137,20 +171,30 @@ def mesh_moved(nodes, last, dist):
     return False
 
 
+@njit(cache=True)
+def any_mesh_moved(meshes, dist):
+    for s in range(MESH_SLOTS):
+        m = meshes[s]
+        if m[M_ON] and m[M_MOVING] and mesh_moved(m[M_NODES], m[M_LAST], dist):
+            return True
+    return False
+
+
 @njit(cache=True, nogil=True)
 def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bits, dt, chunks, pair, ops, kernels,
-            walls, mesh, mc, rec, rec0, runaway):
+            walls, meshes, motions, mc, rec, rec_slot, rec0, runaway):
     """Up to ``nsteps`` whole steps.  Returns (status, steps done, step, next_reneighbor, ago).
 
-    ``neighbor`` is (xhold, skin, delay, every, check); the other bundles are those of
-    ``second_half``.  With NEED_REBUILD the last step stopped after its first half; Python rebuilds
+    ``neighbor`` is (xhold, skin, delay, every, check); ``motions`` the mesh motions (table of mesh
+    motion kernels, slot, kernel id and settings per motion); the other bundles are those of
+    ``second_half``.  ``rec`` gets the total force and torque of mesh slot ``rec_slot`` at every step.
+    With NEED_REBUILD the last step stopped after its first half; Python rebuilds
     and calls again with ``resume``, and the first step of that call starts at its forces.
     With RUNAWAY the last step stopped in its pre_force; ``runaway`` holds (worst, owner).
     """
     xhold, skin, delay, every, check = neighbor
     x, v, omega, f, torque, radius, rmass, atype, mask = atoms
-    has_mesh, mesh_moving, nodes, nodes_last = mesh[0], mesh[3], mesh[4], mesh[5]
-    f_total, torque_total = mesh[30], mesh[31]
+    recorded = meshes[rec_slot]
     triggersq = 0.25 * skin * skin
     ac = atom_chunks(chunks, x.shape[0])
     seam = False  # whether the last step's end already began this one (step_seam)
@@ -161,7 +205,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
     for k in range(nsteps):
         if k > 0 or not resume:
             step += 1
-            first_half(atoms, nve_bits, dt, mesh, ac, not seam)
+            first_half(atoms, nve_bits, dt, meshes, motions, ac, not seam)
             rebuild = False
             if step == next_reneighbor:
                 rebuild = True
@@ -179,13 +223,13 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
             if not seam:
                 reach_moved = np.inf
             # pre_force: a mesh that moved half the skin asks for a rebuild on the next step
-            if has_mesh and mesh_moving and mesh_moved(nodes, nodes_last, 0.5 * skin):
+            if any_mesh_moved(meshes, 0.5 * skin):
                 if next_reneighbor < step or step + 1 < next_reneighbor:
                     next_reneighbor = step + 1
         # the step's end: its own passes before an output (or with several integrators), else one
         # pass with the next step's start
         own_end = k + 1 == nsteps or nve_bits.shape[0] != 1
-        worst, owner = second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, mesh, mc, reach_moved,
+        worst, owner = second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, mc, reach_moved,
                                    not seam, own_end)
         if owner >= 0 and not worst < 1.0:
             runaway[0] = worst
@@ -193,8 +237,8 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
             return RUNAWAY, k, step, next_reneighbor, ago
         if rec.shape[1] > 0:
             for d in range(3):
-                rec[rec0 + k, d] = f_total[d]
-                rec[rec0 + k, 3 + d] = torque_total[d]
+                rec[rec0 + k, d] = recorded[M_F_TOTAL][d]
+                rec[rec0 + k, 3 + d] = recorded[M_TORQUE_TOTAL][d]
         if own_end:
             if first_non_finite(x, v, f, ac) >= 0:
                 return NON_FINITE, k + 1, step, next_reneighbor, ago
@@ -229,12 +273,12 @@ class FastPlan:
         self.ops = []  # post_force rows (kind, index), in deck order
         self.kernel_rows = []  # (kernel, integer settings, float settings)
         self.walls = []  # primitive wall fixes, in op order
-        self.mesh_wall = None  # (fix wall/gran, MeshContacts)
-        self.mover = None
+        self.mesh_walls = []  # (fix wall/gran, MeshContacts), one per slot
+        self.motions = []  # (fix mesh/surface, mesh motion kernel, settings), in deck order
         self.stress_fixes = []
         self.ave_fixes = []
         self.multicontact = None  # the fix whose corrections the loop computes
-        self.stress = None  # the stress mesh the mesh wall touches
+        self.stress = None  # the stress mesh fix ave/time averages
         for fix in sim.fixes:
             self.reason = fix.compiled_part(self)
             if self.reason is not None:
@@ -257,16 +301,17 @@ class FastPlan:
         self.walls.append(fix)
 
     def add_mesh_walls(self, fix):
-        if self.mesh_wall is not None or len(fix.contacts) > 1:
-            return "more than one mesh wall"
-        self.ops.append((OP_MESH, 0))
-        self.mesh_wall = (fix, fix.contacts[0])
+        for c in fix.contacts:
+            if any(c.mesh is other.mesh for _, other in self.mesh_walls):
+                return "a mesh in two mesh walls"
+            if len(self.mesh_walls) == MESH_SLOTS:
+                return f"more than {MESH_SLOTS} mesh walls"
+            self.ops.append((OP_MESH, len(self.mesh_walls)))
+            self.mesh_walls.append((fix, c))
         return None
 
-    def set_mesh_motion(self, fix):
-        if fix.kind != "linear" or self.mover is not None:
-            return "mesh motion other than one linear move/mesh"
-        self.mover = fix
+    def add_mesh_motion(self, fix_mesh, kernel, settings):
+        self.motions.append((fix_mesh, kernel, settings))
         return None
 
     def add_stress_mesh(self, fix):
@@ -282,23 +327,27 @@ class FastPlan:
         return None
 
     # the checks across parts -----------------------------------------------------------------------
+    def slot_of(self, mesh):
+        """The mesh-wall slot of a mesh, or None when no mesh wall has it."""
+        return next((k for k, (_, c) in enumerate(self.mesh_walls) if c.mesh is mesh), None)
+
     def _check_meshes(self):
-        mesh = self.mesh_wall[1].mesh if self.mesh_wall else None
-        if self.mover is not None and self.mover.mesh is not mesh:
+        if any(self.slot_of(fm.mesh) is None for fm, _, _ in self.motions):
             return "moving mesh without a wall"
-        self.stress = None
-        for sf in self.stress_fixes:
-            if sf.mesh is mesh:
-                self.stress = sf
-            # a stress mesh no wall touches keeps zero force: nothing to compute for it
+        if self.multicontact is not None and len(self.mesh_walls) > 1:
+            return "multicontact with more than one mesh wall"
+        # a stress mesh no wall touches keeps zero force: nothing to compute for it
+        self.stress_fixes = [sf for sf in self.stress_fixes if self.slot_of(sf.mesh) is not None]
         return None
 
     def _check_ave_time(self):
+        stress = {sf.id: sf for sf in self.stress_fixes}
         for av in self.ave_fixes:
             for which, ident, index in zip(av.which, av.ids, av.argindex, strict=True):
-                if (av.mode != "scalar" or which != "f" or self.stress is None or ident != self.stress.id
-                        or not 1 <= index <= 6):
-                    return "fix ave/time of values other than the mesh force"
+                if (av.mode != "scalar" or which != "f" or ident not in stress or not 1 <= index <= 6
+                        or (self.stress is not None and ident != self.stress.id)):
+                    return "fix ave/time of values other than the force of one stress mesh"
+                self.stress = stress[ident]
         return None
 
     @property
@@ -343,34 +392,45 @@ class FastRunner:
         self.wall_close = np.array(reach[2:])
         mc = p.multicontact
         self.mc_on = mc is not None
-        mc_walls = np.array([(TO_PRIMITIVE, w) if kind == OP_PRIMITIVE else (TO_MESH, 0)
+        mc_walls = np.array([(TO_PRIMITIVE, w) if kind == OP_PRIMITIVE else (TO_MESH, w)
                              for kind, w in p.ops if kind != OP_KERNEL], dtype=np.int64).reshape(-1, 2)
         self.mc = (self.mc_on, mc_walls) + ((mc.youngs, mc.poisson, mc.gamma, mc.mpr) if mc is not None else
                                              (np.zeros(nt), np.zeros(nt), 0.0, 0.0))
 
-    def _mesh(self):
-        """The mesh bundle of ``second_half``."""
-        p = self.plan
-        if p.mesh_wall is None:
-            z3 = np.zeros((0, 3, 3))
-            zi = np.zeros((0, 3), dtype=np.bool_)
-            nt = self.sim.ntypes + 1
-            return (False, -1, np.zeros(3), False, z3, z3, z3, z3, np.zeros((0, 3)), np.zeros((0, 3)),
-                    np.zeros(0), np.zeros(0, np.int64), zi, zi, z3, np.zeros(1, np.int64), np.zeros(0, np.int64),
-                    np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64), 0, 1,
-                    np.zeros(N_FLAGS, np.int64), np.zeros((N_MAT, nt, nt)), 0.0, np.zeros((0, 1), np.int64),
-                    np.zeros((0, 1), np.bool_), np.zeros(0, np.int64), np.zeros((0, 1, 1)), np.zeros((0, 3)),
-                    np.zeros(3), np.zeros(3), np.zeros(3), False, np.zeros((0, 0)))
-        fix, c = p.mesh_wall
+        motion_table, motion_ids = kernel_table(MESH_MOTION)
+        self.motions = (motion_table,
+                        np.array([p.slot_of(fm.mesh) for fm, _, _ in p.motions], dtype=np.int64),
+                        np.array([motion_ids[k] for _, k, _ in p.motions], dtype=np.int64),
+                        settings_rows([st for _, _, st in p.motions], np.float64))
+        self.rec_slot = p.slot_of(p.stress.mesh) if p.stress is not None else 0
+        self._empty_slot = self._unused_slot(nt)
+
+    @staticmethod
+    def _unused_slot(nt):
+        """The bundle of a slot no mesh wall takes: the types of a real one, no rows."""
+        z3 = np.zeros((0, 3, 3))
+        zb = np.zeros((0, 3), dtype=np.bool_)
+        zi = np.zeros(0, np.int64)
+        return (False, False, False, z3, z3, z3, z3, np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0), zi, zb, zb,
+                z3, np.zeros(0, np.bool_), np.zeros(1, np.int64), zi, np.zeros(1, np.int64), zi, zi, 0, 1,
+                np.zeros(N_FLAGS, np.int64), np.zeros((N_MAT, nt, nt)), 0.0, np.zeros((0, 1), np.int64),
+                np.zeros((0, 1), np.bool_), zi, np.zeros((0, 1, 1)), np.zeros((0, 3)), np.zeros(3), np.zeros(3),
+                np.zeros(3), False, np.zeros((0, 0)))
+
+    def _mesh_slot(self, fix, c):
+        """The bundle of one mesh wall's slot (positions M_* of fastloop)."""
         m = c.mesh
-        mover = p.mover
-        first = -1 if mover is None else (1 if mover.first else 0)
-        vel = mover.vel if mover is not None else np.zeros(3)
-        return (True, first, vel, m.moving, m.nodes, m.nodes_last_rebuild, m.node_velocity, m.edge_vec,
-                m.edge_len, m.normal, m.rbound, m.obtuse, m.edge_active, m.corner_active, m.face_out, m.coplanar_ptr,
-                m.coplanar_idx, c.cand_ptr, c.cand_idx, c.sweep, fix.groupbit, c.fix_mesh.atom_type_wall, fix.flags,
-                fix.mat, fix.char_vel, c.partner, c.keep, c.used, c.hist, m.f_tri, m.f_total, m.torque_total,
-                c.fix_mesh.reference_point, p.stress is not None and p.stress.mesh is m, c.radius_add)
+        stress = any(sf.mesh is m for sf in self.plan.stress_fixes)
+        return (True, bool(m.turning), bool(m.moving), m.nodes, m.nodes_last_rebuild, m.node_velocity, m.edge_vec,
+                m.edge_len, m.normal, m.rbound, m.obtuse, m.edge_active, m.corner_active, m.face_out, m.face_only,
+                m.coplanar_ptr, m.coplanar_idx, c.cand_ptr, c.cand_idx, c.sweep, int(fix.groupbit),
+                int(c.fix_mesh.atom_type_wall), fix.flags, fix.mat, float(fix.char_vel), c.partner, c.keep, c.used,
+                c.hist, m.f_tri, m.f_total, m.torque_total, c.fix_mesh.reference_point, stress, c.radius_add)
+
+    def _meshes(self):
+        """The mesh slots of ``second_half``: every mesh wall's, then unused ones."""
+        slots = [self._mesh_slot(fix, c) for fix, c in self.plan.mesh_walls]
+        return tuple(slots + [self._empty_slot] * (MESH_SLOTS - len(slots)))
 
     def _pair(self):
         """The pair bundle of ``second_half``: the pair style's current list and its law."""
@@ -442,7 +502,7 @@ class FastRunner:
                     (integ.xhold, sim.neighbor_skin, sim.neigh_delay, sim.neigh_every, sim.neigh_check),
                     (a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask), self.nve_bits, sim.dt,
                     thread_chunks(), self._pair(), self.ops, self.kernels, self._walls(pw_hist, pw_add),
-                    self._mesh(), self.mc, rec, k0, runaway)
+                    self._meshes(), self.motions, self.mc, rec, self.rec_slot, k0, runaway)
                 if writer is not None:
                     writer.hold()
                 sim.ntimestep, sim.next_reneighbor, integ.ago = step, nre, ago
@@ -466,8 +526,8 @@ class FastRunner:
             self._store_wall_hist(pw_hist, pw_add)
             self._replay(rec[:k0], step0)
             done += k0
-            if self.plan.stress is not None:
-                self.plan.stress.updated = True
+            for sf in self.plan.stress_fixes:
+                sf.updated = True
             yield sim.ntimestep
 
     def _store_wall_hist(self, pw_hist, pw_add):

@@ -1,4 +1,4 @@
-"""Per-atom stage kernels: the compiled part a fix brings to the time loop.
+"""Stage kernels: the compiled part a fix brings to the time loop.
 
 A fix whose work at a stage is a pass over its group's atoms (fix gravity, fix viscous, …)
 declares that pass as an *atom kernel* in its own module, with one signature for all of them:
@@ -13,6 +13,13 @@ this kind is one new file with its kernel and its registration, nothing else edi
 
 The Python step calls the same kernel over all atoms (``run_atom_kernel``), so both paths give the
 same bits.
+
+A mesh motion (fix move/mesh) is a *mesh motion kernel* of the same making, one signature for all:
+
+    motion(nodes, node_vel, reference_point, dt, fp)
+
+moving one mesh's nodes by one step and adding its velocity to the nodes' (the first motion of a
+mesh in a step finds them zeroed).
 """
 
 import warnings
@@ -26,7 +33,12 @@ _F1 = types.float64[::1]
 SIGNATURE = types.void(types.int64, types.int64, _F2, _F2, _F2, _F2, _F2, _F1, _F1, types.int32[::1],
                        types.int64[::1], types.float64, types.int64[::1], _F1)
 
-_KERNELS = {}  # qualified name -> dispatcher, filled as the style modules are imported
+_F3 = types.float64[:, :, ::1]
+MOTION_SIGNATURE = types.void(_F3, _F3, _F1, types.float64, _F1)
+
+ATOM, MESH_MOTION = "atom", "mesh motion"
+# kind -> qualified name -> dispatcher, filled as the style modules are imported
+_KERNELS = {ATOM: {}, MESH_MOTION: {}}
 
 # the stages an atom kernel can take part in (LIGGGHTS' setmask); the loop calls them where
 # verlet.cpp calls the fixes of that stage
@@ -34,21 +46,31 @@ POST_FORCE = "post_force"
 STAGES = (POST_FORCE,)
 
 
-def atom_kernel(func):
-    """Compile ``func`` (the signature above, cached) and enter it in the table of atom kernels."""
-    kernel = njit(SIGNATURE, cache=True, error_model="numpy")(func)
-    _KERNELS[f"{func.__module__}.{func.__qualname__}"] = kernel
+def _register(kind, signature, func):
+    kernel = njit(signature, cache=True, error_model="numpy")(func)
+    _KERNELS[kind][f"{func.__module__}.{func.__qualname__}"] = kernel
     return kernel
 
 
-def kernel_table():
-    """Every registered atom kernel, in one fixed order, and the id of each: the same for every
-    deck once every style module is imported (registry.load_all)."""
+def atom_kernel(func):
+    """Compile ``func`` (the atom-kernel signature, cached) and enter it in the table of atom kernels."""
+    return _register(ATOM, SIGNATURE, func)
+
+
+def mesh_motion_kernel(func):
+    """Compile ``func`` (the mesh-motion signature, cached) and enter it in the table of mesh motions."""
+    return _register(MESH_MOTION, MOTION_SIGNATURE, func)
+
+
+def kernel_table(kind=ATOM):
+    """Every registered kernel of a kind, in one fixed order, and the id of each: the same for
+    every deck once every style module is imported (registry.load_all)."""
     from ..registry import load_all
 
     load_all()
-    names = sorted(_KERNELS)
-    return tuple(_KERNELS[n] for n in names), {_KERNELS[n]: k for k, n in enumerate(names)}
+    table = _KERNELS[kind]
+    names = sorted(table)
+    return tuple(table[n] for n in names), {table[n]: k for k, n in enumerate(names)}
 
 
 def settings_rows(rows, dtype):

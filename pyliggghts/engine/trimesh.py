@@ -43,6 +43,41 @@ def face_only_edge_normals(edge_vec, normal, edge_active, corner_active):
     return out
 
 
+@njit(cache=True)
+def turn_geometry(nodes, edge_vec, normal, face_out, face_only):
+    """``surface_properties``' edge vectors and normals and ``face_only_edge_normals`` of nodes
+    that turned, written into the arrays in place (the compiled step holds them)."""
+    for t in range(nodes.shape[0]):
+        for k in range(3):
+            k1 = (k + 1) % 3
+            ex = nodes[t, k1, 0] - nodes[t, k, 0]
+            ey = nodes[t, k1, 1] - nodes[t, k, 1]
+            ez = nodes[t, k1, 2] - nodes[t, k, 2]
+            length = np.sqrt(ex * ex + ey * ey + ez * ez)
+            edge_vec[t, k, 0] = ex / length
+            edge_vec[t, k, 1] = ey / length
+            edge_vec[t, k, 2] = ez / length
+        ax, ay, az = edge_vec[t, 0, 0], edge_vec[t, 0, 1], edge_vec[t, 0, 2]
+        bx, by, bz = edge_vec[t, 1, 0], edge_vec[t, 1, 1], edge_vec[t, 1, 2]
+        nx = ay * bz - az * by
+        ny = az * bx - ax * bz
+        nz = ax * by - ay * bx
+        nlen = np.sqrt(nx * nx + ny * ny + nz * nz)
+        normal[t, 0] = nx / nlen
+        normal[t, 1] = ny / nlen
+        normal[t, 2] = nz / nlen
+        for k in range(3):
+            if face_only[t]:
+                ex, ey, ez = edge_vec[t, k, 0], edge_vec[t, k, 1], edge_vec[t, k, 2]
+                face_out[t, k, 0] = ey * normal[t, 2] - ez * normal[t, 1]
+                face_out[t, k, 1] = ez * normal[t, 0] - ex * normal[t, 2]
+                face_out[t, k, 2] = ex * normal[t, 1] - ey * normal[t, 0]
+            else:
+                face_out[t, k, 0] = 0.0
+                face_out[t, k, 1] = 0.0
+                face_out[t, k, 2] = 0.0
+
+
 def _node_keys(nodes, tol):
     scale = max(float(np.abs(nodes).max()), 1.0)
     return np.round(nodes / (tol * scale)).astype(np.int64)
@@ -209,6 +244,7 @@ class TriMesh:
         (self.edge_active, self.corner_active,
          self.coplanar_ptr, self.coplanar_idx) = topology(self.nodes, self.normal, self.edge_vec)
         self.face_out = face_only_edge_normals(self.edge_vec, self.normal, self.edge_active, self.corner_active)
+        self.face_only = ~(self.edge_active.any(axis=1) | self.corner_active.any(axis=1))
 
     @property
     def ntri(self):
@@ -220,6 +256,11 @@ class TriMesh:
         if self.edge_active is not None:
             self.face_out = face_only_edge_normals(self.edge_vec, self.normal, self.edge_active,
                                                    self.corner_active)
+
+    def turned(self):
+        """After a rotation of the nodes: the directions again, in place (the lengths, bounding
+        radii and angles are those of the same triangles)."""
+        turn_geometry(self.nodes, self.edge_vec, self.normal, self.face_out, self.face_only)
 
     def translate(self, dx):
         """Rigid translation: edge vectors and normals do not change."""

@@ -1,13 +1,62 @@
 """fix move/mesh: prescribed motion of a mesh (``linear vx vy vz``, ``rotate origin … axis …
-period T``).  The node velocities are what the wall contacts see as the wall velocity."""
+period T``).  The node velocities are what the wall contacts see as the wall velocity.
+
+Each motion is a mesh motion kernel (engine/stage_kernels.py), which the compiled step and the
+Python step both call: the first motion of a mesh in a step finds the node velocities zeroed, and
+every motion adds its own.
+"""
 
 import math
 
 import numpy as np
 
+from ..engine.stage_kernels import mesh_motion_kernel
 from ..registry import style
 from .base import Fix
-from .fix_mesh_surface import rotation_matrix
+
+
+@mesh_motion_kernel
+def linear_motion(nodes, node_vel, reference_point, dt, fp):
+    """fp: the velocity.  The stress reference point travels with the mesh."""
+    for t in range(nodes.shape[0]):
+        for k in range(3):
+            for d in range(3):
+                nodes[t, k, d] += fp[d] * dt
+                node_vel[t, k, d] += fp[d]
+    for d in range(3):
+        reference_point[d] += fp[d] * dt
+
+
+@mesh_motion_kernel
+def rotate_motion(nodes, node_vel, reference_point, dt, fp):
+    """fp: the origin, the unit axis, the angular velocity.  The nodes turn by the step's angle
+    about the axis through the origin (the quaternion product q v q*, as LIGGGHTS turns a mesh),
+    then get the velocity omega x r of their new places."""
+    omega = fp[6]
+    half = 0.5 * omega * dt
+    q0 = math.cos(half)
+    s = math.sin(half)
+    q1, q2, q3 = fp[3] * s, fp[4] * s, fp[5] * s
+    for t in range(nodes.shape[0]):
+        for k in range(3):
+            vx = nodes[t, k, 0] - fp[0]
+            vy = nodes[t, k, 1] - fp[1]
+            vz = nodes[t, k, 2] - fp[2]
+            # p = q (0, v), then q p q* without its scalar part
+            p0 = -q1 * vx - q2 * vy - q3 * vz
+            p1 = q0 * vx + q2 * vz - q3 * vy
+            p2 = q0 * vy + q3 * vx - q1 * vz
+            p3 = q0 * vz + q1 * vy - q2 * vx
+            rx = -p0 * q1 + q0 * p1 - p2 * q3 + p3 * q2
+            ry = -p0 * q2 + q0 * p2 - p3 * q1 + p1 * q3
+            rz = -p0 * q3 + q0 * p3 - p1 * q2 + p2 * q1
+            nodes[t, k, 0] = rx + fp[0]
+            nodes[t, k, 1] = ry + fp[1]
+            nodes[t, k, 2] = rz + fp[2]
+            wx, wy, wz = omega * fp[3], omega * fp[4], omega * fp[5]
+            node_vel[t, k, 0] += wy * rz - wz * ry
+            node_vel[t, k, 1] += wz * rx - wx * rz
+            node_vel[t, k, 2] += wx * ry - wy * rx
 
 
 @style("fix", "move/mesh")
@@ -28,6 +77,7 @@ class FixMoveMesh(Fix):
             if len(w) != 6:
                 raise self.fix_error("not enough arguments" if len(w) < 6 else "too many arguments")
             self.vel = np.array([self.number(s) for s in w[3:6]])
+            self.motion, self.settings = linear_motion, self.vel
         elif self.kind == "rotate":
             if len(w) != 13 or w[3] != "origin" or w[7] != "axis" or w[11] != "period":
                 raise self.fix_error("expecting 'rotate origin ox oy oz axis ax ay az period T'")
@@ -39,40 +89,34 @@ class FixMoveMesh(Fix):
             self.period = self.number(w[12])
             if self.period == 0.0:
                 raise self.fix_error("period must not be zero")
+            self.motion = rotate_motion
+            self.settings = np.concatenate([self.origin, self.axis, [2.0 * math.pi / self.period]])
         else:
             raise self.fix_error(f"unknown move style '{self.kind}' (pyliggghts supports linear and rotate)")
-        movers = [f for f in sim.fixes if isinstance(f, FixMoveMesh) and f.mesh is self.mesh]
-        self.first = not movers
         self.mesh.moving = True
         self.mesh.turning = self.mesh.turning or self.kind == "rotate"
 
+    def _movers(self):
+        return [f for f in self.sim.fixes if isinstance(f, FixMoveMesh) and f.mesh is self.mesh]
+
     def compiled_part(self, plan):
-        return plan.set_mesh_motion(self)
+        return plan.add_mesh_motion(self.fix_mesh, self.motion, self.settings)
 
     def setup(self):
-        if self.first:
+        if self._movers()[0] is self:
             self.mesh.node_velocity[:] = 0.0
 
     def initial_integrate(self):
         m = self.mesh
-        dt = self.sim.dt
-        if self.first:
+        movers = self._movers()
+        if movers[0] is self:
             m.node_velocity[:] = 0.0
-        if self.kind == "linear":
-            m.translate(self.vel * dt)
-            m.node_velocity += self.vel
-            # the stress reference point travels with the mesh
-            self.fix_mesh.reference_point += self.vel * dt
-        else:
-            omega = 2.0 * math.pi / self.period
-            rot = rotation_matrix(self.axis, math.degrees(omega * dt))
-            rel = m.nodes - self.origin
-            m.nodes[:] = rel @ rot.T + self.origin
-            m.refresh()
-            m.node_velocity += np.cross(omega * self.axis, m.nodes - self.origin)
+        self.motion(m.nodes, m.node_velocity, self.fix_mesh.reference_point, self.sim.dt, self.settings)
+        if m.turning and movers[-1] is self:
+            m.turned()
 
     def unfix(self):
         self.mesh.node_velocity[:] = 0.0
-        others = [f for f in self.sim.fixes if isinstance(f, FixMoveMesh) and f is not self and f.mesh is self.mesh]
+        others = [f for f in self._movers() if f is not self]
         self.mesh.moving = bool(others)
         self.mesh.turning = any(f.kind == "rotate" for f in others)
