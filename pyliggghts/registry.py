@@ -9,8 +9,10 @@ LIGGGHTS name with the decorators below; adding a style is adding one file.
   ``compute``, ``dump``, ``pair`` (pair_style), ``atom`` (atom_style).
 """
 
+import difflib
 import importlib
 import pkgutil
+from pathlib import Path
 
 COMMANDS = {}
 STYLES = {"fix": {}, "compute": {}, "dump": {}, "pair": {}, "atom": {}}
@@ -22,7 +24,10 @@ UNKNOWN_STYLE = {
     "dump": "Invalid dump style",
     "pair": "Invalid pair style",
     "atom": "Invalid atom style",
+    "region": "Invalid region style",
 }
+# how the messages name a category ("pair" is the pair_style command's)
+CATEGORY_WORD = {"pair": "pair", "atom": "atom", "region": "region"}
 
 
 def command(name):
@@ -47,7 +52,67 @@ def lookup_style(category, name, cmd):
     try:
         return STYLES[category][name]
     except KeyError:
-        raise cmd.error(UNKNOWN_STYLE[category]) from None
+        raise cmd.error(unknown_style_message(category, name)) from None
+
+
+# ---- names LIGGGHTS has ------------------------------------------------------------------------
+# A real LIGGGHTS command or style that pyliggghts lacks is not a typo, and the messages say which
+# one a name is.  The names of Debian's LIGGGHTS 3.8.0 are data (tests/make_liggghts_names.py).
+
+NAMES_FILE = Path(__file__).resolve().parent / "data" / "liggghts_names.txt"
+_liggghts_names = None
+
+
+def liggghts_names(category):
+    """The set of LIGGGHTS 3.8.0 names of ``category`` (command, fix, compute, dump, pair, atom,
+    region, run_style)."""
+    global _liggghts_names
+    if _liggghts_names is None:
+        table, current = {}, None
+        for line in NAMES_FILE.read_text(encoding="utf-8").splitlines():
+            if not line or line.startswith("#"):
+                continue
+            if line.startswith("["):
+                current = table.setdefault(line.strip("[]"), set())
+            else:
+                current.add(line)
+        _liggghts_names = table
+    return _liggghts_names.get(category, set())
+
+
+def _known(category):
+    load_all()
+    return set(COMMANDS) if category == "command" else set(STYLES.get(category, ()))
+
+
+def nearest_name(category, name):
+    """The known name (pyliggghts' first, then LIGGGHTS') closest to a misspelt ``name``, or None."""
+    for pool in (_known(category), liggghts_names(category)):
+        match = difflib.get_close_matches(name, sorted(pool), n=1, cutoff=0.6)
+        if match:
+            return match[0]
+    return None
+
+
+def unknown_style_message(category, name):
+    """The message for a style name pyliggghts does not have: a LIGGGHTS style it lacks is named
+    as one; any other name keeps LIGGGHTS' ``Invalid ... style`` and gets the nearest name."""
+    if name in liggghts_names(category):
+        word = CATEGORY_WORD.get(category, category)
+        return f"{word} style {name} is a LIGGGHTS style that pyliggghts does not support yet"
+    text = f"{UNKNOWN_STYLE[category]}: {name}"
+    near = nearest_name(category, name)
+    if near is not None:
+        text += f" (did you mean {near}?)"
+    return text
+
+
+def unsupported_command_message(name):
+    """The message for a LIGGGHTS command pyliggghts lacks, or None when ``name`` is no LIGGGHTS
+    command (then LIGGGHTS' ``Unknown command`` applies)."""
+    if name in liggghts_names("command"):
+        return f"{name} is a LIGGGHTS command that pyliggghts does not support yet"
+    return None
 
 
 _loaded = False

@@ -71,7 +71,7 @@ def test_dump_commands(interp, tmp_path):
     interp.one("undump d1")
     assert [d.id for d in sim.dumps] == ["d2"]
     for line, message in [
-        ("dump d3 all nosuchstyle 10 f.txt id", "Invalid dump style"),
+        ("dump d3 all nosuchstyle 10 f.txt id", "Invalid dump style: nosuchstyle"),
         ("dump d3 nogroup nosuchstyle 10 f.txt id", "Could not find dump group ID"),
         ("dump d2 all custom 10 f.txt id", "Reuse of dump ID"),
         ("dump_modify d9 every 5", "Cound not find dump_modify ID"),
@@ -97,7 +97,7 @@ def test_compute_commands(interp):
     assert sorted(sim.computes) == ["rke"]
     for line, message in [
         ("compute rke all ke", "Reuse of compute ID"),
-        ("compute x all nosuchstyle", "Invalid compute style"),
+        ("compute x all nosuchstyle", "Invalid compute style: nosuchstyle"),
         ("compute x nogroup ke", "Could not find compute group ID"),
         ("compute x all", "Illegal compute command"),
         ("compute_modify nothing dynamic yes", "Could not find compute_modify ID"),

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ..registry import command
+from ..registry import command, unknown_style_message
 
 UNITS_DT = {"lj": 0.005, "real": 1.0, "metal": 0.001, "si": 1.0e-8, "cgs": 1.0e-8, "electron": 0.001,
             "micro": 2.0}
@@ -33,7 +33,7 @@ def atom_style(ctx, cmd):
         raise cmd.error("Atom_style command after simulation box is defined")
     name = cmd.args[0]
     if name not in ("sphere", "granular"):
-        raise cmd.error("Invalid atom style")
+        raise cmd.error(unknown_style_message("atom", name))
     sim.atom_style = name
 
 
@@ -124,7 +124,7 @@ def region(ctx, cmd):
         raise cmd.error("Illegal region command")
     rid, kind = w[0], w[1]
     if kind != "block":
-        raise cmd.error(f"Region style {kind} is not supported by pyliggghts (block only)")
+        raise cmd.error(unknown_style_message("region", kind))
     if len(w) < 8:
         raise cmd.error("Illegal region command")
     vals = []

@@ -192,7 +192,10 @@ class Interpreter:
     def dispatch(self, cmd, text=None):
         handler = registry.COMMANDS.get(cmd.name)
         if handler is None:
-            raise DeckError(f"Unknown command: {text if text is not None else cmd.name}", cmd.file, cmd.line)
+            message = registry.unsupported_command_message(cmd.name)
+            if message is None:
+                message = f"Unknown command: {text if text is not None else cmd.name}"
+            raise DeckError(message, cmd.file, cmd.line)
         try:
             handler(self, cmd)
         except DeckError as err:
