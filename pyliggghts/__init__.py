@@ -15,3 +15,9 @@ def run_deck(path, variables=None, log="none", screen=None, echo=None, sim=None)
     from .deck.interpreter import run_deck as _run
 
     return _run(path, variables=variables, log=log, screen=screen, echo=echo, sim=sim)
+
+
+
+from .library import LIGGGHTS  # noqa: E402 -- after __version__, which it reads
+
+__all__ = ["LIGGGHTS", "run_deck", "__version__"]
