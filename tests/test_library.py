@@ -130,3 +130,14 @@ def test_log_and_screen_flags(tmp_path, monkeypatch):
     assert "from python" in (tmp_path / "screen.txt").read_text()
     log = (tmp_path / "log.py").read_text()
     assert 'print "from python"' in log and log.count("from python") == 2
+
+
+def test_the_driving_example_measures_each_restitution(collision):
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "drive.py"], cwd=collision, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    measured = [float(line.split()[-1]) for line in proc.stdout.splitlines() if line.startswith("restitution")]
+    np.testing.assert_allclose(measured, [0.5, 0.7, 0.9], atol=1e-4)
+    assert (collision / "collision_drive.png").stat().st_size > 0
