@@ -131,12 +131,14 @@ def _open_screen(opts):
         raise DeckError(f"Cannot open screen file {opts.screen}") from None
 
 
-SUBCOMMANDS = {"crosscheck": "pyliggghts.crosscheck.cli", "chart": "pyliggghts.chart.cli"}
+SUBCOMMANDS = {"crosscheck": "pyliggghts.crosscheck.cli", "chart": "pyliggghts.chart.cli",
+               "vtk": "pyliggghts.io.dump_to_vtk"}
 
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
-    # tools built on the engine: `pyliggghts crosscheck DECK …`, `pyliggghts chart DECK …`
+    # tools built on the engine: `pyliggghts crosscheck DECK …`, `pyliggghts chart DECK …`,
+    # `pyliggghts vtk DUMP… --dt DT`
     if argv and argv[0] in SUBCOMMANDS:
         import importlib
 

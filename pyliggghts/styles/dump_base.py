@@ -564,15 +564,37 @@ class VtkDump:
         except OSError:
             raise self.cmd.error(f"Cannot open dump file {name}") from None
 
+    def record_series(self, name):
+        """A dump with ``*`` in its file name keeps each snapshot's time for its ``.vtk.series``
+        index (ParaView's time axis is then the simulation's); the index is written at the end of
+        each run and when the dump closes."""
+        if not self.multifile:
+            return
+        series = getattr(self, "series", None)
+        if series is None:
+            series = self.series = {}
+        series[name] = self.sim.thermo_keyword("time")  # a file written again keeps its latest time
+
+    def write_series(self):
+        from ..io.vtk_series import series_path, write_series
+
+        series = getattr(self, "series", None)
+        if series:
+            path = series_path(self.filename)
+            try:
+                write_series(path, list(series.items()))
+            except OSError:
+                raise self.cmd.error(f"Cannot open dump file {path}") from None
+
     # a VTK dump keeps no file open between snapshots
     def init(self):
         self.init_style()
 
     def flush(self):
-        pass
+        self.write_series()
 
     def close(self):
-        pass
+        self.write_series()
 
 
 def bounding_box_name(dump, current):

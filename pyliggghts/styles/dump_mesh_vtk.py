@@ -204,6 +204,7 @@ class DumpMeshVTK(VtkDump, Dump):
         cells = [(n, t, c, np.array(v) if t != "string" else list(v)) for n, t, c, v in cells]
         pointdata = [(n, t, c, np.array(v) if t != "string" else list(v)) for n, t, c, v in pointdata]
         name = self.current_filename()
+        self.record_series(name)
         binary = self.vtk_binary
 
         def job():
