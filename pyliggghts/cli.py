@@ -16,24 +16,58 @@ import sys
 from . import __version__
 from .errors import DeckError
 
-HELP = f"""\
-pyliggghts {__version__}: runs LIGGGHTS 3.8 input decks.
+# Every flag and tool, in the order ``-h`` and the README list them: (spellings, meaning).  The
+# README's table is made from these lists too (``readme_tables``; tests/test_cli.py compares).
+FLAGS = [
+    (("-in FILE", "-i FILE"), "read the deck from FILE (without it, from standard input)"),
+    (("-var NAME VALUE ...", "-v"), "define an index-style variable; several values allowed; the deck cannot "
+                                    "redefine it"),
+    (("-log FILE|none", "-l"), "log file (default log.liggghts)"),
+    (("-echo none|screen|log|both", "-e"), "echo deck lines (default: to the log only)"),
+    (("-screen FILE|none", "-sc"), "screen output to FILE, or nowhere"),
+    (("-h", "-help"), "print this list of flags and tools"),
+    (("-suffix X", "-sf X"), "accepted, ignored with a warning (no accelerated styles)"),
+    (("-partition ...", "-p"), "accepted, ignored with a warning (one partition only)"),
+    (("-nocite", "-nc"), "accepted, ignored with a warning"),
+    (("-package ...", "-pk"), "accepted, ignored with a warning"),
+    (("-cuda X", "-c X"), "accepted, ignored with a warning"),
+    (("-reorder A B", "-ro A B"), "accepted, ignored with a warning"),
+    (("--list-styles",), "every command and style pyliggghts knows"),
+    (("--version",), "the version"),
+]
+TOOLS = [
+    (("pyliggghts crosscheck DECK ...",), "run a deck through LIGGGHTS and pyliggghts and compare what they "
+                                          "write (docs/crosscheck.md)"),
+    (("pyliggghts chart DECK --vary ...",), "error against wall time over time steps, skins or a variable, "
+                                            "both engines (docs/stability.md)"),
+    (("pyliggghts vtk DUMP... --dt DT",), "dump custom text files to VTK files and a .vtk.series time index "
+                                          "for ParaView"),
+]
 
-Usage: pyliggghts [options] [-in FILE]    (the deck is read from stdin without -in)
 
-Options (the same as liggghts'):
-  -in FILE, -i FILE               read the deck from FILE
-  -var NAME VALUE ..., -v         define an index-style variable (several values allowed)
-  -log FILE|none, -l              log file (default log.liggghts)
-  -echo none|screen|log|both, -e  echo deck lines (default: log)
-  -screen FILE|none, -sc          screen output to FILE, or nowhere
-  -h, -help                       this help
-  -suffix X, -sf X                accepted, ignored (no accelerated styles)
-  -partition ..., -p              accepted, ignored (one partition only)
-  -nocite, -nc                    accepted, ignored
-  --list-styles                   print every command and style pyliggghts knows
-  --version                       print the version
-"""
+def _help_rows(rows):
+    width = max(len(", ".join(spellings)) for spellings, _ in rows) + 2
+    return "".join(f"  {', '.join(spellings):<{width}}{meaning}\n" for spellings, meaning in rows)
+
+
+HELP = (f"pyliggghts {__version__}: runs LIGGGHTS 3.8 input decks.\n\n"
+        "Usage: pyliggghts [options] [-in FILE]    (the deck is read from stdin without -in)\n\n"
+        "Options (the same as liggghts'):\n" + _help_rows(FLAGS) +
+        "\nTools (each has its own -h):\n" + _help_rows(TOOLS))
+
+
+def readme_tables():
+    """The README's tables of flags and tools (Markdown), made from ``FLAGS`` and ``TOOLS``."""
+
+    def cell(spellings):
+        return ", ".join("`" + s.replace("|", "\\|") + "`" for s in spellings)
+
+    lines = ["| flag | meaning |", "|---|---|"]
+    lines += [f"| {cell(sp)} | {meaning} |" for sp, meaning in FLAGS]
+    lines += ["", "| tool | what it does |", "|---|---|"]
+    lines += [f"| {cell(sp)} | {meaning} |" for sp, meaning in TOOLS]
+    return "\n".join(lines) + "\n"
+
 
 # flags accepted for compatibility: name -> (aliases, number of values, warning)
 IGNORED = {
@@ -166,6 +200,7 @@ def main(argv=None):
         from . import registry
 
         print("\n".join(registry.listing()))
+        print("tools (pyliggghts TOOL -h): " + ", ".join(sp[0].split()[1] for sp, _ in TOOLS))
         return 0
     return run(opts)
 

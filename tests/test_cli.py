@@ -41,8 +41,28 @@ def test_list_styles_comes_from_the_registry(capsys):
 
     status, out, _ = main(capsys, "--list-styles")
     assert status == 0
-    assert out.splitlines() == registry.listing()
+    assert out.splitlines()[:-1] == registry.listing()
+    assert out.splitlines()[-1] == "tools (pyliggghts TOOL -h): crosscheck, chart, vtk"
     assert "  variable" in out.splitlines() and "  jump" in out.splitlines()
+
+
+def test_help_and_the_readme_list_the_same_flags_and_tools(capsys):
+    """-h and the README's tables are made from cli.FLAGS and cli.TOOLS; the README holds them as
+    ``readme_tables()`` renders them, between its two markers."""
+    from pathlib import Path
+
+    from pyliggghts import cli
+
+    status, out, _ = main(capsys, "-h")
+    lines = out.splitlines()
+    for spellings, meaning in cli.FLAGS + cli.TOOLS:
+        row = [ln for ln in lines if ln.startswith(f"  {', '.join(spellings)} ")]
+        assert len(row) == 1 and row[0].endswith(" " + meaning), spellings
+    readme = (Path(__file__).parent.parent / "README.md").read_text()
+    begin, end = "<!-- flags: made by pyliggghts.cli.readme_tables() -->\n", "<!-- end of flags -->"
+    assert readme[readme.index(begin) + len(begin):readme.index(end)] == cli.readme_tables()
+    for flag in ("-package", "--version", "crosscheck", "chart", "vtk"):
+        assert flag in out
 
 
 def test_var_with_several_values_and_default_log(capsys, deck, tmp_path):

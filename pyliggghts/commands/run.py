@@ -1,6 +1,7 @@
 """Commands that set up and drive the time integration: neighbor, neigh_modify, timestep, run,
 reset_timestep, fix, unfix."""
 
+from .. import compile_progress
 from ..engine.verlet import run as verlet_run
 from ..registry import command, lookup_style
 
@@ -140,7 +141,11 @@ def run(ctx, cmd):
             raise cmd.error("Illegal run command")
     if nsteps < 0 and not upto:
         raise cmd.error("Invalid run command N value")
-    verlet_run(ctx.sim, nsteps, upto=upto, pre=pre, post=post, every=every, commands=commands, ctx=ctx)
+    compile_progress.before_run(ctx)
+    try:
+        verlet_run(ctx.sim, nsteps, upto=upto, pre=pre, post=post, every=every, commands=commands, ctx=ctx)
+    finally:
+        compile_progress.after_run(ctx)
 
 
 @command("fix")

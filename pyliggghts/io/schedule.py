@@ -1,4 +1,51 @@
-"""When thermo lines and dumps are written during a run (LIGGGHTS' Output class)."""
+"""When thermo lines and dumps are written during a run (LIGGGHTS' Output class), and the numbers
+of the screen's set-up and summary that the engine's state holds (memory, neighbour list)."""
+
+import numpy as np
+
+
+def _owner(array):
+    while isinstance(array.base, np.ndarray):
+        array = array.base
+    return array
+
+
+def memory_bytes(sim):
+    """The bytes of the numpy arrays the simulation holds: the atoms' fields (at their capacity),
+    the pair list with its history and buffers, and every array a fix, compute, dump or mesh
+    keeps as an attribute (each buffer counted once, views by their owner).  Measured from the
+    arrays themselves; the interpreter and numba's code are not in it, nor are LIGGGHTS' own
+    page sizes, so it is not LIGGGHTS' figure for the same deck."""
+    owners = {}
+
+    def add(value, depth=0):
+        if isinstance(value, np.ndarray):
+            owner = _owner(value)
+            owners[id(owner)] = owner.nbytes
+        elif isinstance(value, (list, tuple)) and depth < 2:
+            for item in value:
+                add(item, depth + 1)
+        elif isinstance(value, dict) and depth < 2:
+            for item in value.values():
+                add(item, depth + 1)
+
+    objects = [sim.atoms, sim.pair, *sim.fixes, *sim.computes.values(), *sim.dumps, *sim.meshes.values()]
+    pair_list = getattr(sim.pair, "list", None)
+    objects += [pair_list, getattr(pair_list, "_bufs", None)]
+    for fix in sim.fixes:
+        objects += list(getattr(fix, "contacts", None) or [])  # a mesh wall's contact lists
+    for obj in objects:
+        if obj is not None and hasattr(obj, "__dict__"):
+            for value in vars(obj).values():
+                add(value)
+    add(sim.atoms._data)
+    return sum(owners.values())
+
+
+def neighbor_count(sim):
+    """Pairs in the pair style's half list now (LIGGGHTS' ``Total # of neighbors``); 0 without one."""
+    pair_list = getattr(sim.pair, "list", None)
+    return 0 if pair_list is None else int(len(pair_list.pi))
 
 
 class OutputSchedule:
@@ -23,6 +70,7 @@ class OutputSchedule:
             if self._due_at_setup(dump, step):
                 self._write_dump(dump)
             dump.next_step = self._next_multiple(dump.every)
+        sim.message(f"Memory usage per processor = {memory_bytes(sim) / 1048576.0:g} Mbytes")
         self.thermo.emit_header()
         self.thermo.emit_line()
         every = self.thermo.every
@@ -63,7 +111,8 @@ class OutputSchedule:
 
     def finish(self, loop_seconds, nsteps, integrator):
         sim = self.sim
-        for line in self.thermo.summary(loop_seconds, nsteps, integrator):
+        # the neighbour statistics of one process: no ghosts, every value in the histogram's first bin
+        for line in self.thermo.summary(loop_seconds, nsteps, integrator, neighbors=neighbor_count(sim)):
             sim.message(line)
         for dump in sim.dumps:
             flush = getattr(dump, "flush", None)
