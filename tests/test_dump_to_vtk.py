@@ -140,3 +140,27 @@ def test_a_mesh_vtk_series_gets_its_times(tmp_path):
         d.write()
     d.flush()
     assert series(tmp_path / "m.vtk.series") == [("m10.vtk", 1e-4), ("m20.vtk", 2e-4)]
+
+
+PARAVIEW = """
+import sys
+from paraview.simple import OpenDataFile, servermanager
+reader = OpenDataFile(sys.argv[1])
+times = list(reader.TimestepValues)
+reader.UpdatePipeline(times[-1])
+points = servermanager.Fetch(reader).GetNumberOfPoints()
+print(type(reader).__name__, len(times), repr(times[1]), repr(times[-1]), points)
+"""
+
+
+def test_paraview_reads_the_index_as_its_time_axis(tmp_path):
+    """Debian's ParaView (python3-paraview) opens the .vtk.series with the snapshots' times."""
+    python = "/usr/bin/python3"
+    if not shutil.which(python) or subprocess.run([python, "-c", "import paraview.simple"],
+                                                  capture_output=True).returncode != 0:
+        pytest.skip("ParaView's Python modules are not installed (Debian: python3-paraview)")
+    shutil.copy(DATA / "collision" / "dump_headon.txt", tmp_path)
+    assert pyliggghts("vtk", "dump_headon.txt", "--dt", "1e-6", cwd=tmp_path).returncode == 0
+    out = subprocess.run([python, "-c", PARAVIEW, "dump_headon.vtk.series"], cwd=tmp_path, capture_output=True,
+                         text=True, check=True).stdout.split()
+    assert out == ["LegacyVTKReader", "31", "0.0001", "0.003", "2"]
