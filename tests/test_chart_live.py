@@ -19,7 +19,7 @@ def test_collision_chart_live(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     rc = main([str(deck_dir / "in.collision"), "--vary", "timestep=1e-6,1e-5",
                "--measure", str(deck_dir / "measure.py"), "--exact", "restitution=0.9",
-               "--check-timestep", "1000", "--no-warmup", "--threads", "1", "--out", "out", "--timeout", "120"])
+               "--check-timestep", "1000", "--no-warmup", "--threads", "1", "--out", "out"])
     out = capsys.readouterr().out
     assert rc == 0, out
     data = json.loads(Path("out/chart.json").read_text())

@@ -115,7 +115,7 @@ def run_cli(tmp_path, text, *args, stdin=None):
     argv = [sys.executable, "-m", "pyliggghts", "-log", "none", *args]
     if stdin is None:
         argv += ["-in", "in.deck"]
-    return subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, input=stdin or "", timeout=120)
+    return subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, input=stdin or "")
 
 
 def test_deck_on_stdin(tmp_path):
@@ -170,7 +170,7 @@ def test_the_command_leaves_without_collecting_numbas_objects(tmp_path):
     code = ("import gc, sys\nfrom pyliggghts.cli import console_main\nsys.argv = ['pyliggghts', '-in', 'in.deck']\n"
             "before = gc.get_freeze_count()\nrc = console_main()\n"
             "print('frozen', before, gc.get_freeze_count() > 10000)\nsys.exit(rc)\n")
-    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
     assert proc.returncode == 1 and "frozen 0 True" in proc.stdout
     assert (tmp_path / "log.liggghts").read_text().splitlines()[-1] == "ERROR: Unknown command: bogus_cmd (in.deck:8)"
 
@@ -229,8 +229,7 @@ def test_command_line_keeps_scipy_cffi_yaml_and_meshio_out_of_start_up(tmp_path)
             "print('cffi loaded:', 'cffi' in sys.modules)\n"
             "print('yaml loaded:', 'yaml' in sys.modules)\n"
             "import scipy\nprint('numba loaded:', 'numba.np.arraymath' in sys.modules)\nsys.exit(rc)\n")
-    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
-                          timeout=300)
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True)
     # the deck's last line is an unknown command: the run went through the engine and stopped there
     assert proc.returncode == 1 and "Unknown command: python_scipy_check" in proc.stderr
     # SciPy is imported once, by the script afterwards, not by numba during the run

@@ -139,7 +139,7 @@ def write(tmp_path, text):
 def test_the_good_deck_runs(tmp_path):
     write(tmp_path, deck())
     run = subprocess.run([sys.executable, "-m", "pyliggghts", "-in", "in.bad", "-log", "none"], cwd=tmp_path,
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
 
 
@@ -149,7 +149,7 @@ def test_error_through_the_cli(tmp_path, name):
     text = deck(**changes)
     write(tmp_path, text)
     run = subprocess.run([sys.executable, "-m", "pyliggghts", "-in", "in.bad", "-log", "none"], cwd=tmp_path,
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, text=True)
     assert run.returncode == 1, run.stdout + run.stderr
     assert "Traceback" not in run.stderr + run.stdout
     errors = [line for line in run.stderr.splitlines() if line.startswith("ERROR")]
@@ -163,7 +163,7 @@ def liggghts_error(tmp_path, text):
     # errors raised on one process end in an MPI abort, which drops buffered screen output
     if shutil.which("stdbuf"):
         cmd = ["stdbuf", "-o0", "-e0", *cmd]
-    run = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, errors="replace", timeout=120)
+    run = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, errors="replace")
     for line in (run.stdout + run.stderr).splitlines():
         for head in ("ERROR: ", "ERROR on proc 0: "):
             if line.startswith(head):

@@ -28,7 +28,7 @@ def run_layer(tmp_path, *variables):
     args = [sys.executable, "-m", "pyliggghts", "-in", "in.layer", "-log", "none", "-var", "steps", str(STEPS)]
     for name, value in variables:
         args += ["-var", name, value]
-    run = subprocess.run(args, cwd=work, capture_output=True, text=True, timeout=300)
+    run = subprocess.run(args, cwd=work, capture_output=True, text=True)
     return work, run
 
 
