@@ -205,3 +205,12 @@ def test_pyliggghts_subprocess_imports_this_checkout(tmp_path):
     assert engine.command == (sys.executable, "-m", "pyliggghts")
     root = Path(__file__).resolve().parents[1]
     assert _python_path_env()["PYTHONPATH"].split(os.pathsep)[0] == str(root)
+
+
+def test_a_misspelt_style_fails_the_same_way_in_both_engines():
+    from pyliggghts.crosscheck.cli import _strip_location
+
+    # LIGGGHTS' line and pyliggghts', which names the style and the nearest known one
+    assert _strip_location("ERROR: Invalid fix style (../modify.cpp:702)") == _strip_location(
+        "ERROR: Invalid fix style: nve/sphre (did you mean nve/sphere?) (in.deck:3)") == "ERROR: Invalid fix style"
+    assert _strip_location("ERROR: Invalid dump style: xyzz (in.deck:9)") == "ERROR: Invalid dump style"

@@ -94,8 +94,10 @@ def _error(message: str) -> int:
 
 
 def _strip_location(line: str) -> str:
-    # LIGGGHTS ends an error with (source.cpp:123), pyliggghts with (deck:line): compare the words
-    return re.sub(r"\s*\([^()]*:\d+\)\s*$", "", line).strip()
+    # LIGGGHTS ends an error with (source.cpp:123), pyliggghts with (deck:line): compare the words;
+    # pyliggghts names the misspelt style after LIGGGHTS' "Invalid fix style" (and a guess)
+    line = re.sub(r"\s*\([^()]*:\d+\)\s*$", "", line).strip()
+    return re.sub(r"^(ERROR: Invalid \w+ style): \S+( \(did you mean \S+\?\))?$", r"\1", line)
 
 
 def _indent(text: str) -> str:
