@@ -44,3 +44,23 @@ def test_memory_counts_the_arrays_of_the_simulation(run_text, tmp_path):
     sim.atoms.grow(1 << 20)
     grown = memory_bytes(sim)
     assert grown - total >= (1 << 20) * 3 * 8
+
+
+def test_the_hydrogel_decks_first_run_has_liggghts_neighbour_lines(tmp_path, monkeypatch):
+    """514 spheres from read_data: the pair list holds the 2163 pairs LIGGGHTS counts."""
+    import io
+
+    from conftest import copy_example
+
+    from pyliggghts import run_deck
+
+    work = copy_example("hydrogel", tmp_path / "hydrogel")
+    text = (work / "in.hydrogel_default").read_text().replace("run\t\t1\n", "run\t\t1\nquit\n", 1)
+    (work / "in.first").write_text(text)
+    monkeypatch.chdir(work)
+    screen = io.StringIO()
+    run_deck("in.first", screen=screen)
+    ours = screen.getvalue().splitlines()
+    ref = (DATA / "hydrogel" / "log_default.txt").read_text().splitlines()
+    assert block(ours, "Nlocal:", "Dangerous builds") == block(ref, "Nlocal:", "Dangerous builds")
+    assert "Total # of neighbors = 2163" in ours
