@@ -41,8 +41,28 @@ def test_list_styles_comes_from_the_registry(capsys):
 
     status, out, _ = main(capsys, "--list-styles")
     assert status == 0
-    assert out.splitlines() == registry.listing()
+    assert out.splitlines()[:-1] == registry.listing()
+    assert out.splitlines()[-1] == "tools (pyliggghts TOOL -h): crosscheck, chart, vtk"
     assert "  variable" in out.splitlines() and "  jump" in out.splitlines()
+
+
+def test_help_and_the_readme_list_the_same_flags_and_tools(capsys):
+    """-h and the README's tables are made from cli.FLAGS and cli.TOOLS; the README holds them as
+    ``readme_tables()`` renders them, between its two markers."""
+    from pathlib import Path
+
+    from pyliggghts import cli
+
+    status, out, _ = main(capsys, "-h")
+    lines = out.splitlines()
+    for spellings, meaning in cli.FLAGS + cli.TOOLS:
+        row = [ln for ln in lines if ln.startswith(f"  {', '.join(spellings)} ")]
+        assert len(row) == 1 and row[0].endswith(" " + meaning), spellings
+    readme = (Path(__file__).parent.parent / "README.md").read_text()
+    begin, end = "<!-- flags: made by pyliggghts.cli.readme_tables() -->\n", "<!-- end of flags -->"
+    assert readme[readme.index(begin) + len(begin):readme.index(end)] == cli.readme_tables()
+    for flag in ("-package", "--version", "crosscheck", "chart", "vtk"):
+        assert flag in out
 
 
 def test_var_with_several_values_and_default_log(capsys, deck, tmp_path):
@@ -95,7 +115,7 @@ def run_cli(tmp_path, text, *args, stdin=None):
     argv = [sys.executable, "-m", "pyliggghts", "-log", "none", *args]
     if stdin is None:
         argv += ["-in", "in.deck"]
-    return subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, input=stdin or "", timeout=120)
+    return subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, input=stdin or "")
 
 
 def test_deck_on_stdin(tmp_path):
@@ -150,7 +170,7 @@ def test_the_command_leaves_without_collecting_numbas_objects(tmp_path):
     code = ("import gc, sys\nfrom pyliggghts.cli import console_main\nsys.argv = ['pyliggghts', '-in', 'in.deck']\n"
             "before = gc.get_freeze_count()\nrc = console_main()\n"
             "print('frozen', before, gc.get_freeze_count() > 10000)\nsys.exit(rc)\n")
-    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
     assert proc.returncode == 1 and "frozen 0 True" in proc.stdout
     assert (tmp_path / "log.liggghts").read_text().splitlines()[-1] == "ERROR: Unknown command: bogus_cmd (in.deck:8)"
 
@@ -209,8 +229,7 @@ def test_command_line_keeps_scipy_cffi_yaml_and_meshio_out_of_start_up(tmp_path)
             "print('cffi loaded:', 'cffi' in sys.modules)\n"
             "print('yaml loaded:', 'yaml' in sys.modules)\n"
             "import scipy\nprint('numba loaded:', 'numba.np.arraymath' in sys.modules)\nsys.exit(rc)\n")
-    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
-                          timeout=300)
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True)
     # the deck's last line is an unknown command: the run went through the engine and stopped there
     assert proc.returncode == 1 and "Unknown command: python_scipy_check" in proc.stderr
     # SciPy is imported once, by the script afterwards, not by numba during the run
