@@ -42,6 +42,7 @@ TOOLS = [
                                             "both engines (docs/stability.md)"),
     (("pyliggghts vtk DUMP... --dt DT",), "dump custom text files to VTK files and a .vtk.series time index "
                                           "for ParaView"),
+    (("pyliggghts compile",), "compile every kernel of every style once (what the first run does)"),
 ]
 
 
@@ -166,7 +167,7 @@ def _open_screen(opts):
 
 
 SUBCOMMANDS = {"crosscheck": "pyliggghts.crosscheck.cli", "chart": "pyliggghts.chart.cli",
-               "vtk": "pyliggghts.io.dump_to_vtk"}
+               "vtk": "pyliggghts.io.dump_to_vtk", "compile": "pyliggghts.compile_all"}
 
 
 def main(argv=None):

@@ -3,7 +3,8 @@ is (a file, ``none``, a stream given to ``run_deck``): a first run after install
 a minute or more, and a silent minute looks like a hang.
 
 * Before the first run of a process whose numba cache lacks the compiled time loop: one line
-  saying that it compiles, and how long that took here (``ESTIMATE``).
+  saying that it compiles, and how long that took here (``ESTIMATE``); then every kernel of every
+  style is compiled (``compile_all``), so that later decks, whatever their styles, find them cached.
 * While numba compiles: how many kernels are done and for how long it has been compiling, on one
   rewritten line when standard error is a terminal, else a line every ``EVERY`` seconds.
 * After the run that compiled: the count and the time.
@@ -20,8 +21,8 @@ import time
 from numba.core import event
 
 EVERY = 15.0  # seconds between progress lines when standard error is not a terminal
-ESTIMATE = ("about a minute for examples/collision on a 2-core machine, a few minutes for decks with "
-            "meshes or multicontact; cached afterwards")
+ESTIMATE = ("every kernel of every style, once for all decks: about three minutes of CPU on a 2-core "
+            "machine; cached afterwards")
 
 
 def _time_loop_cached():
@@ -114,6 +115,10 @@ def before_run(ctx):
         sys.stderr.flush()
         if ctx is not None:
             ctx.write(text + "\n", screen=False)
+        # every kernel of every style now, so that no later deck compiles again
+        from .compile_all import compile_all
+
+        compile_all()
     # this module says it now, on standard error: the engine's own notice (to the deck's screen) would repeat it
     verlet._compile_checked = True
 
