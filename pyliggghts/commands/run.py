@@ -105,6 +105,7 @@ def run(ctx, cmd):
         raise cmd.error("Illegal run command")
     nsteps = _int(cmd, w[0])
     upto, pre, post, every, commands = False, True, True, None, ()
+    start = stop = None
     i = 1
     while i < len(w):
         key = w[i]
@@ -114,8 +115,11 @@ def run(ctx, cmd):
         elif key in ("start", "stop"):
             if i + 1 >= len(w):
                 raise cmd.error("Illegal run command")
-            _int(cmd, w[i + 1])
-            ctx.warning(f"run {key} is ignored by pyliggghts (ramp-style formulas use the run's own bounds)")
+            value = _int(cmd, w[i + 1])
+            if key == "start":
+                start = value
+            else:
+                stop = value
             i += 2
         elif key in ("pre", "post"):
             if i + 1 >= len(w) or w[i + 1] not in ("yes", "no"):
@@ -138,9 +142,29 @@ def run(ctx, cmd):
             break
         else:
             raise cmd.error("Illegal run command")
+    sim = ctx.sim
     if nsteps < 0 and not upto:
         raise cmd.error("Invalid run command N value")
-    verlet_run(ctx.sim, nsteps, upto=upto, pre=pre, post=post, every=every, commands=commands, ctx=ctx)
+    if upto and nsteps < sim.ntimestep:
+        raise cmd.error("Invalid run command upto value")
+    end = nsteps if upto else sim.ntimestep + nsteps
+    if start is not None:
+        if start < 0:
+            raise cmd.error("Invalid run command start/stop value")
+        if start > sim.ntimestep:
+            raise cmd.error("Run command start value is after start of run")
+    if stop is not None:
+        if stop < 0:
+            raise cmd.error("Invalid run command start/stop value")
+        if stop < end:
+            raise cmd.error("Run command stop value is before end of run")
+    # while the run lasts (its every-commands included), ramp() and the other time-dependent
+    # formulas measure the step against start/stop, or against each part's own first/last step
+    sim.running, sim.run_start_step, sim.run_stop_step = True, start, stop
+    try:
+        verlet_run(sim, nsteps, upto=upto, pre=pre, post=post, every=every, commands=commands, ctx=ctx)
+    finally:
+        sim.running, sim.run_start_step, sim.run_stop_step = False, None, None
 
 
 @command("fix")

@@ -61,6 +61,8 @@ class Simulation:
         self.wall_start = time.perf_counter()
         self.run_start = None
         self.firststep = self.laststep = 0
+        self.running = False  # LIGGGHTS' update->whichflag: a run (its every-commands included) is on
+        self.run_start_step = self.run_stop_step = None  # the run command's start/stop keywords
         self.setupflag = False
 
     # ---- messages ------------------------------------------------------------------------------
@@ -80,6 +82,21 @@ class Simulation:
         """A fix asks for a neighbour list rebuild at ``step`` (a moving mesh)."""
         if self.next_reneighbor < self.ntimestep or step < self.next_reneighbor:
             self.next_reneighbor = step
+
+    def run_bounds(self):
+        """LIGGGHTS' update->beginstep/endstep, which ramp(), vdisplace() and the wiggles measure
+        the step against: the run's start/stop keywords, else the first and last step of the run
+        (of each part of a ``run N every M``); None between runs."""
+        if not self.running:
+            return None
+        begin = self.firststep if self.run_start_step is None else self.run_start_step
+        end = self.laststep if self.run_stop_step is None else self.run_stop_step
+        return begin, end
+
+    @property
+    def beginstep(self):
+        bounds = self.run_bounds()
+        return 0 if bounds is None else bounds[0]
 
     # ---- groups --------------------------------------------------------------------------------
     def group_bit(self, name, cmd=None):
