@@ -145,14 +145,14 @@ def test_the_command_leaves_without_collecting_numbas_objects(tmp_path):
     """The command's status is main()'s, its log is complete, and the objects alive at its end are
     frozen (out of the interpreter's last collection)."""
     (tmp_path / "in.deck").write_text(
-        "atom_style sphere\nunits si\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
+        "atom_style sphere\nunits si\nboundary f f f\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
         "create_atoms 1 single 0.5 0.5 0.5\nfix i all nve/sphere\nrun 3\nbogus_cmd\n")
     code = ("import gc, sys\nfrom pyliggghts.cli import console_main\nsys.argv = ['pyliggghts', '-in', 'in.deck']\n"
             "before = gc.get_freeze_count()\nrc = console_main()\n"
             "print('frozen', before, gc.get_freeze_count() > 10000)\nsys.exit(rc)\n")
     proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert proc.returncode == 1 and "frozen 0 True" in proc.stdout
-    assert (tmp_path / "log.liggghts").read_text().splitlines()[-1] == "ERROR: Unknown command: bogus_cmd (in.deck:8)"
+    assert (tmp_path / "log.liggghts").read_text().splitlines()[-1] == "ERROR: Unknown command: bogus_cmd (in.deck:9)"
 
 
 def test_wheel_ships_the_grammar_and_works_outside_the_checkout(tmp_path):
@@ -201,7 +201,7 @@ def test_command_line_keeps_scipy_cffi_yaml_and_meshio_out_of_start_up(tmp_path)
                              env=env, capture_output=True, text=True, timeout=120)
     assert "YAML-IMPORTED" in control.stderr
     (tmp_path / "in.deck").write_text(
-        "atom_style sphere\nunits si\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
+        "atom_style sphere\nunits si\nboundary f f f\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
         "create_atoms 1 single 0.5 0.5 0.5\nfix i all nve/sphere\nrun 3\n"
         "python_scipy_check\n")
     code = ("import sys\nfrom pyliggghts.cli import main\nrc = main(['-in', 'in.deck', '-log', 'none'])\n"

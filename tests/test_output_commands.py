@@ -40,10 +40,11 @@ def test_thermo_commands(interp):
     assert "WARNING: New thermo_style command, previous thermo_modify settings will be lost" in \
         interp.screen.getvalue()
     assert sim.thermo.style == "custom" and sim.thermo.every == 100 and not sim.thermo.normuserflag
+    assert sim.thermo.lostflag == "ignore" and not sim.thermo.lostflag_user
     interp.one("thermo_modify lost ignore")
-    assert sim.lost_ignore
+    assert sim.thermo.lostflag == "ignore" and sim.thermo.lostflag_user
     interp.one("thermo_modify lost error")
-    assert not sim.lost_ignore
+    assert sim.thermo.lostflag == "error"
     interp.one("thermo v_period")
     assert sim.thermo.every_variable == "period"
     for line, message in [("thermo", "Illegal thermo command"), ("thermo -1", "Illegal thermo command"),

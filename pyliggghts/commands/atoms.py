@@ -5,6 +5,7 @@ import os
 
 import numpy as np
 
+from ..engine.domain import set_initial_box
 from ..errors import DeckError
 from ..registry import command
 
@@ -126,6 +127,7 @@ def read_data(ctx, cmd):
     sim.box = (lo, hi)
     sim.ntypes = ntypes
     ctx.message(f"  orthogonal box = ({lo[0]:g} {lo[1]:g} {lo[2]:g}) to ({hi[0]:g} {hi[1]:g} {hi[2]:g})")
+    set_initial_box(sim)  # printed before, as LIGGGHTS prints it
     ctx.message("  1 by 1 by 1 MPI processor grid")
     arr = sections.get("Atoms")
     if natoms and arr is None:

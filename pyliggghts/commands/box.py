@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from ..engine.domain import set_initial_box
 from ..registry import command
 
 UNITS_DT = {"lj": 0.005, "real": 1.0, "metal": 0.001, "si": 1.0e-8, "cgs": 1.0e-8, "electron": 0.001,
@@ -67,9 +68,7 @@ def boundary(ctx, cmd):
             raise cmd.error("Illegal boundary command")
         if "p" in word:
             raise cmd.error("Periodic boundaries (p) are not supported by pyliggghts yet")
-        if "s" in word or "m" in word:
-            # shrink-wrapping changes only the box bounds; atoms are never lost through them
-            pass
+        # s and m sides follow the atoms (engine/domain.py); atoms are lost only through f sides
         flags.append(word)
     sim.boundary = tuple(flags)
 
@@ -169,3 +168,4 @@ def create_box(ctx, cmd):
     sim.box = (reg[:, 0].copy(), reg[:, 1].copy())
     ctx.message(f"Created orthogonal box = ({reg[0, 0]:g} {reg[1, 0]:g} {reg[2, 0]:g}) to "
                 f"({reg[0, 1]:g} {reg[1, 1]:g} {reg[2, 1]:g})")
+    set_initial_box(sim)  # printed before, as LIGGGHTS prints it

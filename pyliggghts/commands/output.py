@@ -53,8 +53,6 @@ def thermo_modify(ctx, cmd):
     sim = ctx.sim
     th = get_thermo(sim, cmd)
     th.modify(cmd, cmd.args)
-    # the engine drops atoms that leave the box; whether that is an error is thermo's lost flag
-    sim.lost_ignore = th.lostflag == "ignore"
 
 
 @command("dump")

@@ -1,6 +1,7 @@
 """Commands that set up and drive the time integration: neighbor, neigh_modify, timestep, run,
 reset_timestep, fix, unfix."""
 
+from ..engine.domain import check_boundaries
 from ..engine.verlet import run as verlet_run
 from ..registry import command, lookup_style
 
@@ -143,6 +144,8 @@ def run(ctx, cmd):
         else:
             raise cmd.error("Illegal run command")
     sim = ctx.sim
+    if sim.box is not None:
+        check_boundaries(sim)
     if nsteps < 0 and not upto:
         raise cmd.error("Invalid run command N value")
     if upto and nsteps < sim.ntimestep:

@@ -38,14 +38,14 @@ class Simulation:
         self.units = "lj"
         self.atom_style = None
         self.box = None  # (lo, hi) arrays once a box exists
-        self.boundary = ("p", "p", "p")
+        self.boundary = ("p", "p", "p")  # LIGGGHTS' default; a run refuses periodic boundaries
+        self.box_change = False  # shrink-wrapped sides (engine/domain.py)
         self.newton = False
         self.soft_particles = False
         self.hard_particles = False
         self.contact_distance_factor = 1.0
         self.ntypes = 0
         self.next_reneighbor = -1
-        self.lost_ignore = True  # LIGGGHTS' default: thermo_modify lost ignore
         self.natoms_original = 0
         self.groups = {"all": 1}
         self.fixes = []

@@ -14,7 +14,18 @@ import numpy as np
 from ..errors import DeckError, SimulationError
 from ..styles.base import HOOKS
 from .fastloop import FastPlan, FastRunner
+from .domain import inside_box, lost_message, reset_box
 from .neighbor import max_displacement_exceeds, outside_fixed_box
+
+# periodic dimensions are refused before a run (domain.check_boundaries): every side can lose atoms
+_EVERY_DIMENSION = np.ones(3, dtype=np.bool_)
+
+
+def lost_ignored_explicitly(sim):
+    """``thermo_modify lost ignore`` given for the thermo style in effect (LIGGGHTS' default is
+    ignore too, but then pyliggghts still says which atoms were lost)."""
+    th = sim.thermo
+    return th is not None and th.lostflag == "ignore" and th.lostflag_user
 
 
 class Verlet:
@@ -63,28 +74,25 @@ class Verlet:
         return False
 
     def drop_lost_atoms(self):
-        """Atoms outside a fixed (f) boundary are lost, as in LIGGGHTS' exchange of atoms."""
+        """LIGGGHTS' order before a neighbour build: the shrink-wrapped sides follow the atoms
+        (Domain::reset_box), then atoms outside the box are lost (Comm::exchange).  Each loss is
+        reported at once with the step and the ids, unless the deck asked for ``thermo_modify lost
+        ignore``; thermo's lost check (warn, error) acts at the next thermo line, as in LIGGGHTS."""
         sim = self.sim
         a = sim.atoms
         if a.n == 0 or sim.box is None:
             return
-        lo, hi = sim.box
-        x = a.x
-        fixed = np.array([b != "p" for b in sim.boundary[:3]])
-        if not outside_fixed_box(x, np.asarray(lo, dtype=np.float64), np.asarray(hi, dtype=np.float64), fixed):
+        reset_box(sim)
+        lo, hi = (np.asarray(b, dtype=np.float64) for b in sim.box)
+        if not outside_fixed_box(a.x, lo, hi, _EVERY_DIMENSION):
             return
-        inside = np.ones(a.n, dtype=bool)
-        for d in range(3):
-            if sim.boundary[d] != "p":
-                inside &= (x[:, d] >= lo[d]) & (x[:, d] < hi[d])
-        if inside.all():
-            return
-        if not sim.lost_ignore:
-            raise SimulationError(f"Lost atoms: original {sim.natoms_original} current {int(inside.sum())}")
+        inside = inside_box(sim)
         if not inside.any():
             # nothing is left to simulate: LIGGGHTS stops here too (with a message about atom types)
             raise SimulationError(f"All atoms have left the simulation box by step {sim.ntimestep} "
                                   "(the time step is too large or the walls let them through)")
+        if not lost_ignored_explicitly(sim):
+            sim.warning(lost_message(sim.ntimestep, a.tag[~inside]))
         a.remove(inside)
         for fix in sim.fixes:
             hook = getattr(fix, "atoms_removed", None)

@@ -137,6 +137,7 @@ class Thermo:
         self.normuserflag = False
         self.normuser = False
         self.lostflag = IGNORE
+        self.lostflag_user = False  # thermo_modify lost given: an explicit ignore silences every loss
         self.lostbefore = False
         self.flushflag = False
         self.last_natoms = 0
@@ -217,6 +218,7 @@ class Thermo:
             key = words[i]
             if key == "lost":
                 self.lostflag = choice(i, (IGNORE, WARN, ERROR))
+                self.lostflag_user = True
                 i += 2
             elif key == "norm":
                 self.normuserflag = True
@@ -344,15 +346,19 @@ class Thermo:
 
     # ---- values ------------------------------------------------------------------------------
     def lost_check(self):
+        """Thermo::lost_check: fewer atoms than at the last thermo line of this run.
+
+        LIGGGHTS 3.8 recounts its atoms at every exchange of atoms, so its message gives the
+        current count as the original one too ("original 2 current 2"); pyliggghts prints the same
+        words, and has said which atoms were lost, and when, as it lost them."""
         ntotal = int(self.sim.atoms.n)
         lost = ntotal < self.last_natoms
-        original = self.last_natoms
         self.last_natoms = ntotal
         if not lost or self.lostflag == IGNORE:
             return ntotal
         if self.lostflag == WARN and self.lostbefore:
             return ntotal
-        text = f"Lost atoms: original {original} current {ntotal}"
+        text = f"Lost atoms: original {ntotal} current {ntotal}"
         if self.lostflag == ERROR:
             raise SimulationError(text)
         self.sim.warning(text)
