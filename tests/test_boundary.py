@@ -1,0 +1,90 @@
+"""Boundaries: a shrink-wrapped box against Debian LIGGGHTS 3.8 (tests/data/shrink), meshes inside
+the shrink-wrapped box, and the refusal of periodic boundaries (LIGGGHTS' default)."""
+
+import io
+import re
+import shutil
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from conftest import DATA
+from output_support import new_sim
+from test_scene_collision import steps_of
+
+from pyliggghts import run_deck
+from pyliggghts.engine.domain import reset_box, set_initial_box
+from pyliggghts.errors import DeckError
+
+SHRINK = DATA / "shrink"
+
+
+def values(text):
+    """Thermo headers and lines, without the CPU column of style one (a time)."""
+    out = []
+    for line in text.splitlines():
+        if re.match(r"^ +Step ", line):
+            header = line.split()
+            out.append(header)
+        elif re.match(r"^ +\d+ +\d+ ", line):
+            words = line.split()
+            if "CPU" in header:
+                del words[header.index("CPU")]
+            out.append(words)
+    return out
+
+
+def test_shrink_wrapped_box_follows_the_atoms_as_liggghts(tmp_path, monkeypatch):
+    for f in ("in.shrink", "data.shrink"):
+        shutil.copy(SHRINK / f, tmp_path / f)
+    monkeypatch.chdir(tmp_path)
+    screen = io.StringIO()
+    run_deck(str(tmp_path / "in.shrink"), screen=screen)
+    ours, ref = values(screen.getvalue()), values((SHRINK / "screen_liggghts.txt").read_text())
+    assert len(ref) == 2 + 21 + 2  # two headers, 21 + 2 lines; xlo..zhi and vol at 15 digits
+    assert ours == ref
+    # the dump's box header (ss mm fs and the bounds) and the atoms
+    ours_dump = (tmp_path / "dump_shrink.txt").read_text().splitlines()
+    ref_dump = (SHRINK / "dump_liggghts.txt").read_text().splitlines()
+    boxes = [i for i, line in enumerate(ref_dump) if line.startswith("ITEM: BOX BOUNDS")]
+    assert ref_dump[boxes[0]] == "ITEM: BOX BOUNDS ss mm fs" and len(boxes) == 22
+    for i in boxes:
+        assert ours_dump[i:i + 4] == ref_dump[i:i + 4]
+    a, b = steps_of(tmp_path / "dump_shrink.txt"), steps_of(SHRINK / "dump_liggghts.txt")
+    assert sorted(a) == sorted(b)
+    for step in b:
+        np.testing.assert_allclose(a[step][:, :4], b[step][:, :4], rtol=0, atol=1e-10)
+    # only the fixed z side loses its atom
+    assert re.findall(r"Lost 1 atom at step \d+ \(outside a fixed boundary of the box\): id (\d+)",
+                      screen.getvalue()) == ["4"]
+
+
+def test_shrink_wrapped_box_holds_the_meshes():
+    sim = new_sim(boundary=("s", "m", "ss"))  # box (-0.01 -0.01 -0.05) to (0.11 0.11 0.1)
+    set_initial_box(sim)
+    small = 1e-4 * np.array([0.12, 0.12, 0.15])
+    np.testing.assert_allclose(sim.box[0], [-0.01 - small[0], -0.01, -0.05 - small[2]])
+    sim.atoms.add(x=np.array([[0.05, 0.05, 0.05]]), radius=np.array([0.001]), tag=np.array([1]))
+    nodes = np.array([[[0.0, 0.02, 0.07], [0.08, 0.03, 0.071], [0.04, 0.2, 0.072]]])
+    sim.meshes["wall"] = SimpleNamespace(nodes=nodes)
+    reset_box(sim)
+    lo, hi = sim.box
+    np.testing.assert_allclose(lo, [0.0 - small[0], -0.01, 0.05 - small[2]], rtol=0, atol=1e-15)
+    # y: the minimum bound below, the mesh's node above; z: the mesh's highest node
+    np.testing.assert_allclose(hi, [0.08 + small[0], 0.2 + small[1], 0.072 + small[2]], rtol=0, atol=1e-15)
+
+
+def test_a_deck_without_boundary_is_refused_at_its_first_run(run_text):
+    deck = ("atom_style sphere\nunits si\nregion b block 0 1 0 1 0 1 units box\ncreate_box 1 b\n"
+            "create_atoms 1 single 0.5 0.5 0.5\nfix i all nve/sphere\nrun 3\n")
+    with pytest.raises(DeckError) as info:
+        run_text(deck)
+    assert info.value.line == 7
+    assert info.value.message.startswith("Periodic boundaries are not supported by pyliggghts yet (periodic in "
+                                         "x y z; a deck without a boundary command is periodic in x y z")
+
+
+def test_periodic_boundary_command_is_refused(run_text):
+    with pytest.raises(DeckError) as info:
+        run_text("boundary f p f\n")
+    assert info.value.message == "Periodic boundaries (p) are not supported by pyliggghts yet"
