@@ -184,34 +184,10 @@ def console_main():
 
 
 def _load_numba():
-    """Import numba's array functions and its cffi typing with what no kernel needs out of sight,
-    and take numba's objects out of the garbage collector's rounds, when numba is not loaded yet.
+    """numba, loaded with what no kernel needs out of sight (numba_support says what and why)."""
+    from .numba_support import hide_optional_imports
 
-    numba imports SciPy, when it is installed, only to find BLAS for ``np.dot`` and
-    ``np.linalg`` inside compiled code (0.3 s of a run's start-up here), cffi with its C parser to
-    type cffi functions (25 ms and 1.5 MB before the first kernel loads), and PyYAML to read a
-    ``.numba_config.yaml`` (24 ms), which is only hidden where the folder has no such file.  No
-    kernel of the engine calls the first two, so the command line hides them for those imports;
-    all can be imported normally afterwards.
-
-    The objects numba made by then live as long as the process.  Frozen, they are no longer
-    traversed by each full collection of the start-up (two of 30-80 ms each while the deck's
-    kernels load, one of 17-39 ms instead).
-    """
-    if "numba" in sys.modules:
-        return
-    hidden = [name for name in ("scipy", "cffi") if name not in sys.modules]
-    if "yaml" not in sys.modules and not os.path.exists(".numba_config.yaml"):
-        hidden.append("yaml")
-    for name in hidden:
-        sys.modules[name] = None  # makes "import scipy" fail at once
-    try:
-        import numba.core.typing.cffi_utils  # noqa: F401
-        import numba.np.arraymath  # noqa: F401
-    finally:
-        for name in hidden:
-            del sys.modules[name]
-    gc.freeze()
+    hide_optional_imports()
 
 
 def _pin_mmap_threshold():

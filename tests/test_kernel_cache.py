@@ -5,6 +5,8 @@ import os
 import subprocess
 import sys
 
+import numba
+
 from pyliggghts.engine import kernel_cache
 
 
@@ -15,7 +17,7 @@ def test_a_changed_source_empties_the_cache_and_an_unchanged_one_keeps_it(tmp_pa
     cache = src / "__pycache__"
     cache.mkdir()
     monkeypatch.setattr(kernel_cache, "ENGINE", str(src))
-    monkeypatch.setattr(kernel_cache.config, "CACHE_DIR", "")
+    monkeypatch.setattr(numba.config, "CACHE_DIR", "")
     (cache / "kernel.f-1.py311.nbi").write_bytes(b"old")
     kernel_cache.refresh()
     assert not (cache / "kernel.f-1.py311.nbi").exists()
@@ -34,7 +36,7 @@ def test_a_changed_source_empties_the_cache_and_an_unchanged_one_keeps_it(tmp_pa
 def test_numba_cache_dir_folders_are_named_as_numba_names_them(tmp_path, monkeypatch):
     from numba.core.caching import UserProvidedCacheLocator
 
-    monkeypatch.setattr(kernel_cache.config, "CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
     expected = {str(tmp_path / UserProvidedCacheLocator.get_suitable_cache_subpath(d + "/f.py"))
                 for d in kernel_cache._kernel_dirs()}
     assert expected <= set(kernel_cache.cache_dirs())
@@ -43,7 +45,7 @@ def test_numba_cache_dir_folders_are_named_as_numba_names_them(tmp_path, monkeyp
 def test_a_fresh_numba_cache_dir_is_kept_by_the_second_run(tmp_path, monkeypatch):
     # first run: the folders numba will fill do not exist yet; the second run must keep what
     # the first one compiled into them
-    monkeypatch.setattr(kernel_cache.config, "CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "cache"))
     kernel_cache.refresh()
     folder = next(d for d in kernel_cache.cache_dirs() if d.startswith(str(tmp_path)))
     compiled = os.path.join(folder, "fastloop.advance-1.py311.nbi")

@@ -12,6 +12,7 @@ from datetime import datetime
 import numpy as np
 
 from ..errors import DeckError, SimulationError
+from ..numba_support import is_cached
 from ..styles.base import HOOKS
 from .fastloop import FastPlan, FastRunner
 from .domain import inside_box, lost_message, reset_box
@@ -158,12 +159,9 @@ def announce_compilation(sim):
     if _compile_checked:
         return
     _compile_checked = True
-    import glob
+    from . import fastloop
 
-    base = os.environ.get("NUMBA_CACHE_DIR")
-    pattern = (os.path.join(base, "**", "fastloop.advance-*.nbi") if base else
-               os.path.join(os.path.dirname(__file__), "__pycache__", "fastloop.advance-*.nbi"))
-    if not glob.glob(pattern, recursive=True):
+    if not is_cached(fastloop.__file__, "advance"):
         sim.message("pyliggghts: compiling the engine's kernels (first run after installing; cached afterwards)")
 
 
