@@ -105,6 +105,7 @@ def test_error_through_the_command_line(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "pyliggghts", "-in", deck.name, "-log", "none"], cwd=tmp_path,
                           capture_output=True, text=True)
     assert proc.returncode == 1
-    assert proc.stderr.strip().splitlines()[-1] == "ERROR: Lost atoms: original 3 current 3 (in.lost:26)"  # the run line
+    # the run command's line
+    assert proc.stderr.strip().splitlines()[-1] == "ERROR: Lost atoms: original 3 current 3 (in.lost:26)"
     assert "Traceback" not in proc.stderr
     assert "WARNING: Lost 1 atom at step 1000 (outside a fixed boundary of the box): id 3" in proc.stdout

@@ -13,6 +13,7 @@ The kernel takes outward normals (centre -> contact point), so the tests pass -n
 import math
 
 import numpy as np
+import oracles
 import pytest
 
 from pyliggghts.engine import multicontact as mc
@@ -45,7 +46,7 @@ def kernel(points, n_in, forces, radius, y, nu, gamma=1.125, ratio=None, mpr=1.0
     m = len(points)
     offsets = np.array([0, m], dtype=np.int64)
     ratio = np.zeros(m) if ratio is None else np.asarray(ratio, float)
-    return mc.multicontact_delta(offsets, points, -np.asarray(n_in, float), np.asarray(forces, float),
+    return oracles.multicontact_delta(offsets, points, -np.asarray(n_in, float), np.asarray(forces, float),
                                  np.array([radius]), np.array([y]), np.array([nu]), gamma, ratio, mpr)
 
 
@@ -130,7 +131,7 @@ def test_random_particles_match_the_formula():
         pts.extend(p)
         n_in.extend(n)
         forces.extend(f)
-    got = mc.multicontact_delta(offsets, np.array(pts), -np.array(n_in), np.array(forces), radius, youngs,
+    got = oracles.multicontact_delta(offsets, np.array(pts), -np.array(n_in), np.array(forces), radius, youngs,
                                 poisson, GAMMA, np.zeros(len(pts)), 1.0)
     np.testing.assert_allclose(got, expect, rtol=1e-10, atol=1e-18)
     # a particle with a single contact feels nothing
@@ -221,7 +222,7 @@ def test_max_penetration_ratio_cutoff():
     got = kernel(pts, n_in, forces, R, Y, nu, ratio=[1.5, 2.0, 0.0], mpr=1.0)
     np.testing.assert_array_equal(got, full)
     offsets = np.array([0, 3], dtype=np.int64)
-    no_ratio = mc.multicontact_delta(offsets, np.array(pts), -np.array(n_in), np.array(forces),
+    no_ratio = oracles.multicontact_delta(offsets, np.array(pts), -np.array(n_in), np.array(forces),
                                      np.array([R]), np.array([Y]), np.array([nu]), GAMMA, np.zeros(0), 1.0)
     np.testing.assert_array_equal(no_ratio, full)
     # mpr = 0: the base law everywhere, non-touching partners included
@@ -237,7 +238,7 @@ def test_each_particle_uses_its_own_material_and_contacts():
     n_out = -np.array([c[1] for c in contacts] * 2)
     forces = np.array([3.0, 1.0, 3.0, 1.0])
     offsets = np.array([0, 2, 4], dtype=np.int64)
-    got = mc.multicontact_delta(offsets, pts, n_out, forces, np.array([R, R]), np.array([Y, 4 * Y]),
+    got = oracles.multicontact_delta(offsets, pts, n_out, forces, np.array([R, R]), np.array([Y, 4 * Y]),
                                 np.array([0.3, 0.1]), GAMMA, np.zeros(4), 1.0)
     alone0 = kernel(pts[:2], -n_out[:2], forces[:2], R, Y, 0.3)
     alone1 = kernel(pts[2:], -n_out[2:], forces[2:], R, 4 * Y, 0.1)
@@ -247,7 +248,7 @@ def test_each_particle_uses_its_own_material_and_contacts():
 def test_surface_normals():
     offsets = np.array([0, 3], dtype=np.int64)
     cpos = np.array([[0.0, 0.0, 0.5 * R], [1e-9, 0.0, 0.0], [0.0, 0.0, 0.0]])
-    n = mc.surface_normals(offsets, cpos, np.array([R]))
+    n = oracles.surface_normals(offsets, cpos, np.array([R]))
     np.testing.assert_allclose(n[0], [0.0, 0.0, 1.0], rtol=1e-15)
     # below 1e-6 r_i the length is floored, so the normal is shorter than one
     np.testing.assert_allclose(n[1], [1e-9 / (1e-6 * R), 0.0, 0.0], rtol=1e-12)
@@ -277,7 +278,7 @@ def test_pair_surface_positions():
 
 def test_csr_from_owners_is_stable():
     owner = np.array([2, 0, 2, 1, 0])
-    offsets, order = mc.csr_from_owners(owner, 4)
+    offsets, order = oracles.csr_from_owners(owner, 4)
     np.testing.assert_array_equal(offsets, [0, 2, 3, 5, 5])
     np.testing.assert_array_equal(order, [1, 4, 3, 0, 2])
 
@@ -294,29 +295,29 @@ def test_shared_rows_kernel():
     cpos = np.vstack([pts, pts[:1]])
     normal = np.vstack([n_out, n_out[:1]])
     fn = np.concatenate([forces, [5.0]])
-    plain = mc.multicontact_delta(offsets, cpos, normal, fn.copy(), *args)
+    plain = oracles.multicontact_delta(offsets, cpos, normal, fn.copy(), *args)
     fn_rows = fn.copy()
-    rows = mc.multicontact_delta_rows(offsets, np.arange(4), cpos, normal, fn_rows, *args)
+    rows = oracles.multicontact_delta_rows(offsets, np.arange(4), cpos, normal, fn_rows, *args)
     np.testing.assert_array_equal(rows, plain)
     # the loads are replaced by the corrections, a lone contact's by 0
     np.testing.assert_array_equal(fn_rows, np.concatenate([plain[:3], [0.0]]))
     # now particle 1's contact shares row 0 (written by particle 0 before it): it reads particle
     # 0's correction as its load and leaves its own 0 there
     fn_rows = fn[:3].copy()
-    got = mc.multicontact_delta_rows(offsets, np.array([0, 1, 2, 0]), pts, n_out, fn_rows, *args)
+    got = oracles.multicontact_delta_rows(offsets, np.array([0, 1, 2, 0]), pts, n_out, fn_rows, *args)
     np.testing.assert_array_equal(got[:3], plain[:3])
     assert got[3] == 0.0 and fn_rows[0] == 0.0
 
 
 def test_primitive_wall_rows_and_last_writers():
     capacity = np.array([False, True, False, False, True, False])
-    row, nrow = mc.primitive_wall_rows(capacity)
+    row, nrow = oracles.primitive_wall_rows(capacity)
     # atoms without a row of their own use the next one's; the last ones the extra row
     np.testing.assert_array_equal(row, [0, 0, 1, 1, 1, 2])
     assert nrow == 3
     writes = np.array([True, True, True, False, False, True])
-    np.testing.assert_array_equal(mc.last_writers(row, writes, nrow), [1, 2, 5])
-    row, nrow = mc.primitive_wall_rows(np.zeros(0, dtype=bool))
+    np.testing.assert_array_equal(oracles.last_writers(row, writes, nrow), [1, 2, 5])
+    row, nrow = oracles.primitive_wall_rows(np.zeros(0, dtype=bool))
     assert row.shape == (0,) and nrow == 1
 
 
@@ -337,7 +338,7 @@ def test_sparse_sums_equal_the_reference_loop(nu, chunks):
     youngs = np.full(len(counts), 5e6)
     poisson = np.full(len(counts), nu)
     ratio = rng.normal(size=m)
-    want = mc.multicontact_delta(offsets, cpos, normal, fn, radius, youngs, poisson, 1.125, ratio, 1.0)
+    want = oracles.multicontact_delta(offsets, cpos, normal, fn, radius, youngs, poisson, 1.125, ratio, 1.0)
     got = mc.multicontact_delta_sparse(offsets, cpos, normal, fn, radius, youngs, poisson, 1.125, ratio, 1.0, chunks)
     assert np.count_nonzero(want) > m // 2
     assert np.array_equal(got, want)

@@ -12,9 +12,8 @@ import subprocess
 from pathlib import Path
 
 import numpy as np
+import oracles
 import pytest
-
-from pyliggghts.engine import multicontact as mc
 
 DATA = Path(__file__).parent / "data" / "multicontact"
 GAMMA = 1.125
@@ -75,9 +74,9 @@ def stack_forces(symmetric_reff=False):
             s_ac, s_ca = pair_points(l_ac, r0_ac, r1_ac)
             s_cd, s_dc = pair_points(l_cd, r0_cd, r1_cd)
             cpos = np.array([s_ac, [0.0, 0.0, -za], s_ca, s_cd, s_dc])
-            normal = mc.surface_normals(offsets, cpos, radius)
+            normal = oracles.surface_normals(offsets, cpos, radius)
             fn = np.array([f_ac, f_w, f_ac, f_cd, f_cd])
-            delta = mc.multicontact_delta(offsets, cpos, normal, fn, radius, np.full(3, y), np.full(3, nu),
+            delta = oracles.multicontact_delta(offsets, cpos, normal, fn, radius, np.full(3, y), np.full(3, nu),
                                           GAMMA, np.zeros(0), 1.0)
         d_ac, d_aw, d_ca, d_cd, d_dc = delta
         # pair forces: both corrected radii in the overlap; in the effective radius the first
@@ -122,7 +121,7 @@ def wall_scene(name, order, moving_with_partner):
     # wall rows: only B was within r + skin/2 of the wall at the last rebuild
     capacity = np.zeros(n, dtype=bool)
     capacity[idx["B"]] = True
-    wall_row, nrow = mc.primitive_wall_rows(capacity)
+    wall_row, nrow = oracles.primitive_wall_rows(capacity)
     writes = np.zeros(n, dtype=bool)
     writes[idx["A"]] = writes[idx["B"]] = True  # A's left-over record is not empty
     f_pair, d_bw = 0.0, 0.0
@@ -130,7 +129,7 @@ def wall_scene(name, order, moving_with_partner):
         f_wall_b = hertz(y_eff, r + d_bw, r + d_bw - z_b)
         records = {idx["B"]: (np.array([0.0, 0.0, -z_b]), f_wall_b),
                    idx["A"]: (np.array([0.0, 0.0, -r]), 0.0)}
-        last = mc.last_writers(wall_row, writes, nrow)
+        last = oracles.last_writers(wall_row, writes, nrow)
         # data rows: 0 = pair on the owner's side, 1 = pair on the partner's side, 2.. = wall rows
         # the lower sphere comes first in atom order in all four scenes, so it owns the pair
         owner, partner = idx[top_of], idx["P"]
@@ -152,8 +151,8 @@ def wall_scene(name, order, moving_with_partner):
         offsets = np.zeros(n + 1, dtype=np.int64)
         offsets[1:] = np.cumsum([len(lists[i]) for i in range(n)])
         row = np.array([m for i in range(n) for m in lists[i]], dtype=np.int64)
-        normal = mc.surface_normals(np.array([0, 2 + nrow]), cpos, np.array([r]))
-        delta = mc.multicontact_delta_rows(offsets, row, cpos, normal, fn, np.full(n, r), np.full(n, y),
+        normal = oracles.surface_normals(np.array([0, 2 + nrow]), cpos, np.array([r]))
+        delta = oracles.multicontact_delta_rows(offsets, row, cpos, normal, fn, np.full(n, r), np.full(n, y),
                                            np.full(n, nu), GAMMA, np.zeros(0), 1.0)
         d_top = delta[offsets[idx[top_of]]]  # the pair comes first in each list
         # B's wall correction is what its row holds after the sums

@@ -14,8 +14,8 @@ import numpy as np
 from ..errors import DeckError, SimulationError
 from ..numba_support import is_cached
 from ..styles.base import HOOKS
-from .fastloop import FastPlan, FastRunner
 from .domain import inside_box, lost_message, reset_box
+from .fastloop import FastPlan, FastRunner
 from .neighbor import max_displacement_exceeds, outside_fixed_box
 
 # periodic dimensions are refused before a run (domain.check_boundaries): every side can lose atoms
