@@ -20,6 +20,21 @@ from pyliggghts.engine.multicontact import (
 )
 
 
+@njit(cache=True)
+def correction_active(overlap_ratio, mpr):
+    """Whether the correction of a contact applies (``max_penetration_ratio``).
+
+    mpr >= 1 is the standard model (always, exactly LIGGGHTS 3.8); mpr <= 0 is the base law
+    (never); in between, while the contact's base overlap / r_i is below mpr (a partner that does
+    not touch has a negative ratio, so it keeps its correction).
+    """
+    if mpr >= 1.0:
+        return True
+    if mpr <= 0.0:
+        return False
+    return overlap_ratio < mpr
+
+
 @njit(cache=True, inline="always")
 def _pair_terms(cpos, normal, p, q, c2, c3, keep_c3):
     """The displacement between contacts p < q of one particle, both ways: (ok, at p from a load

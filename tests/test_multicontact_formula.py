@@ -228,8 +228,8 @@ def test_max_penetration_ratio_cutoff():
     # mpr = 0: the base law everywhere, non-touching partners included
     got = kernel(pts, n_in, forces, R, Y, nu, ratio=[-0.5, -0.1, -1.0], mpr=0.0)
     np.testing.assert_array_equal(got, [0.0, 0.0, 0.0])
-    assert mc.correction_active(0.05, 0.1) and not mc.correction_active(0.1, 0.1)
-    assert mc.correction_active(5.0, 1.0) and not mc.correction_active(-1.0, 0.0)
+    assert oracles.correction_active(0.05, 0.1) and not oracles.correction_active(0.1, 0.1)
+    assert oracles.correction_active(5.0, 1.0) and not oracles.correction_active(-1.0, 0.0)
 
 
 def test_each_particle_uses_its_own_material_and_contacts():

@@ -44,21 +44,6 @@ def force_epsilon(youngs_i, radius_i):
     return youngs_i * radius_i * radius_i * FORCE_EPS_FACTOR
 
 
-@njit(cache=True)
-def correction_active(overlap_ratio, mpr):
-    """Whether the correction of a contact applies (``max_penetration_ratio``).
-
-    mpr >= 1 is the standard model (always, exactly LIGGGHTS 3.8); mpr <= 0 is the base law
-    (never); in between, while the contact's base overlap / r_i is below mpr (a partner that does
-    not touch has a negative ratio, so it keeps its correction).
-    """
-    if mpr >= 1.0:
-        return True
-    if mpr <= 0.0:
-        return False
-    return overlap_ratio < mpr
-
-
 @njit(cache=True, inline="always")
 def _receiver_terms(wx, wy, wz, rnx, rny, rnz, snx, sny, snz):
     """For w from a source to a receiver: |w|^2, 1/|w|, n_receiver.n_source, A and B (see below)."""
