@@ -144,8 +144,6 @@ def run(ctx, cmd):
         else:
             raise cmd.error("Illegal run command")
     sim = ctx.sim
-    if sim.box is not None:
-        check_boundaries(sim)
     if nsteps < 0 and not upto:
         raise cmd.error("Invalid run command N value")
     if upto and nsteps < sim.ntimestep:
@@ -161,6 +159,8 @@ def run(ctx, cmd):
             raise cmd.error("Invalid run command start/stop value")
         if stop < end:
             raise cmd.error("Run command stop value is before end of run")
+    if sim.box is not None:  # after the run command's own checks, which LIGGGHTS makes too
+        check_boundaries(sim)
     # while the run lasts (its every-commands included), ramp() and the other time-dependent
     # formulas measure the step against start/stop, or against each part's own first/last step
     sim.running, sim.run_start_step, sim.run_stop_step = True, start, stop
