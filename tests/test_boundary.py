@@ -4,6 +4,7 @@ the shrink-wrapped box, and the refusal of periodic boundaries (LIGGGHTS' defaul
 import io
 import re
 import shutil
+import subprocess
 from types import SimpleNamespace
 
 import numpy as np
@@ -88,3 +89,22 @@ def test_periodic_boundary_command_is_refused(run_text):
     with pytest.raises(DeckError) as info:
         run_text("boundary f p f\n")
     assert info.value.message == "Periodic boundaries (p) are not supported by pyliggghts yet"
+
+
+@pytest.mark.liggghts
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")
+def test_shrink_wrapped_box_against_liggghts_run_now(tmp_path, monkeypatch):
+    """Both engines on the deck, here and now (the committed outputs stand in where LIGGGHTS is absent)."""
+    for name in ("liggghts", "pyliggghts"):
+        (tmp_path / name).mkdir()
+        for f in ("in.shrink", "data.shrink"):
+            shutil.copy(SHRINK / f, tmp_path / name / f)
+    done = subprocess.run(["liggghts", "-in", "in.shrink", "-log", "none", "-echo", "none"], cwd=tmp_path / "liggghts",
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0
+    monkeypatch.chdir(tmp_path / "pyliggghts")
+    screen = io.StringIO()
+    run_deck("in.shrink", screen=screen)
+    assert values(screen.getvalue()) == values(done.stdout)
+    assert (tmp_path / "pyliggghts" / "dump_shrink.txt").read_text() == \
+        (tmp_path / "liggghts" / "dump_shrink.txt").read_text()

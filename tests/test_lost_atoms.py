@@ -109,3 +109,27 @@ def test_error_through_the_command_line(tmp_path):
     assert proc.stderr.strip().splitlines()[-1] == "ERROR: Lost atoms: original 3 current 3 (in.lost:26)"
     assert "Traceback" not in proc.stderr
     assert "WARNING: Lost 1 atom at step 1000 (outside a fixed boundary of the box): id 3" in proc.stdout
+
+
+@pytest.mark.liggghts
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")
+@pytest.mark.parametrize("modify", [None, "error"])
+def test_against_liggghts_run_now(tmp_path, monkeypatch, modify):
+    """Both engines on the deck, here and now (the committed outputs stand in where LIGGGHTS is absent)."""
+    theirs_dir = tmp_path / "liggghts"
+    theirs_dir.mkdir()
+    deck = deck_with(theirs_dir, modify)
+    done = subprocess.run(["liggghts", "-in", deck.name, "-log", "none", "-echo", "none"], cwd=theirs_dir,
+                          capture_output=True, text=True, errors="replace", timeout=600)
+    ours_dir = tmp_path / "pyliggghts"
+    ours_dir.mkdir()
+    if modify == "error":
+        with pytest.raises(DeckError) as info:
+            run_here(ours_dir, monkeypatch, modify)
+        (theirs,) = [line.rsplit(" (", 1)[0] for line in done.stdout.splitlines() if line.startswith("ERROR:")]
+        assert theirs == f"ERROR: {info.value.message}"
+    else:
+        assert done.returncode == 0
+        screen = run_here(ours_dir, monkeypatch, modify)
+        assert thermo_rows(screen) == thermo_rows(done.stdout)
+    assert_same_trajectory(ours_dir / "dump_lost.txt", theirs_dir / "dump_lost.txt")

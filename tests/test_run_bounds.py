@@ -4,6 +4,7 @@ run command's start/stop keywords, and LIGGGHTS' error when those formulas are u
 import io
 import re
 import shutil
+import subprocess
 
 import pytest
 from conftest import DATA
@@ -57,3 +58,19 @@ def test_start_stop_errors_are_liggghts(run_text, line, message):
     with pytest.raises(DeckError) as info:
         run_text(deck)
     assert info.value.message == message
+
+
+@pytest.mark.liggghts
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")
+def test_time_functions_against_liggghts_run_now(tmp_path, monkeypatch):
+    """Both engines on the deck, here and now (the committed screen stands in where LIGGGHTS is absent)."""
+    theirs = tmp_path / "liggghts"
+    theirs.mkdir()
+    for f in RUN_BOUNDS.iterdir():
+        shutil.copy(f, theirs / f.name)
+    done = subprocess.run(["liggghts", "-in", "in.ramp", "-log", "none", "-echo", "none"], cwd=theirs,
+                          capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0
+    ours = tmp_path / "pyliggghts"
+    ours.mkdir()
+    assert printed_values(run_copy(ours, monkeypatch)) == printed_values(done.stdout)
