@@ -108,3 +108,22 @@ def test_shrink_wrapped_box_against_liggghts_run_now(tmp_path, monkeypatch):
     assert values(screen.getvalue()) == values(done.stdout)
     assert (tmp_path / "pyliggghts" / "dump_shrink.txt").read_text() == \
         (tmp_path / "liggghts" / "dump_shrink.txt").read_text()
+
+
+@pytest.mark.parametrize("words, message", [
+    ("f pf f", "Both sides of boundary must be periodic"),  # Debian LIGGGHTS 3.8's messages
+    ("f x f", "Illegal boundary command"),
+    ("f f", "Illegal boundary command"),
+])
+def test_boundary_words_as_liggghts_reads_them(run_text, words, message):
+    with pytest.raises(DeckError) as info:
+        run_text(f"boundary {words}\n")
+    assert info.value.message == message
+
+
+def test_two_letters_are_read_per_dimension(run_text):
+    # LIGGGHTS accepts "fsx" (it reads two letters) and any pair of f, s, m
+    interp = run_text("boundary fsx sm f\nregion b block 0 1 0 1 0 1 units box\ncreate_box 1 b\n")
+    assert interp.sim.boundary == ("fs", "sm", "f")
+    np.testing.assert_allclose(interp.sim.box[1], [1.0001, 1.0, 1.0])  # an m side starts at its minimum
+    np.testing.assert_allclose(interp.sim.box[0], [0.0, -0.0001, 0.0])

@@ -64,12 +64,17 @@ def boundary(ctx, cmd):
         raise cmd.error("Illegal boundary command")
     flags = []
     for word in cmd.args:
-        if word not in ("p", "f", "s", "m", "fs", "fm", "sf", "mf", "ss", "mm", "ff"):
+        # Domain::set_boundary reads the first letter for the lower side and the second (or the
+        # first again) for the upper one; further letters are not read
+        lo_side, hi_side = word[0], word[1] if len(word) > 1 else word[0]
+        if lo_side not in "pfsm" or hi_side not in "pfsm":
             raise cmd.error("Illegal boundary command")
-        if "p" in word:
+        if (lo_side == "p") != (hi_side == "p"):
+            raise cmd.error("Both sides of boundary must be periodic")
+        if lo_side == "p":
             raise cmd.error("Periodic boundaries (p) are not supported by pyliggghts yet")
         # s and m sides follow the atoms (engine/domain.py); atoms are lost only through f sides
-        flags.append(word)
+        flags.append(lo_side + hi_side if lo_side != hi_side else lo_side)
     sim.boundary = tuple(flags)
 
 

@@ -27,7 +27,7 @@ def sides(sim):
     out = []
     for spec in sim.boundary:
         spec = str(spec)
-        out.append((spec[0], spec[-1]))
+        out.append((spec[0], spec[1] if len(spec) > 1 else spec[0]))
     return out
 
 
