@@ -8,6 +8,7 @@ The engine relies on more of numba than its public ``@njit``:
   ``NUMBA_CACHE_DIR`` named by ``UserProvidedCacheLocator``) and its index/data file names
   (``<module>.<function>-<line>.pyXY.nbi`` / ``.nbc``);
 * the threading layers' order of preference (``numba.config.THREADING_LAYER_PRIORITY``);
+* the class of numba's warnings about experimental features, silenced where the engine uses one;
 * what numba imports on its way in (SciPy, cffi, PyYAML), hidden from that import by the
   command line.
 
@@ -116,6 +117,16 @@ def prefer_openmp():
     from numba import config
 
     config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
+
+
+def quiet_experimental_feature_warnings():
+    """numba warns at every compilation that meets an experimental feature (a tuple of function
+    pointers, for one); the engine uses such features knowingly, on a pinned numba."""
+    import warnings
+
+    from numba.core.errors import NumbaExperimentalFeatureWarning
+
+    warnings.filterwarnings("ignore", category=NumbaExperimentalFeatureWarning)
 
 
 # ---- the cache's layout ---------------------------------------------------------------------------

@@ -56,3 +56,14 @@ def test_is_cached_reads_numbas_index_file_names(tmp_path, monkeypatch):
     (tmp_path / "__pycache__" / "loop.advance-12.py311.nbi").write_bytes(b"")
     assert numba_support.is_cached(str(module), "advance")
     assert not numba_support.is_cached(str(module), "adv")
+
+
+def test_experimental_feature_warnings_are_silenced(recwarn):
+    import warnings
+
+    from numba.core.errors import NumbaExperimentalFeatureWarning
+
+    with warnings.catch_warnings():
+        numba_support.quiet_experimental_feature_warnings()
+        warnings.warn("first-class function types are experimental", NumbaExperimentalFeatureWarning, stacklevel=1)
+    assert not [w for w in recwarn if issubclass(w.category, NumbaExperimentalFeatureWarning)]
