@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from ..engine.domain import set_initial_box
 from ..registry import command, unknown_style_message
 
 UNITS_DT = {"lj": 0.005, "real": 1.0, "metal": 0.001, "si": 1.0e-8, "cgs": 1.0e-8, "electron": 0.001,
@@ -63,14 +64,17 @@ def boundary(ctx, cmd):
         raise cmd.error("Illegal boundary command")
     flags = []
     for word in cmd.args:
-        if word not in ("p", "f", "s", "m", "fs", "fm", "sf", "mf", "ss", "mm", "ff"):
+        # Domain::set_boundary reads the first letter for the lower side and the second (or the
+        # first again) for the upper one; further letters are not read
+        lo_side, hi_side = word[0], word[1] if len(word) > 1 else word[0]
+        if lo_side not in "pfsm" or hi_side not in "pfsm":
             raise cmd.error("Illegal boundary command")
-        if "p" in word:
+        if (lo_side == "p") != (hi_side == "p"):
+            raise cmd.error("Both sides of boundary must be periodic")
+        if lo_side == "p":
             raise cmd.error("Periodic boundaries (p) are not supported by pyliggghts yet")
-        if "s" in word or "m" in word:
-            # shrink-wrapping changes only the box bounds; atoms are never lost through them
-            pass
-        flags.append(word)
+        # s and m sides follow the atoms (engine/domain.py); atoms are lost only through f sides
+        flags.append(lo_side + hi_side if lo_side != hi_side else lo_side)
     sim.boundary = tuple(flags)
 
 
@@ -169,3 +173,4 @@ def create_box(ctx, cmd):
     sim.box = (reg[:, 0].copy(), reg[:, 1].copy())
     ctx.message(f"Created orthogonal box = ({reg[0, 0]:g} {reg[1, 0]:g} {reg[2, 0]:g}) to "
                 f"({reg[0, 1]:g} {reg[1, 1]:g} {reg[2, 1]:g})")
+    set_initial_box(sim)  # printed before, as LIGGGHTS prints it

@@ -22,11 +22,10 @@ moving one mesh's nodes by one step and adding its velocity to the nodes' (the f
 mesh in a step finds them zeroed).
 """
 
-import warnings
-
 import numpy as np
 from numba import njit, types
-from numba.core.errors import NumbaExperimentalFeatureWarning
+
+from ..numba_support import quiet_experimental_feature_warnings
 
 _F2 = types.float64[:, ::1]
 _F1 = types.float64[::1]
@@ -89,10 +88,6 @@ def run_atom_kernel(kernel, atoms, dt, ip, fp):
            np.ascontiguousarray(ip, dtype=np.int64), np.ascontiguousarray(fp, dtype=np.float64))
 
 
-def silence_function_pointer_warning():
-    """numba marks the tuple of function pointers as an experimental feature at every compilation
-    that meets it; the loop depends on it knowingly (numba is pinned)."""
-    warnings.filterwarnings("ignore", category=NumbaExperimentalFeatureWarning)
-
-
-silence_function_pointer_warning()
+# numba marks the tuple of function pointers as an experimental feature at every compilation that
+# meets it; the loop depends on it knowingly (numba is pinned)
+quiet_experimental_feature_warnings()
