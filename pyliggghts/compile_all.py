@@ -129,10 +129,15 @@ def _write_inputs(folder):
     (folder / "post").mkdir(exist_ok=True)
 
 
+running = False  # while compile_all runs its decks (their first run must not start it again)
+
+
 def compile_all():
     """Run every deck of ``DECKS`` through both steps, silently, in a scratch folder."""
+    global running
     from . import run_deck
 
+    running = True
     saved = os.environ.get("PYLIGGGHTS_PYTHON_LOOP")
     here = os.getcwd()
     try:
@@ -148,6 +153,7 @@ def compile_all():
                     os.environ["PYLIGGGHTS_PYTHON_LOOP"] = python_step
                     run_deck(str(folder / f"in.{name}"), screen=False, log="none")
     finally:
+        running = False
         os.chdir(here)
         if saved is None:
             os.environ.pop("PYLIGGGHTS_PYTHON_LOOP", None)

@@ -9,16 +9,14 @@ a minute or more, and a silent minute looks like a hang.
   rewritten line when standard error is a terminal, else a line every ``EVERY`` seconds.
 * After the run that compiled: the count and the time.
 
-The counts come from numba's own compile events (``numba.core.event``): one per kernel
+The counts come from numba's own compile events (``numba_support.listen_to_compilations``): one per kernel
 compiled, none for a kernel loaded from the cache.  The log gets the first and last lines.
 """
 
-import glob
-import os
 import sys
 import time
 
-from numba.core import event
+from . import numba_support
 
 EVERY = 15.0  # seconds between progress lines when standard error is not a terminal
 ESTIMATE = ("every kernel of every style, once for all decks: about three minutes of CPU on a 2-core "
@@ -27,15 +25,12 @@ ESTIMATE = ("every kernel of every style, once for all decks: about three minute
 
 def _time_loop_cached():
     """Whether numba's cache holds the compiled time loop (what a first run lacks)."""
-    from .engine import verlet
+    from .engine import fastloop
 
-    base = os.environ.get("NUMBA_CACHE_DIR")
-    pattern = (os.path.join(base, "**", "fastloop.advance-*.nbi") if base else
-               os.path.join(os.path.dirname(verlet.__file__), "__pycache__", "fastloop.advance-*.nbi"))
-    return bool(glob.glob(pattern, recursive=True))
+    return numba_support.is_cached(fastloop.__file__, "advance")
 
 
-class _Progress(event.Listener):
+class _Progress:
     """A numba event listener counting the kernels compiled."""
 
     def __init__(self, stream=None):
@@ -45,20 +40,14 @@ class _Progress(event.Listener):
         self.first = None
         self.last_line = 0.0
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
-        event.register("numba:compile", self)
+        self._stop = numba_support.listen_to_compilations(self.started, self.ended)
 
     @property
     def stream(self):
         return sys.stderr if self._stream is None else self._stream
 
     def close(self):
-        event.unregister("numba:compile", self)
-
-    def on_start(self, ev):
-        self.started(ev)
-
-    def on_end(self, ev):
-        self.ended(ev)
+        self._stop()
 
     def started(self, ev):
         if self.first is None:
@@ -116,9 +105,10 @@ def before_run(ctx):
         if ctx is not None:
             ctx.write(text + "\n", screen=False)
         # every kernel of every style now, so that no later deck compiles again
-        from .compile_all import compile_all
+        from . import compile_all
 
-        compile_all()
+        if not compile_all.running:
+            compile_all.compile_all()
     # this module says it now, on standard error: the engine's own notice (to the deck's screen) would repeat it
     verlet._compile_checked = True
 

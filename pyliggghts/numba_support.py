@@ -161,6 +161,24 @@ def is_cached(module_file, function):
     return any(glob.glob(os.path.join(folder, f"{stem}.{function}-*.nbi")) for folder in cache_folders(source_dir))
 
 
+def listen_to_compilations(started, ended):
+    """Call ``started(event)`` and ``ended(event)`` around every compilation numba makes (its
+    ``numba:compile`` events: one per kernel compiled, none for one loaded from the cache); returns
+    the function that stops listening."""
+    from numba.core import event
+
+    class Listener(event.Listener):
+        def on_start(self, ev):
+            started(ev)
+
+        def on_end(self, ev):
+            ended(ev)
+
+    listener = Listener()
+    event.register("numba:compile", listener)
+    return lambda: event.unregister("numba:compile", listener)
+
+
 # ---- a process that compiles compiles everything it uses ------------------------------------------
 #
 # A cached kernel compiled in a process that took one of its callees from the cache crashes when it

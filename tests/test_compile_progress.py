@@ -44,7 +44,7 @@ def test_a_first_run_says_so_on_stderr_with_the_screen_off(tmp_path, monkeypatch
     finally:
         compile_progress._progress.close()
     err = capsys.readouterr().err
-    notice = "pyliggghts: compiling the engine's kernels (first run after installing: about a minute"
+    notice = "pyliggghts: compiling the engine's kernels (first run after installing: every kernel of every style"
     assert err.startswith(notice)
     assert err.count("compiling the engine's kernels") == 1  # the engine's own notice is not repeated
     assert "compiling the engine's kernels (first run" not in capsys.readouterr().out
