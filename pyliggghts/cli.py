@@ -1,7 +1,7 @@
 """``pyliggghts``: the command line of ``liggghts``, flag for flag.
 
     pyliggghts -in in.deck [-var NAME VALUE ...] [-log FILE|none] [-echo none|screen|log|both]
-               [-screen FILE|none] [-h]
+               [-screen FILE|none] [-progress none|auto|always] [-h]
     pyliggghts --list-styles
 
 Without ``-in`` the deck is read from standard input.  ``-suffix``, ``-partition``, ``-nocite``,
@@ -13,7 +13,7 @@ import gc
 import os
 import sys
 
-from . import __version__
+from . import __version__, signal_handling
 from .errors import DeckError
 
 HELP = f"""\
@@ -27,6 +27,8 @@ Options (the same as liggghts'):
   -log FILE|none, -l              log file (default log.liggghts)
   -echo none|screen|log|both, -e  echo deck lines (default: log)
   -screen FILE|none, -sc          screen output to FILE, or nowhere
+  -progress none|auto|always      steps/s and estimated end of long runs on standard error
+                                  (auto: when it is a terminal; never in the log)
   -h, -help                       this help
   -suffix X, -sf X                accepted, ignored (no accelerated styles)
   -partition ..., -p              accepted, ignored (one partition only)
@@ -57,6 +59,7 @@ class Options:
         self.log = "log.liggghts"
         self.echo = None
         self.screen = None  # None = stdout
+        self.progress = "auto"
         self.help = False
         self.list_styles = False
         self.version = False
@@ -80,6 +83,11 @@ def parse_args(argv):
         elif flag == "-h":
             opts.help = True
             i += 1
+        elif flag == "-progress":
+            if i + 1 >= n or argv[i + 1] not in ("none", "auto", "always"):
+                raise DeckError("Illegal -progress command-line argument: none, auto or always expected")
+            opts.progress = argv[i + 1]
+            i += 2
         elif flag in ("-in", "-log", "-screen", "-echo"):
             if i + 1 >= n:
                 raise bad
@@ -235,9 +243,21 @@ def _pin_mmap_threshold():
 
 
 def run(opts):
+    """Run the deck with SIGINT/SIGTERM caught: they end the run after the current step."""
+    signal_handling.install()
+    try:
+        status = _run(opts)
+        stopped = signal_handling.exit_status()
+        return stopped if stopped and status == 0 else status
+    finally:
+        signal_handling.restore()
+
+
+def _run(opts):
     _pin_mmap_threshold()
     _load_numba()
     from .deck.interpreter import BANNER, Interpreter
+    from .io.progress import Progress
 
     interp = None
     screen = None
@@ -245,6 +265,7 @@ def run(opts):
         screen = _open_screen(opts)
         log = None if opts.log == "none" else opts.log
         interp = Interpreter(screen=screen, log=log)
+        interp.progress = Progress(opts.progress)
         if opts.echo is not None:
             interp.echo_screen = opts.echo in ("screen", "both")
             interp.echo_log = opts.echo in ("log", "both")

@@ -5,6 +5,7 @@ import os
 
 import numpy as np
 
+from ..deck import numbers
 from ..errors import DeckError
 from ..registry import command
 
@@ -173,20 +174,14 @@ def create_atoms(ctx, cmd):
         raise cmd.error("Create_atoms command before simulation box is defined")
     if len(w) < 2:
         raise cmd.error("Illegal create_atoms command")
-    try:
-        atype = int(w[0])
-    except ValueError:
-        raise cmd.error("Expected integer parameter in input script or data file") from None
+    atype = numbers.inumeric(w[0])
     if atype <= 0 or atype > sim.ntypes:
         raise cmd.error("Invalid atom type in create_atoms command")
     if w[1] != "single":
         raise cmd.error(f"create_atoms style {w[1]} is not supported by pyliggghts (single only)")
     if len(w) < 5:
         raise cmd.error("Illegal create_atoms command")
-    try:
-        pos = np.array([float(v) for v in w[2:5]])
-    except ValueError:
-        raise cmd.error("Expected floating point parameter in input script or data file") from None
+    pos = np.array([numbers.numeric(v) for v in w[2:5]])
     rest = w[5:]
     if rest and not (len(rest) == 2 and rest[0] == "units" and rest[1] == "box"):
         raise cmd.error("Illegal create_atoms command")

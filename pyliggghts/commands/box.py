@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from ..deck import numbers
 from ..registry import command
 
 UNITS_DT = {"lj": 0.005, "real": 1.0, "metal": 0.001, "si": 1.0e-8, "cgs": 1.0e-8, "electron": 0.001,
@@ -129,11 +130,7 @@ def region(ctx, cmd):
         raise cmd.error("Illegal region command")
     vals = []
     for word in w[2:8]:
-        try:
-            vals.append(float(word))
-        except ValueError:
-            raise cmd.error(f"Expected floating point parameter instead of '{word}' in input script or "
-                            "data file") from None
+        vals.append(numbers.numeric(word))
     rest = w[8:]
     i = 0
     while i < len(rest):
@@ -155,11 +152,7 @@ def create_box(ctx, cmd):
         raise cmd.error("Illegal create_box command")
     if sim.box is not None:
         raise cmd.error("Cannot create_box after simulation box is defined")
-    try:
-        ntypes = int(cmd.args[0])
-    except ValueError:
-        raise cmd.error(f"Expected integer parameter instead of '{cmd.args[0]}' in input script or "
-                        "data file") from None
+    ntypes = numbers.inumeric(cmd.args[0])
     if ntypes <= 0:
         raise cmd.error("Illegal create_box command")
     reg = sim.regions.get(cmd.args[1])

@@ -1,26 +1,30 @@
 """Commands that set up and drive the time integration: neighbor, neigh_modify, timestep, run,
 reset_timestep, fix, unfix."""
 
+import re
+
+from ..deck import numbers
 from ..engine.verlet import run as verlet_run
 from ..registry import command, lookup_style
 
 
 def _float(cmd, word):
-    try:
-        return float(word)
-    except ValueError:
-        raise cmd.error(f"Expected floating point parameter instead of '{word}' in input script or "
-                        "data file") from None
+    return numbers.numeric(word)
 
 
 def _int(cmd, word):
-    try:
-        value = float(word)
-    except ValueError:
-        value = None
-    if value is None or value != int(value):
-        raise cmd.error(f"Expected integer parameter instead of '{word}' in input script or data file")
-    return int(value)
+    return numbers.inumeric(word)
+
+
+def _steps(cmd, word):
+    """A step count: LIGGGHTS reads it with ``atoll`` (``run 2000.5`` runs 2000 steps); a word that
+    is no number at all is refused rather than read as 0."""
+    if not re.fullmatch(r"[0-9eE.+\-]*\r?", word) or not re.match(r"\s*[+-]?\d", word):
+        raise cmd.error(numbers.INT_MESSAGE)
+    value = numbers.atoi(word)
+    if abs(value) > numbers.BIGINT_MAX:
+        raise cmd.error(f"Integer parameter {word} is out of range")
+    return value
 
 
 @command("neighbor")
@@ -92,7 +96,7 @@ def timestep(ctx, cmd):
 def reset_timestep(ctx, cmd):
     if len(cmd.args) != 1:
         raise cmd.error("Illegal reset_timestep command")
-    step = _int(cmd, cmd.args[0])
+    step = _steps(cmd, cmd.args[0])
     if step < 0:
         raise cmd.error("Timestep must be >= 0")
     ctx.sim.ntimestep = step
@@ -103,7 +107,7 @@ def run(ctx, cmd):
     w = cmd.args
     if not w:
         raise cmd.error("Illegal run command")
-    nsteps = _int(cmd, w[0])
+    nsteps = _steps(cmd, w[0])
     upto, pre, post, every, commands = False, True, True, None, ()
     i = 1
     while i < len(w):
@@ -114,7 +118,7 @@ def run(ctx, cmd):
         elif key in ("start", "stop"):
             if i + 1 >= len(w):
                 raise cmd.error("Illegal run command")
-            _int(cmd, w[i + 1])
+            _steps(cmd, w[i + 1])
             ctx.warning(f"run {key} is ignored by pyliggghts (ramp-style formulas use the run's own bounds)")
             i += 2
         elif key in ("pre", "post"):
@@ -138,8 +142,10 @@ def run(ctx, cmd):
             break
         else:
             raise cmd.error("Illegal run command")
-    if nsteps < 0 and not upto:
+    if not upto and not 0 <= nsteps <= numbers.INT_MAX:
         raise cmd.error("Invalid run command N value")
+    if upto and not 0 <= nsteps - ctx.sim.ntimestep <= numbers.INT_MAX:
+        raise cmd.error("Invalid run command upto value")
     verlet_run(ctx.sim, nsteps, upto=upto, pre=pre, post=post, every=every, commands=commands, ctx=ctx)
 
 

@@ -19,7 +19,7 @@ The interpreter is the ``ctx`` every command handler receives:
 
 import sys
 
-from .. import registry
+from .. import registry, signal_handling
 from ..errors import DeckError
 from .command import Command
 from .expression import Evaluator
@@ -68,6 +68,7 @@ class Interpreter:
         self.current_line = 0
         self.current_text = ""
         self.done = False
+        self.progress = None  # a pyliggghts.io.progress.Progress, set by the command line
         registry.load_all()
 
     # ---- output ---------------------------------------------------------------------------
@@ -95,6 +96,8 @@ class Interpreter:
     def write(self, text, screen=True, log=True):
         """Write ``text`` (newline included by the caller) to screen and/or log."""
         if screen and self.screen:
+            if self.progress is not None:
+                self.progress.clear()  # the progress line shares the terminal
             self.screen.write(text)
         if log and self.logfile is not None:
             self.logfile.write(text)
@@ -156,6 +159,11 @@ class Interpreter:
                     continue
                 text, lineno = got
                 self.execute_line(text, source.name, lineno)
+                if signal_handling.requested() is not None:
+                    # LIGGGHTS reads no further after a SIGINT/SIGTERM
+                    if signal_handling.announce(self.message):
+                        self.message(f"Deck stopped by {signal_handling.name()} after {source.name}:{lineno}")
+                    self.done = True
         except Quit:
             self.done = True
 
@@ -192,7 +200,10 @@ class Interpreter:
     def dispatch(self, cmd, text=None):
         handler = registry.COMMANDS.get(cmd.name)
         if handler is None:
-            raise DeckError(f"Unknown command: {text if text is not None else cmd.name}", cmd.file, cmd.line)
+            text = text if text is not None else cmd.name
+            if "\n" in text:  # a triple-quoted line: its first line names it
+                text = text.split("\n", 1)[0] + " ..."
+            raise DeckError(f"Unknown command: {text}", cmd.file, cmd.line)
         try:
             handler(self, cmd)
         except DeckError as err:

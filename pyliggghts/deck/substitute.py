@@ -17,6 +17,9 @@ def format_immediate(value, fmt=None):
         return "%.20g" % value  # noqa: UP031 -- C printf semantics
     if not _FORMAT.fullmatch(fmt):
         raise DeckError("Incorrect conversion in format string")
+    if any(int(n) > 4096 for n in re.findall(r"\d+", fmt)):
+        # C would print a field of that many characters; Python refuses or runs out of memory
+        raise DeckError(f"Format {fmt}: width and precision above 4096 are not supported")
     return fmt % value  # noqa: UP031 -- C printf semantics
 
 

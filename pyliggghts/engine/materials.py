@@ -18,6 +18,9 @@ def require(sim, name, caller):
 
 def youngs_modulus(sim, ntypes, caller):
     Y = require(sim, "youngsModulus", caller).per_type(ntypes, caller)
+    if np.any(Y[1:] <= 0.0):
+        # LIGGGHTS lets 0 through with soft_particles and then divides by it
+        raise DeckError("youngsModulus > 0 required")
     if sim.units == "si" and not sim.soft_particles and np.any(Y[1:] < 5e6):
         raise DeckError("youngsModulus >= 5e6 required for SI units (use command 'soft_particles yes' to override)")
     if sim.units == "si" and not sim.hard_particles and np.any(Y[1:] > 1e9):

@@ -11,10 +11,12 @@ from datetime import datetime
 
 import numpy as np
 
+from .. import signal_handling
 from ..errors import DeckError, SimulationError
 from ..styles.base import HOOKS
 from .fastloop import FastPlan, FastRunner
 from .neighbor import max_displacement_exceeds, outside_fixed_box
+from .run_monitor import RunMonitor
 
 
 class Verlet:
@@ -135,9 +137,13 @@ def run(sim, nsteps, upto=False, pre=True, post=True, every=None, commands=(), c
     chunks = [nsteps] if not every else [every] * (nsteps // every) + ([nsteps % every] if nsteps % every else [])
     for chunk in chunks:
         run_chunk(sim, chunk)
+        if signal_handling.requested() is not None:
+            break  # no more chunks or commands after a SIGINT/SIGTERM
         if every and ctx is not None:
             for text in commands:
                 ctx.one(text)
+                if signal_handling.requested() is not None:
+                    break
 
 
 _compile_checked = False
@@ -173,19 +179,40 @@ def run_chunk(sim, nsteps):
     out.setup()
     t0 = time.perf_counter()
     plan = FastPlan(sim) if os.environ.get("PYLIGGGHTS_PYTHON_LOOP") != "1" else None
-    if plan is not None and plan.ok:
-        # dumps are formatted on a second thread while the compiled loop runs on
-        sim.start_writer()
-        try:
-            for _ in FastRunner(sim, integrator, plan).run(nsteps, out.next_output_step):
+    # between chunks: a SIGINT/SIGTERM ends the run after the current step; progress lines
+    monitor = RunMonitor(sim, nsteps)
+    try:
+        if plan is not None and plan.ok:
+            # dumps are formatted on a second thread while the compiled loop runs on
+            sim.start_writer()
+            try:
+                for _ in FastRunner(sim, integrator, plan).run(nsteps, monitor.pace(out.next_output_step)):
+                    out.maybe_write()
+                    if monitor.after_chunk():
+                        break
+            finally:
+                sim.stop_writer()
+        else:
+            check = sim.stability_check
+            for _ in range(nsteps):
+                integrator.step()
+                check(integrator)
                 out.maybe_write()
-        finally:
-            sim.stop_writer()
-    else:
-        check = sim.stability_check
-        for _ in range(nsteps):
-            integrator.step()
-            check(integrator)
-            out.maybe_write()
+                if monitor.after_chunk():
+                    break
+    finally:
+        monitor.end()
     loop = time.perf_counter() - t0
-    out.finish(loop, nsteps, integrator)
+    if monitor.stopped:
+        stopped_by_signal(sim, out)
+    out.finish(loop, sim.ntimestep - sim.firststep, integrator)
+    if monitor.stopped:
+        sim.message(f"Run stopped by {signal_handling.name()} at the end of step {sim.ntimestep} "
+                    f"(it was to run from step {sim.firststep} to {monitor.last})")
+
+
+def stopped_by_signal(sim, out):
+    """The run ends here: LIGGGHTS' message and the thermo line of this step."""
+    signal_handling.announce(sim.message)
+    sim.laststep = sim.ntimestep
+    out.stop()

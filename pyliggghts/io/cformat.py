@@ -16,6 +16,8 @@ loop runs, so the loop waits at most one chunk (a fraction of a millisecond) whe
 import itertools
 import re
 
+from ..deck import numbers
+from ..errors import DeckError
 from .writer import pause_point
 
 # conversion specification: flags, width, precision, length modifier, conversion
@@ -36,6 +38,28 @@ def to_python(fmt):
         return "%" + flags + (width or "") + (prec or "") + conv
 
     return _SPEC.sub(repl, fmt)
+
+
+MAX_FIELD = 4096  # widest field and longest precision pyliggghts prints
+
+
+def check_format(fmt, what="format"):
+    """Refuse a format that C's printf would turn into garbage (``%.nang``, a ``*`` width) or
+    into a field of gigabytes (``%.99999999999999999999g``): LIGGGHTS hands it to fprintf as it is."""
+    if "%" in _SPEC.sub("", fmt):
+        raise DeckError(f"Invalid {what} '{fmt}': not a C printf format")
+    for m in _SPEC.finditer(fmt):
+        flags, width, prec, _length, conv = m.groups()
+        sizes = [width or "0", (prec or ".")[1:] or "0"]
+        if "*" in sizes:
+            raise DeckError(f"Invalid {what} '{fmt}': '*' widths are not supported")
+        if any(int(size) > MAX_FIELD for size in sizes):
+            raise DeckError(f"Invalid {what} '{fmt}': width and precision above {MAX_FIELD} are not supported")
+        sample = {"s": "x", "c": 65}.get(conv, 1 if conv in "diouxX" else 1.0)
+        try:
+            to_python(m.group(0)) % (() if conv == "%" else (sample,))
+        except (ValueError, TypeError, OverflowError):
+            raise DeckError(f"Invalid {what} '{fmt}'") from None
 
 
 def conversions(fmt):
@@ -85,25 +109,20 @@ def format_rows(line_format, columns, nrows):
             yield fmt % values
 
 
-_ATOI = re.compile(r"\s*([+-]?\d*)")
-_ATOF = re.compile(r"\s*([+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?)")
 
 
 def inumeric(cmd, text):
-    """``force->inumeric``: only digits and signs are allowed, then C's ``atoi``."""
-    if not re.fullmatch(r"[0-9+-]*\r?", text):
-        raise cmd.error("Expected integer parameter in input script or data file")
-    digits = _ATOI.match(text).group(1)
+    """``force->inumeric`` (see :mod:`pyliggghts.deck.numbers`), located at ``cmd``."""
     try:
-        return int(digits)
-    except ValueError:
-        return 0
+        return numbers.inumeric(text)
+    except DeckError as err:
+        raise cmd.error(err.message) from None
 
 
 def numeric(cmd, text):
-    """``force->numeric``: digits, signs, '.', 'e', 'E' are allowed, then C's ``atof``."""
-    if not re.fullmatch(r"[0-9+\-.eE]*\r?", text):
-        raise cmd.error("Expected floating point parameter in input script or data file")
-    m = _ATOF.match(text)
-    return float(m.group(1)) if m else 0.0
+    """``force->numeric`` (see :mod:`pyliggghts.deck.numbers`), located at ``cmd``."""
+    try:
+        return numbers.numeric(text)
+    except DeckError as err:
+        raise cmd.error(err.message) from None
 

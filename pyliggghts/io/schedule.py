@@ -25,6 +25,7 @@ class OutputSchedule:
             dump.next_step = self._next_multiple(dump.every)
         self.thermo.emit_header()
         self.thermo.emit_line()
+        self.last_thermo = step
         every = self.thermo.every
         self.next_thermo = self._next_multiple(every) if every else sim.laststep
         self.next_thermo = min(self.next_thermo, sim.laststep)
@@ -49,10 +50,17 @@ class OutputSchedule:
                 dump.next_step += dump.every
         if step == self.next_thermo:
             self.thermo.emit_line()
+            self.last_thermo = step
             every = self.thermo.every
             self.next_thermo = min(step + every, sim.laststep) if every else sim.laststep
             if self.next_thermo == step:
                 self.next_thermo = -1
+
+    def stop(self):
+        """The run stops early (a signal): the thermo line of this step, unless it is written."""
+        if getattr(self, "last_thermo", None) != self.sim.ntimestep:
+            self.thermo.emit_line()
+            self.last_thermo = self.sim.ntimestep
 
     def next_output_step(self):
         """The next step at which a dump or a thermo line is due."""

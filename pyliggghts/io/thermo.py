@@ -25,7 +25,7 @@ from ..deck.command import Command
 from ..errors import SimulationError
 from ..styles.compute_erotate_sphere import rotational_energy
 from ..styles.compute_ke import kinetic_energy
-from .cformat import inumeric, to_python
+from .cformat import check_format, inumeric, to_python
 
 ONE = "step atoms ke cpu"
 IGNORE, WARN, ERROR = "ignore", "warn", "error"
@@ -232,6 +232,7 @@ class Thermo:
                 if i + 3 > n:
                     raise cmd.error("Illegal thermo_modify command")
                 what, fmt = words[i + 1], words[i + 2]
+                check_format(fmt, "thermo_modify format")
                 if what == "int":
                     if "d" not in fmt:
                         raise cmd.error("Thermo_modify int format does not contain d character")

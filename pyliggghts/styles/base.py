@@ -15,6 +15,8 @@ hook, only the fixes that override it, in the order the fixes were defined (LIGG
 ``scalar()``/``vector(i)`` (i is 1-based) answer ``f_ID`` / ``f_ID[i]`` references.
 """
 
+from ..deck import numbers
+
 HOOKS = (
     "setup_pre_force",
     "setup",
@@ -52,18 +54,10 @@ class Fix:
         return self.cmd.error(f"Fix {self.style_name} (id {self.id}): {text}")
 
     def number(self, word):
-        try:
-            return float(word)
-        except ValueError:
-            raise self.cmd.error(f"Expected floating point parameter instead of '{word}' in input "
-                                 "script or data file") from None
+        return numbers.numeric(word)
 
     def integer(self, word):
-        try:
-            return int(word)
-        except ValueError:
-            raise self.cmd.error(f"Expected integer parameter instead of '{word}' in input script or "
-                                 "data file") from None
+        return numbers.inumeric(word)
 
     def arg_number(self, words, i):
         if i >= len(words):

@@ -24,7 +24,7 @@ import os
 
 import numpy as np
 
-from ..io.cformat import inumeric, numeric
+from ..io.cformat import check_format, inumeric, numeric
 
 IMGMAX = 512  # LIGGGHTS' image flag offset (32-bit image ints)
 
@@ -263,6 +263,8 @@ class Dump:
         """LIGGGHTS 3.8 takes one string, the format of a whole line (``none`` resets it)."""
         if i + 2 > len(words):
             raise cmd.error("Illegal dump_modify command")
+        if words[i + 1] != "none":
+            check_format(words[i + 1], "dump_modify format")
         self.format_user = None if words[i + 1] == "none" else words[i + 1]
         return 2
 

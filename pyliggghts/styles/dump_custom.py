@@ -13,7 +13,7 @@ A file name ending in ``.bin`` gives LIGGGHTS' binary layout, ``.gz`` a gzipped 
 
 import numpy as np
 
-from ..io.cformat import format_rows, inumeric, to_python, typed_column
+from ..io.cformat import check_format, format_rows, inumeric, to_python, typed_column
 from ..io.cformat_compiled import is_default, write_rows
 from ..registry import style
 from .dump_base import AtomDump, boundary_string, box_bounds
@@ -56,6 +56,7 @@ class DumpCustom(AtomDump):
         if what in ("line", "float", "int") or (what.isdigit() and n >= 3):
             if n < 3:
                 raise cmd.error("Illegal dump_modify command")
+            check_format(words[i + 2], "dump_modify format")
             if what == "line":
                 self.format_user = words[i + 2]
             elif what == "float":
@@ -68,6 +69,7 @@ class DumpCustom(AtomDump):
                     raise cmd.error("Illegal dump_modify command")
                 self.format_column[col - 1] = words[i + 2]
             return 3
+        check_format(what, "dump_modify format")
         self.format_user = what
         return 2
 

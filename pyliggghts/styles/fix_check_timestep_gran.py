@@ -21,6 +21,7 @@ import math
 
 import numpy as np
 
+from ..deck import numbers
 from ..errors import DeckError
 from ..registry import style
 from .base import Fix
@@ -81,17 +82,10 @@ class FixCheckTimestepGran(Fix):
         return self.cmd.error(f"Fix {self.style_name} (id {self.id}): {text}")
 
     def _int(self, word):
-        # LIGGGHTS reads these with atoi/atof: a leading number, the rest ignored
-        try:
-            return int(float(word))
-        except ValueError:
-            raise self.cmd.error("Expected integer parameter in input script or data file") from None
+        return numbers.inumeric(word)
 
     def _float(self, word):
-        try:
-            return float(word)
-        except ValueError:
-            raise self.cmd.error("Expected floating point parameter in input script or data file") from None
+        return numbers.numeric(word)
 
     # ---- run -------------------------------------------------------------------------------------
     def init(self):

@@ -13,8 +13,8 @@ the same surface model on every ``fix wall/gran``, Young's modulus and Poisson's
 are ``pyliggghts.engine.multicontact``.
 """
 
-import re
 
+from ..deck import numbers
 from ..engine import materials
 from ..engine.multicontact_lists import MulticontactLists
 from ..errors import DeckError
@@ -23,17 +23,12 @@ from .base import Fix
 
 DEFAULT_GAMMA = 1.125
 
-# what LIGGGHTS' numeric() accepts in a word, and what atof() then reads of it
-_NUMERIC_CHARS = re.compile(r"[0-9eE.+\-]+\r?")
-_ATOF_PREFIX = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
-
-
 def numeric(word, cmd):
     """A floating point parameter the way LIGGGHTS reads one (force->numeric)."""
-    if not _NUMERIC_CHARS.fullmatch(word):
-        raise cmd.error("Expected floating point parameter in input script or data file")
-    found = _ATOF_PREFIX.match(word)
-    return float(found.group(0)) if found else 0.0
+    try:
+        return numbers.numeric(word)
+    except DeckError as err:
+        raise cmd.error(err.message) from None
 
 
 @style("fix", "multicontact/halfspace")

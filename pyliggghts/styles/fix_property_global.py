@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from ..deck import numbers
 from ..registry import style
 from .base import Fix
 
@@ -56,11 +57,7 @@ class FixPropertyGlobal(Fix):
         return self.cmd.error(f"Fix {self.style_name} (id {self.id}): {text}")
 
     def _number(self, word):
-        try:
-            return float(word)
-        except ValueError:
-            raise self.cmd.error(f"Expected floating point parameter instead of '{word}' in input "
-                                 "script or data file") from None
+        return numbers.numeric(word)
 
     def per_type(self, ntypes, caller):
         """Values for atom types 1..ntypes as an array indexed by type (index 0 unused)."""
