@@ -32,9 +32,9 @@ class FixPropertyGlobal(Fix):
         self.data_style = STYLES[kind]
         words = self.args[2:]
         if self.data_style == "matrix":
-            ncols = self._number(words[0])
+            ncols = numbers.inumeric(words[0])  # LIGGGHTS reads the count with inumeric
             words = words[1:]
-            if ncols <= 0 or int(ncols) != ncols:
+            if ncols <= 0:
                 raise self.fix_error("the number of columns must be a positive integer")
             self.ncols = int(ncols)
         values = [self._number(w) for w in words]
