@@ -7,9 +7,8 @@ import sys
 from collections import Counter
 from pathlib import Path
 
-import pytest
-
 import deck_fuzzer as fz
+import pytest
 
 FUZZ = Path(__file__).parent / "data" / "fuzz"
 
