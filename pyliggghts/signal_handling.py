@@ -36,7 +36,7 @@ def announce(ctx_message):
     if _requested is None or _reported:
         return False
     _reported = True
-    ctx_message(f"\n{name()} caught - quitting on first occasion.")
+    ctx_message("\nSIGINT/SIGTERM caught - quitting on first occasion.")
     return True
 
 

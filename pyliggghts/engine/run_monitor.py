@@ -36,7 +36,8 @@ class RunMonitor:
         return next_stop
 
     def after_chunk(self):
-        """Called at the end of each chunk (or Python step): True when the run must stop here."""
+        """Called at the end of each chunk (or Python step), before its outputs: True when the run
+        must stop here (LIGGGHTS' message is then printed, before this step's thermo line)."""
         step = self.sim.ntimestep
         now = time.perf_counter()
         steps, seconds = step - self.step_mark, now - self.t_mark
@@ -50,6 +51,7 @@ class RunMonitor:
             self.progress.update(step, self.first, self.last, now - self.t0, self.rate)
         if signal_handling.requested() is not None and step < self.last:
             self.stopped = True
+            signal_handling.announce(self.sim.message)
         return self.stopped
 
     def end(self):

@@ -187,8 +187,9 @@ def run_chunk(sim, nsteps):
             sim.start_writer()
             try:
                 for _ in FastRunner(sim, integrator, plan).run(nsteps, monitor.pace(out.next_output_step)):
+                    stop = monitor.after_chunk()
                     out.maybe_write()
-                    if monitor.after_chunk():
+                    if stop:
                         break
             finally:
                 sim.stop_writer()
@@ -197,8 +198,9 @@ def run_chunk(sim, nsteps):
             for _ in range(nsteps):
                 integrator.step()
                 check(integrator)
+                stop = monitor.after_chunk()
                 out.maybe_write()
-                if monitor.after_chunk():
+                if stop:
                     break
     finally:
         monitor.end()
@@ -212,7 +214,7 @@ def run_chunk(sim, nsteps):
 
 
 def stopped_by_signal(sim, out):
-    """The run ends here: LIGGGHTS' message and the thermo line of this step."""
-    signal_handling.announce(sim.message)
+    """The run ends here, with the thermo line of this step (after LIGGGHTS' message, which
+    ``RunMonitor.after_chunk`` printed before this step's outputs)."""
     sim.laststep = sim.ntimestep
     out.stop()
