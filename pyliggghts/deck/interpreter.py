@@ -17,6 +17,7 @@ The interpreter is the ``ctx`` every command handler receives:
 * ``ctx.current_file``, ``ctx.current_line``  where the executing command came from
 """
 
+import os
 import sys
 
 from .. import registry, signal_handling
@@ -224,6 +225,24 @@ class Interpreter:
 
 def run_deck(path, variables=None, log="none", screen=None, echo=None, sim=None):
     """See :func:`pyliggghts.run_deck`."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise DeckError(f"run_deck takes the path of a deck, not {type(path).__name__} "
+                        "(a deck's text goes to run_deck_text)")
+    path = os.fspath(path)
+    if "\n" in path or not os.path.isfile(path):
+        hint = " (a deck's text goes to run_deck_text)" if "\n" in path else ""
+        raise DeckError(f"Cannot open input script {path.splitlines()[0] if path else path}{hint}")
+    return _run(lambda interp: interp.run_file(path), variables, log, screen, echo, sim)
+
+
+def run_deck_text(text, variables=None, log="none", screen=None, echo=None, sim=None, name="<string>"):
+    """See :func:`pyliggghts.run_deck_text`."""
+    if not isinstance(text, str):
+        raise DeckError(f"run_deck_text takes a deck's text as str, not {type(text).__name__}")
+    return _run(lambda interp: interp.run_text(text, name), variables, log, screen, echo, sim)
+
+
+def _run(read, variables, log, screen, echo, sim):
     interp = Interpreter(sim=sim, screen=screen, log=None if log == "none" else log)
     try:
         if echo is not None:
@@ -231,11 +250,16 @@ def run_deck(path, variables=None, log="none", screen=None, echo=None, sim=None)
                 raise DeckError("Illegal echo command")
             interp.echo_screen = echo in ("screen", "both")
             interp.echo_log = echo in ("log", "both")
+        if not isinstance(variables or {}, dict):
+            raise DeckError("variables must be a dict of {name: value or [values]}")
         for name, values in (variables or {}).items():
             if isinstance(values, (str, int, float)):
                 values = [values]
+            if not isinstance(name, str) or not isinstance(values, (list, tuple)) or not all(
+                    isinstance(v, (str, int, float)) for v in values):
+                raise DeckError(f"Variable {name!r}: a value or a list of values expected")
             interp.variables.set_index(name, [str(v) for v in values])
-        interp.run_file(str(path))
+        read(interp)
     finally:
         interp.close()
     return interp
