@@ -37,7 +37,7 @@ print		"not reached"
 """
 
 
-def start(tmp_path, engine):
+def start(tmp_path, engine, stderr=subprocess.PIPE):
     shutil.copy(EXAMPLES / "collision" / "data.collision", tmp_path)
     (tmp_path / "post").mkdir()
     (tmp_path / "in.long").write_text(DECK)
@@ -45,7 +45,7 @@ def start(tmp_path, engine):
     cmd = [*engine, "-in", "in.long", "-log", "log.long"]
     if engine[0] == "liggghts" and shutil.which("stdbuf"):
         cmd = ["stdbuf", "-o0", *cmd]
-    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=stderr, text=True, env=env)
     seen = []
     # wait for two thermo lines of the long run: it is then running steps, compiled kernels loaded
     for line in proc.stdout:
