@@ -50,6 +50,12 @@ def parse_data_file(path, cmd):
                     header[key] = [float(v) for v in vals]
                 except ValueError:
                     raise cmd.error(f"Invalid header line in data file: {lines[i].strip()}") from None
+                # counts are whole numbers, bounds finite ones (LIGGGHTS reads them with sscanf and
+                # goes on with whatever it got)
+                counts = not key.endswith(("hi", "xz yz"))
+                if not vals or not all(map(math.isfinite, header[key])) or (
+                        counts and any(v < 0 or v != int(v) for v in header[key])):
+                    raise cmd.error(f"Invalid header line in data file: {lines[i].strip()}")
                 break
         else:
             raise DeckError(f"Unknown identifier in data file: {text}")
@@ -106,6 +112,22 @@ def _table(lines, name):
         raise DeckError(f"Incorrect {what} format in data file") from None
 
 
+def _outside(x, lo, hi, boundary):
+    """Which atoms no part of the box holds: '' when all are inside, else a description."""
+    finite = np.all(np.isfinite(x), axis=1)
+    inside = finite.copy()
+    for d in range(3):
+        if boundary[d] == "f":
+            inside &= (x[:, d] >= lo[d]) & (x[:, d] < hi[d])
+    if inside.all():
+        return ""
+    n_bad = int((~finite).sum())
+    n_out = int((~inside).sum()) - n_bad
+    parts = ([f"{n_bad} atoms with a non-finite coordinate"] if n_bad else []) + (
+        [f"{n_out} atoms outside the fixed boundaries of the box"] if n_out else [])
+    return ", ".join(parts)
+
+
 @command("read_data")
 def read_data(ctx, cmd):
     sim = ctx.sim
@@ -124,6 +146,8 @@ def read_data(ctx, cmd):
         raise cmd.error("Atom types must start from 1 for granular simulations")
     lo = np.array([header.get(k, [-0.5, 0.5])[0] for k in ("xlo xhi", "ylo yhi", "zlo zhi")])
     hi = np.array([header.get(k, [-0.5, 0.5])[1] for k in ("xlo xhi", "ylo yhi", "zlo zhi")])
+    if np.any(lo >= hi):
+        raise DeckError("Box bounds are invalid")
     sim.box = (lo, hi)
     sim.ntypes = ntypes
     ctx.message(f"  orthogonal box = ({lo[0]:g} {lo[1]:g} {lo[2]:g}) to ({hi[0]:g} {hi[1]:g} {hi[2]:g})")
@@ -134,16 +158,26 @@ def read_data(ctx, cmd):
     if arr is not None and len(arr):
         if arr.shape[1] not in (7, 10):
             raise DeckError("Incorrect atom format in data file")
+        if not np.all(np.isfinite(arr[:, 0])) or np.any(arr[:, 0] != np.round(arr[:, 0])) or np.any(arr[:, 0] < 1):
+            raise DeckError("Invalid atom ID in Atoms section of data file")
+        if not np.all(np.isfinite(arr[:, 1])) or np.any(arr[:, 1] != np.round(arr[:, 1])):
+            raise DeckError("Invalid atom type in Atoms section of data file")
         tag = arr[:, 0].astype(np.int64)
         atype = arr[:, 1].astype(np.int32)
         if np.any(atype < 1) or np.any(atype > ntypes):
             raise DeckError("Invalid atom type in Atoms section of data file")
         radius = 0.5 * arr[:, 2]
-        if np.any(radius < 0.0):
+        # NaN compares false: LIGGGHTS lets a NaN radius or density through into the run
+        if not np.all(radius >= 0.0) or not np.all(np.isfinite(radius)):
             raise DeckError("Invalid radius in Atoms section of data file")
         density = arr[:, 3]
-        if np.any(density <= 0.0):
+        if not np.all(density > 0.0) or not np.all(np.isfinite(density)):
             raise DeckError("Invalid density in Atoms section of data file")
+        unassigned = _outside(arr[:, 4:7], lo, hi, sim.boundary)
+        if unassigned:
+            # LIGGGHTS gives each atom to the process whose part of the box holds it; an atom with
+            # a non-finite coordinate or outside a fixed boundary belongs to none
+            raise DeckError(f"Did not assign all atoms correctly: {unassigned}")
         image = arr[:, 7:10].astype(np.int32) if arr.shape[1] == 10 else np.zeros((len(arr), 3), dtype=np.int32)
         sim.atoms.add(x=arr[:, 4:7], tag=tag, type=atype, radius=radius, density=density,
                       rmass=sphere_mass(radius, density), mask=np.ones(len(arr), dtype=np.int64),
@@ -155,6 +189,11 @@ def read_data(ctx, cmd):
             raise DeckError("Incorrect velocity format in data file")
         tag = sim.atoms.tag[: sim.atoms.n]
         by_tag = np.argsort(tag, kind="stable")
+        if not np.all(np.isfinite(vel[:, 1:])):
+            bad = int(vel[np.argmin(np.all(np.isfinite(vel[:, 1:]), axis=1)), 0])
+            raise DeckError(f"Non-finite velocity in Velocities section of data file (atom {bad})")
+        if not np.all(np.isfinite(vel[:, 0])) or np.any(vel[:, 0] != np.round(vel[:, 0])):
+            raise DeckError("Invalid atom ID in Velocities section of data file")
         ids = vel[:, 0].astype(np.int64)
         at = np.minimum(np.searchsorted(tag[by_tag], ids), max(len(tag) - 1, 0))
         if len(tag) == 0 or np.any(tag[by_tag[at]] != ids):
