@@ -1,7 +1,8 @@
 """Bad data files are refused like LIGGGHTS refuses them, and where LIGGGHTS runs on with NaN
 (a NaN radius, density or velocity) or with what sscanf made of a count, pyliggghts refuses too.
 
-Each file in tests/data/bad_files is the collision example's data file with one fault."""
+Each data.* file in tests/data/bad_files is the collision example's data file with one fault;
+each *.stl a two-triangle plane with one fault, read by in.mesh (one sphere above the plane)."""
 
 import shutil
 import subprocess
@@ -47,7 +48,8 @@ def deck(tmp_path, fault):
 
 
 def test_every_fault_file_has_a_case():
-    assert sorted(p.name[5:] for p in BAD.glob("data.*")) == sorted(CASES)
+    assert sorted(p.name[5:] for p in BAD.glob("data.*") if p.name != "data.one_sphere") == sorted(CASES)
+    assert sorted(p.stem for p in BAD.glob("*.stl")) == sorted(MESHES)
 
 
 @pytest.mark.parametrize("fault", sorted(CASES))
@@ -83,3 +85,61 @@ def test_liggghts_runs_on_with_nan(tmp_path, fault):
     run = subprocess.run(["liggghts", "-in", "in.bad", "-log", "none", "-echo", "none"], cwd=tmp_path,
                          capture_output=True, text=True, errors="replace", timeout=120)
     assert run.returncode == 0 and "Loop time of" in run.stdout
+
+
+# mesh fault -> (pyliggghts' message or None for a clean run, LIGGGHTS' as in CASES)
+LOST = "Please use 'boundary m m m' or scale/translate/rotate the mesh or change its dynamics"
+MESHES = {
+    "stl_nan": ("Mesh (id plane): 1 mesh elements have been lost / left the domain: element 2 has a vertex "
+                "that is not a finite number", "prefix"),
+    "stl_inf": ("Mesh (id plane): 1 mesh elements have been lost / left the domain: element 2 has a vertex "
+                "that is not a finite number", "prefix"),
+    "stl_outside": (f"Mesh (id plane): All 2 mesh elements have been lost / left the domain. {LOST}", "lost"),
+    "stl_partly_outside": (f"Mesh (id plane): 1 mesh elements have been lost / left the domain. {LOST}", "lost"),
+    # LIGGGHTS runs with the flat triangle, reads what it can of a truncated file, and fails on a
+    # binary file whose header starts with 'solid' (it takes it for an ASCII one)
+    "stl_degenerate": ("Mesh (id plane): 1 degenerate mesh elements (zero area), the first is element 2", None),
+    "stl_truncated": ("Cannot read STL file mesh.stl: could not convert string to float: 'vertex'", None),
+    "stl_binary_solid": (None, None),
+    "stl_binary_plain": (None, None),
+}
+
+
+def mesh_deck(tmp_path, fault):
+    shutil.copy(BAD / "in.mesh", tmp_path / "in.mesh")
+    shutil.copy(BAD / "data.one_sphere", tmp_path / "data.one_sphere")
+    shutil.copy(BAD / f"{fault}.stl", tmp_path / "mesh.stl")
+    return (BAD / "in.mesh").read_text().splitlines().index("fix\t\tplane all mesh/surface file mesh.stl type 1") + 1
+
+
+@pytest.mark.parametrize("fault", sorted(MESHES))
+def test_mesh_refused(tmp_path, fault):
+    line = mesh_deck(tmp_path, fault)
+    run = subprocess.run([sys.executable, "-m", "pyliggghts", "-in", "in.mesh", "-log", "none"], cwd=tmp_path,
+                         capture_output=True, text=True, errors="replace", timeout=900)
+    assert "Traceback" not in run.stderr and "Warning" not in run.stderr, run.stderr
+    message = MESHES[fault][0]
+    if message is None:
+        assert run.returncode == 0 and "Loop time of" in run.stdout, run.stderr
+        assert "containing 2 triangle(s)" in run.stdout
+    else:
+        assert run.returncode == 1
+        assert run.stderr.splitlines()[-1] == f"ERROR: {message} (in.mesh:{line})"
+
+
+@pytest.mark.liggghts
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")
+@pytest.mark.parametrize("fault", sorted(f for f, (_, how) in MESHES.items() if how))
+def test_liggghts_says_the_same_of_the_mesh(tmp_path, fault):
+    mesh_deck(tmp_path, fault)
+    cmd = ["liggghts", "-in", "in.mesh", "-log", "none", "-echo", "none"]
+    if shutil.which("stdbuf"):
+        cmd = ["stdbuf", "-o0", "-e0", *cmd]
+    run = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, errors="replace", timeout=120)
+    errors = [x for x in (run.stdout + run.stderr).splitlines() if x.startswith("ERROR")]
+    theirs = errors[0].split(": ", 1)[1].strip()  # LIGGGHTS' message goes on over several lines
+    ours, how = MESHES[fault]
+    if how == "prefix":
+        assert ours.startswith(theirs.rstrip(".") + ": ")
+    else:
+        assert ours.startswith(theirs + " ")

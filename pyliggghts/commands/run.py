@@ -3,8 +3,11 @@ reset_timestep, fix, unfix."""
 
 import re
 
+import numpy as np
+
 from ..deck import numbers
 from ..engine.verlet import run as verlet_run
+from ..errors import DeckError
 from ..registry import command, lookup_style
 
 
@@ -154,7 +157,30 @@ def fix(ctx, cmd):
     if len(cmd.args) < 3:
         raise cmd.error("Illegal fix command")
     cls = lookup_style("fix", cmd.args[2], cmd)
-    ctx.sim.add_fix(cls(ctx.sim, cmd))
+    made = cls(ctx.sim, cmd)
+    mesh_in_box(ctx.sim, getattr(made, "mesh", None))
+    ctx.sim.add_fix(made)
+
+
+def mesh_in_box(sim, mesh):
+    """LIGGGHTS keeps the mesh elements whose centre lies in the box (in each fixed dimension)
+    and stops when it had to drop some: a mesh outside the box is a deck error, not a wall that
+    silently is not there."""
+    if mesh is None or sim.box is None or not hasattr(mesh, "nodes"):
+        return
+    lo, hi = sim.box
+    center = mesh.nodes.mean(axis=1)
+    inside = np.ones(len(center), dtype=bool)
+    for d in range(3):
+        if sim.boundary[d] == "f":
+            inside &= (center[:, d] >= lo[d]) & (center[:, d] < hi[d])
+    lost = int((~inside).sum())
+    if lost == len(center) and lost:
+        raise DeckError(f"Mesh (id {mesh.id}): All {lost} mesh elements have been lost / left the domain. "
+                        "Please use 'boundary m m m' or scale/translate/rotate the mesh or change its dynamics")
+    if lost:
+        raise DeckError(f"Mesh (id {mesh.id}): {lost} mesh elements have been lost / left the domain. "
+                        "Please use 'boundary m m m' or scale/translate/rotate the mesh or change its dynamics")
 
 
 @command("unfix")

@@ -11,6 +11,8 @@ colinear.  That is what makes a sphere resting on the seam of a flat mesh feel o
 import numpy as np
 from numba import njit
 
+from ..errors import DeckError
+
 CURVATURE = 1.0 - 0.00001  # |n_a . n_b| above this: coplanar
 PRECISION = 1e-8  # barycentric tolerance of a face contact, relative to the bounding diameter
 
@@ -189,12 +191,29 @@ def _coplanar_pairs(flat_id, by_node, normal):
     return pairs
 
 
+def check_elements(mesh_id, nodes):
+    """Refuse elements no contact can be computed with, before any geometry is derived from them:
+    a vertex that is not a finite number (LIGGGHTS finds no processor for such an element and
+    reports it lost) and a triangle of zero area (LIGGGHTS divides by its edge lengths)."""
+    finite = np.all(np.isfinite(nodes), axis=(1, 2))
+    if not finite.all():
+        raise DeckError(f"Mesh (id {mesh_id}): {int((~finite).sum())} mesh elements have been lost / left the "
+                        f"domain: element {int(np.argmin(finite)) + 1} has a vertex that is not a finite number")
+    doubled = np.linalg.norm(np.cross(nodes[:, 1] - nodes[:, 0], nodes[:, 2] - nodes[:, 0]), axis=1)
+    size = np.max(np.linalg.norm(nodes - nodes[:, :1], axis=2), axis=1)
+    flat = doubled <= 1e-12 * np.maximum(size, np.finfo(float).tiny) ** 2
+    if flat.any():
+        raise DeckError(f"Mesh (id {mesh_id}): {int(flat.sum())} degenerate mesh elements (zero area), "
+                        f"the first is element {int(np.argmax(flat)) + 1}")
+
+
 class TriMesh:
     """A surface mesh: ``nodes`` (ntri, 3, 3) and everything derived from them."""
 
     def __init__(self, mesh_id, nodes):
         self.id = mesh_id
         self.nodes = np.ascontiguousarray(nodes, dtype=np.float64)
+        check_elements(mesh_id, self.nodes)
         ntri = len(self.nodes)
         self.tri_id = np.arange(ntri, dtype=np.int64)
         self.node_velocity = np.zeros_like(self.nodes)
