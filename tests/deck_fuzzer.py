@@ -8,6 +8,7 @@ a signal or a hang is a bug of pyliggghts.
 Mutants run through ``pyliggghts.cli.main`` inside worker processes (one process start per mutant
 would cost seconds of numba loading each); a worker that dies takes only its current mutant with
 it, which is then classed ``signal``, and one that stops answering is killed and classed ``hang``.
+Data files and meshes are damaged the same ways in one mutant of five.
 The worker runs every run command for at most ``MAX_STEPS`` steps and every deck for at most
 ``MAX_LINES`` executed lines, so that a mutant that asks for millions of steps, or a loop whose
 ``next`` was deleted (an endless deck in LIGGGHTS too), ends in a bounded time: those end as
@@ -176,17 +177,35 @@ MUTATIONS = [delete_line, duplicate_line, swap_lines, bad_number, bad_number, ba
              replace_token, unbalanced, truncate, long_line, binary_bytes]
 
 
+FILE_MUTATIONS = [delete_line, duplicate_line, swap_lines, bad_number, bad_number, truncate, binary_bytes]
+
+
+def input_files(folder):
+    """The data files and meshes of a seed folder (relative paths), which mutants may damage."""
+    root = REPO / folder
+    return sorted(str(p.relative_to(root)) for p in root.rglob("*")
+                  if p.is_file() and (p.suffix == ".stl" or p.name.startswith("data.") or p.suffix == ".data"))
+
+
 def mutant(seed, index, decks):
-    """Mutant ``index`` of the set ``seed``: (folder, deck name, bytes, [mutation names])."""
+    """Mutant ``index`` of the set ``seed``: (folder, deck name, bytes, [mutation names], {file: bytes}).
+
+    One mutant in five damages one of the deck's data files or meshes instead of the deck."""
     rng = random.Random(f"{seed}:{index}")
     folder, name, lines = rng.choice(decks)
+    files = input_files(folder)
+    if files and rng.random() < 0.2:
+        path = rng.choice(files)
+        file_lines = (REPO / folder / path).read_bytes().split(b"\n")
+        op = rng.choice(FILE_MUTATIONS)
+        return folder, name, b"\n".join(lines), [f"{op.__name__}({path})"], {path: b"\n".join(op(rng, file_lines))}
     lines = list(lines)
     names = []
     for _ in range(rng.choice([1, 1, 1, 2, 3])):
         op = rng.choice(MUTATIONS)
         lines = op(rng, lines)
         names.append(op.__name__)
-    return folder, name, b"\n".join(lines), names
+    return folder, name, b"\n".join(lines), names, {}
 
 
 # ---- running one deck inside a worker --------------------------------------------------------------
@@ -277,12 +296,15 @@ def run_in_process(workdir, deck_name, extra_args=()):
     return classify(status, out.getvalue(), err.getvalue(), crashed), out.getvalue(), err.getvalue()
 
 
-def prepare(root, folder, name, data):
-    """A fresh copy of ``folder`` under ``root`` with the deck ``name`` replaced by ``data``."""
+def prepare(root, folder, name, data, files=None):
+    """A fresh copy of ``folder`` under ``root`` with the deck ``name`` replaced by ``data`` and
+    the files named in ``files`` by their damaged contents."""
     work = Path(tempfile.mkdtemp(dir=root))
     shutil.copytree(REPO / folder, work, dirs_exist_ok=True)
     (work / "post").mkdir(exist_ok=True)
     (work / name).write_bytes(data)
+    for path, content in (files or {}).items():
+        (work / path).write_bytes(content)
     return work
 
 
@@ -293,8 +315,8 @@ def _worker(tasks, results, root):
         task = tasks.get()
         if task is None:
             return
-        index, folder, name, data = task
-        work = prepare(root, folder, name, data)
+        index, folder, name, data, files = task
+        work = prepare(root, folder, name, data, files)
         try:
             outcome, out, err = run_in_process(work, name)
         finally:
@@ -303,7 +325,8 @@ def _worker(tasks, results, root):
 
 
 def run_mutants(items, workers=2, hang_seconds=HANG_SECONDS, root=None, progress=None):
-    """Run [(index, folder, name, bytes)] on ``workers`` processes: {index: (class, stderr tail)}."""
+    """Run [(index, folder, name, bytes, {file: bytes})] on ``workers`` processes:
+    {index: (class, stderr tail)}."""
     ctx = mp.get_context("forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn")
     root = root or tempfile.mkdtemp(prefix="fuzz-")
     pending = list(items)
@@ -372,12 +395,16 @@ def is_bug(outcome):
 
 def mutant_set(seed, count):
     decks = seed_decks()
-    return [(i, *mutant(seed, i, decks)[:3]) for i in range(count)]
+    items = []
+    for i in range(count):
+        folder, name, data, _, files = mutant(seed, i, decks)
+        items.append((i, folder, name, data, files))
+    return items
 
 
 def warm_items():
     """Every seed deck unchanged: run first, so that no mutant pays for numba's first loading."""
-    return [(-1 - k, folder, name, b"\n".join(lines)) for k, (folder, name, lines) in enumerate(seed_decks())]
+    return [(-1 - k, folder, name, b"\n".join(lines), {}) for k, (folder, name, lines) in enumerate(seed_decks())]
 
 
 def main(argv=None):
@@ -390,9 +417,9 @@ def main(argv=None):
     seed = args.seed if args.seed is not None else (CI_SEED if args.many is None else 1)
     count = args.many or CI_COUNT
     if args.show is not None:
-        folder, name, data, names = mutant(seed, args.show, seed_decks())
+        folder, name, data, names, files = mutant(seed, args.show, seed_decks())
         sys.stderr.write(f"# {folder}/{name}: {' '.join(names)}\n")
-        sys.stdout.buffer.write(data)
+        sys.stdout.buffer.write(files[next(iter(files))] if files else data)
         return 0
     warm = run_mutants(warm_items(), workers=1, hang_seconds=3600)  # one process fills the cache
     items = mutant_set(seed, count)

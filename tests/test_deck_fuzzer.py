@@ -50,7 +50,9 @@ def test_mutants_are_reproducible_and_varied():
     decks = fz.seed_decks()
     assert fz.mutant(7, 3, decks) == fz.mutant(7, 3, decks)
     names = Counter(n for i in range(300) for n in fz.mutant(fz.CI_SEED, i, decks)[3])
-    assert set(names) == {op.__name__ for op in fz.MUTATIONS}
+    assert {op.__name__ for op in fz.MUTATIONS} <= set(names)
+    damaged = [n for n in names if "(" in n]  # data files and meshes damaged
+    assert any("data" in n for n in damaged) and any(".stl" in n for n in damaged)
     assert not any(b"shell" in line.split()[:1] for _, _, lines in decks for line in lines if line.split())
 
 
@@ -69,7 +71,7 @@ def test_classify(status, stdout, stderr, want):
 def test_a_worker_that_stops_answering_is_a_hang(warm_seeds):
     """The hang detector itself: a deck that runs longer than the limit is killed and reported."""
     folder, name, lines = next(d for d in fz.seed_decks() if d[1] == "in.hydrogel_multicontact")
-    outcomes = fz.run_mutants([(0, folder, name, b"\n".join(lines))], workers=1, hang_seconds=0.01)
+    outcomes = fz.run_mutants([(0, folder, name, b"\n".join(lines), {})], workers=1, hang_seconds=0.01)
     assert outcomes[0][0] == "hang"
 
 

@@ -13,13 +13,23 @@ A file name ending in ``.bin`` gives LIGGGHTS' binary layout, ``.gz`` a gzipped 
 
 import numpy as np
 
-from ..io.cformat import check_format, format_rows, inumeric, to_python, typed_column
+from ..errors import DeckError
+from ..io.cformat import check_format, conversions, format_rows, inumeric, to_python, typed_column
 from ..io.cformat_compiled import is_default, write_rows
 from ..registry import style
 from .dump_base import AtomDump, boundary_string, box_bounds
 
 DEFAULT_FORMAT = {"int": "%d", "double": "%g", "string": "%s"}
 BOUNDARY_CODE = {"p": 0, "f": 1, "s": 2, "m": 3}
+
+
+def one_conversion_each(formats):
+    """Each column is printed with its own format (a word of the line format): one without a
+    conversion would print its text instead of the value, one with two would read a value that
+    is not there (fprintf's undefined behaviour in LIGGGHTS)."""
+    for fmt in formats.split(" ") if isinstance(formats, str) else formats:
+        if fmt and len(conversions(fmt)) != 1:
+            raise DeckError(f"Dump_modify format '{fmt}' must hold exactly one conversion (one per column)")
 
 
 @style("dump", "custom")
@@ -57,6 +67,7 @@ class DumpCustom(AtomDump):
             if n < 3:
                 raise cmd.error("Illegal dump_modify command")
             check_format(words[i + 2], "dump_modify format")
+            one_conversion_each(words[i + 2] if what == "line" else [words[i + 2]])
             if what == "line":
                 self.format_user = words[i + 2]
             elif what == "float":
@@ -70,6 +81,7 @@ class DumpCustom(AtomDump):
                 self.format_column[col - 1] = words[i + 2]
             return 3
         check_format(what, "dump_modify format")
+        one_conversion_each(what)
         self.format_user = what
         return 2
 
