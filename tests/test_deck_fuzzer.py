@@ -82,6 +82,9 @@ def test_regression_deck(tmp_path, deck, line, _):
     run = subprocess.run([sys.executable, "-m", "pyliggghts", "-in", deck, "-log", "none"], cwd=tmp_path,
                          capture_output=True, text=True, timeout=900)
     assert "Traceback" not in run.stderr
+    if line == "clean":  # the deck runs to its end
+        assert run.returncode == 0 and run.stderr == "", run.stderr
+        return
     assert run.returncode == 1, run.stderr
     assert run.stderr.splitlines()[-1] == line
 

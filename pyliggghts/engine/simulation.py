@@ -23,6 +23,12 @@ from .state import AtomState
 MAX_GROUPS = 32
 
 
+def close_style(obj):
+    """A fix's or dump's ``close`` method: called through its class, because a style may keep data
+    under that name (wall/gran keeps its contact reach in ``self.close``)."""
+    type(obj).close(obj)
+
+
 class Simulation:
     def __init__(self, ctx=None):
         self.ctx = ctx  # the interpreter, for messages and variable evaluation
@@ -31,7 +37,7 @@ class Simulation:
     def clear(self):
         """Back to the state before the first command (LIGGGHTS' ``clear``)."""
         for obj in getattr(self, "fixes", []) + getattr(self, "dumps", []):
-            obj.close()
+            close_style(obj)
         self.atoms = AtomState()
         self.ntimestep = 0
         self.dt = None
@@ -115,7 +121,7 @@ class Simulation:
             # LIGGGHTS replaces a fix of the same ID in place, keeping its position
             idx = self.fixes.index(old)
             old.unfix()
-            old.close()
+            close_style(old)
             self.fixes[idx] = fix
         else:
             self.fixes.append(fix)
@@ -125,7 +131,7 @@ class Simulation:
         if fix is None:
             raise cmd.error(f"Could not find fix ID {ident} to delete")
         fix.unfix()
-        fix.close()
+        close_style(fix)
         self.fixes.remove(fix)
 
     def active_multicontact(self):
@@ -272,6 +278,6 @@ class Simulation:
             pass
         for obj in self.fixes + self.dumps:
             try:
-                obj.close()
+                close_style(obj)
             except Exception:  # closing must never hide the error that brought us here
                 pass
