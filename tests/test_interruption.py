@@ -105,8 +105,10 @@ def test_liggghts_prints_the_same_message_and_summary(tmp_path):
     # LIGGGHTS 3.8 writes a restart file on a signal by default (pyliggghts has no restart yet):
     # "SIGINT/SIGTERM caught - Writing restart on next occasion and quitting after that."
     k = next(i for i, line in enumerate(lines) if line.startswith("SIGINT/SIGTERM caught - "))
-    thermo = [line for line in lines[k + 1:] if not line.startswith("WARNING")]
-    assert thermo[0].split()[0].isdigit()  # the thermo line of the step it stopped at
-    assert thermo[1].startswith("Loop time of ")  # then the normal run summary
+    # its handler writes the message at once, possibly inside a thermo line being written: the
+    # end is found from the summary, whose line before is the thermo line of the last step
+    end = next(i for i in range(k, len(lines)) if lines[i].startswith("Loop time of "))
+    assert len(lines[end - 1].split()) == 3 and lines[end - 1].split()[0].isdigit()
+    assert end - k <= 4  # it stopped on the next occasion
     assert "not reached" not in lines
     assert proc.returncode == 0  # LIGGGHTS exits 0; pyliggghts says it was stopped (130)
