@@ -100,6 +100,7 @@ MESHES = {
     # binary file whose header starts with 'solid' (it takes it for an ASCII one)
     "stl_degenerate": ("Mesh (id plane): 1 degenerate mesh elements (zero area), the first is element 2", None),
     "stl_truncated": ("Cannot read STL file mesh.stl: could not convert string to float: 'vertex'", None),
+    "stl_missing_line": ("Cannot read STL file mesh.stl", None),
     "stl_binary_solid": (None, None),
     "stl_binary_plain": (None, None),
 }
@@ -112,7 +113,13 @@ def mesh_deck(tmp_path, fault):
     return (BAD / "in.mesh").read_text().splitlines().index("fix\t\tplane all mesh/surface file mesh.stl type 1") + 1
 
 
-@pytest.mark.parametrize("fault", sorted(MESHES))
+# meshio ends the process (sys.exit) on an ASCII STL with a missing line; read_stl, in
+# styles/fix_mesh_surface.py, catches only Exception, so a SystemExit traceback ends the deck
+KNOWN = {"stl_missing_line": "read_stl lets meshio's SystemExit through (fix_mesh_surface.py)"}
+
+
+@pytest.mark.parametrize("fault", [pytest.param(f, marks=pytest.mark.xfail(reason=KNOWN[f], strict=True))
+                                   if f in KNOWN else f for f in sorted(MESHES)])
 def test_mesh_refused(tmp_path, fault):
     line = mesh_deck(tmp_path, fault)
     run = subprocess.run([sys.executable, "-m", "pyliggghts", "-in", "in.mesh", "-log", "none"], cwd=tmp_path,
@@ -124,7 +131,9 @@ def test_mesh_refused(tmp_path, fault):
         assert "containing 2 triangle(s)" in run.stdout
     else:
         assert run.returncode == 1
-        assert run.stderr.splitlines()[-1] == f"ERROR: {message} (in.mesh:{line})"
+        last = run.stderr.splitlines()[-1]
+        assert last == f"ERROR: {message} (in.mesh:{line})" or (
+            fault in KNOWN and last.startswith(f"ERROR: {message}") and last.endswith(f"(in.mesh:{line})"))
 
 
 @pytest.mark.liggghts
