@@ -1,28 +1,35 @@
 """Commands that set up and drive the time integration: neighbor, neigh_modify, timestep, run,
 reset_timestep, fix, unfix."""
 
+import re
+
+import numpy as np
+
 from .. import compile_progress
+from ..deck import numbers
 from ..engine.domain import check_boundaries
 from ..engine.verlet import run as verlet_run
+from ..errors import DeckError
 from ..registry import command, lookup_style
 
 
 def _float(cmd, word):
-    try:
-        return float(word)
-    except ValueError:
-        raise cmd.error(f"Expected floating point parameter instead of '{word}' in input script or "
-                        "data file") from None
+    return numbers.numeric(word)
 
 
 def _int(cmd, word):
-    try:
-        value = float(word)
-    except ValueError:
-        value = None
-    if value is None or value != int(value):
-        raise cmd.error(f"Expected integer parameter instead of '{word}' in input script or data file")
-    return int(value)
+    return numbers.inumeric(word)
+
+
+def _steps(cmd, word):
+    """A step count: LIGGGHTS reads it with ``atoll`` (``run 2000.5`` runs 2000 steps); a word that
+    is no number at all is refused rather than read as 0."""
+    if not re.fullmatch(r"[0-9eE.+\-]*\r?", word) or not re.match(r"\s*[+-]?\d", word):
+        raise cmd.error(numbers.INT_MESSAGE)
+    value = numbers.atoi(word)
+    if abs(value) > numbers.BIGINT_MAX:
+        raise cmd.error(f"Integer parameter {word} is out of range")
+    return value
 
 
 @command("neighbor")
@@ -94,7 +101,7 @@ def timestep(ctx, cmd):
 def reset_timestep(ctx, cmd):
     if len(cmd.args) != 1:
         raise cmd.error("Illegal reset_timestep command")
-    step = _int(cmd, cmd.args[0])
+    step = _steps(cmd, cmd.args[0])
     if step < 0:
         raise cmd.error("Timestep must be >= 0")
     ctx.sim.ntimestep = step
@@ -105,7 +112,7 @@ def run(ctx, cmd):
     w = cmd.args
     if not w:
         raise cmd.error("Illegal run command")
-    nsteps = _int(cmd, w[0])
+    nsteps = _steps(cmd, w[0])
     upto, pre, post, every, commands = False, True, True, None, ()
     start = stop = None
     i = 1
@@ -117,7 +124,7 @@ def run(ctx, cmd):
         elif key in ("start", "stop"):
             if i + 1 >= len(w):
                 raise cmd.error("Illegal run command")
-            value = _int(cmd, w[i + 1])
+            value = _steps(cmd, w[i + 1])
             if key == "start":
                 start = value
             else:
@@ -145,9 +152,9 @@ def run(ctx, cmd):
         else:
             raise cmd.error("Illegal run command")
     sim = ctx.sim
-    if nsteps < 0 and not upto:
+    if not upto and not 0 <= nsteps <= numbers.INT_MAX:
         raise cmd.error("Invalid run command N value")
-    if upto and nsteps < sim.ntimestep:
+    if upto and not 0 <= nsteps - sim.ntimestep <= numbers.INT_MAX:
         raise cmd.error("Invalid run command upto value")
     end = nsteps if upto else sim.ntimestep + nsteps
     if start is not None:
@@ -178,7 +185,30 @@ def fix(ctx, cmd):
     if len(cmd.args) < 3:
         raise cmd.error("Illegal fix command")
     cls = lookup_style("fix", cmd.args[2], cmd)
-    ctx.sim.add_fix(cls(ctx.sim, cmd))
+    made = cls(ctx.sim, cmd)
+    mesh_in_box(ctx.sim, getattr(made, "mesh", None))
+    ctx.sim.add_fix(made)
+
+
+def mesh_in_box(sim, mesh):
+    """LIGGGHTS keeps the mesh elements whose centre lies in the box (in each fixed dimension)
+    and stops when it had to drop some: a mesh outside the box is a deck error, not a wall that
+    silently is not there."""
+    if mesh is None or sim.box is None or not hasattr(mesh, "nodes"):
+        return
+    lo, hi = sim.box
+    center = mesh.nodes.mean(axis=1)
+    inside = np.ones(len(center), dtype=bool)
+    for d in range(3):
+        if sim.boundary[d] == "f":
+            inside &= (center[:, d] >= lo[d]) & (center[:, d] < hi[d])
+    lost = int((~inside).sum())
+    if lost == len(center) and lost:
+        raise DeckError(f"Mesh (id {mesh.id}): All {lost} mesh elements have been lost / left the domain. "
+                        "Please use 'boundary m m m' or scale/translate/rotate the mesh or change its dynamics")
+    if lost:
+        raise DeckError(f"Mesh (id {mesh.id}): {lost} mesh elements have been lost / left the domain. "
+                        "Please use 'boundary m m m' or scale/translate/rotate the mesh or change its dynamics")
 
 
 @command("unfix")

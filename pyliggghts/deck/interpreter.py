@@ -17,9 +17,10 @@ The interpreter is the ``ctx`` every command handler receives:
 * ``ctx.current_file``, ``ctx.current_line``  where the executing command came from
 """
 
+import os
 import sys
 
-from .. import registry
+from .. import registry, signal_handling
 from ..errors import DeckError
 from .command import Command
 from .expression import Evaluator
@@ -68,6 +69,7 @@ class Interpreter:
         self.current_line = 0
         self.current_text = ""
         self.done = False
+        self.progress = None  # a pyliggghts.io.progress.Progress, set by the command line
         registry.load_all()
 
     # ---- output ---------------------------------------------------------------------------
@@ -95,6 +97,8 @@ class Interpreter:
     def write(self, text, screen=True, log=True):
         """Write ``text`` (newline included by the caller) to screen and/or log."""
         if screen and self.screen:
+            if self.progress is not None:
+                self.progress.clear()  # the progress line shares the terminal
             self.screen.write(text)
         if log and self.logfile is not None:
             self.logfile.write(text)
@@ -156,6 +160,11 @@ class Interpreter:
                     continue
                 text, lineno = got
                 self.execute_line(text, source.name, lineno)
+                if signal_handling.requested() is not None:
+                    # LIGGGHTS reads no further after a SIGINT/SIGTERM
+                    if signal_handling.announce(self.message):
+                        self.message(f"Deck stopped by {signal_handling.name()} after {source.name}:{lineno}")
+                    self.done = True
         except Quit:
             self.done = True
 
@@ -194,7 +203,10 @@ class Interpreter:
         if handler is None:
             message = registry.unsupported_command_message(cmd.name)
             if message is None:
-                message = f"Unknown command: {text if text is not None else cmd.name}"
+                text = text if text is not None else cmd.name
+                if "\n" in text:  # a triple-quoted line: its first line names it
+                    text = text.split("\n", 1)[0] + " ..."
+                message = f"Unknown command: {text}"
             raise DeckError(message, cmd.file, cmd.line)
         try:
             handler(self, cmd)
@@ -216,6 +228,24 @@ class Interpreter:
 
 def run_deck(path, variables=None, log="none", screen=None, echo=None, sim=None):
     """See :func:`pyliggghts.run_deck`."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise DeckError(f"run_deck takes the path of a deck, not {type(path).__name__} "
+                        "(a deck's text goes to run_deck_text)")
+    path = os.fspath(path)
+    if "\n" in path or not os.path.isfile(path):
+        hint = " (a deck's text goes to run_deck_text)" if "\n" in path else ""
+        raise DeckError(f"Cannot open input script {path.splitlines()[0] if path else path}{hint}")
+    return _run(lambda interp: interp.run_file(path), variables, log, screen, echo, sim)
+
+
+def run_deck_text(text, variables=None, log="none", screen=None, echo=None, sim=None, name="<string>"):
+    """See :func:`pyliggghts.run_deck_text`."""
+    if not isinstance(text, str):
+        raise DeckError(f"run_deck_text takes a deck's text as str, not {type(text).__name__}")
+    return _run(lambda interp: interp.run_text(text, name), variables, log, screen, echo, sim)
+
+
+def _run(read, variables, log, screen, echo, sim):
     interp = Interpreter(sim=sim, screen=screen, log=None if log == "none" else log)
     try:
         if echo is not None:
@@ -223,11 +253,16 @@ def run_deck(path, variables=None, log="none", screen=None, echo=None, sim=None)
                 raise DeckError("Illegal echo command")
             interp.echo_screen = echo in ("screen", "both")
             interp.echo_log = echo in ("log", "both")
+        if not isinstance(variables or {}, dict):
+            raise DeckError("variables must be a dict of {name: value or [values]}")
         for name, values in (variables or {}).items():
             if isinstance(values, (str, int, float)):
                 values = [values]
+            if not isinstance(name, str) or not isinstance(values, (list, tuple)) or not all(
+                    isinstance(v, (str, int, float)) for v in values):
+                raise DeckError(f"Variable {name!r}: a value or a list of values expected")
             interp.variables.set_index(name, [str(v) for v in values])
-        interp.run_file(str(path))
+        read(interp)
     finally:
         interp.close()
     return interp
