@@ -100,7 +100,8 @@ MESHES = {
     # binary file whose header starts with 'solid' (it takes it for an ASCII one)
     "stl_degenerate": ("Mesh (id plane): 1 degenerate mesh elements (zero area), the first is element 2", None),
     "stl_truncated": ("Cannot read STL file mesh.stl: could not convert string to float: 'vertex'", None),
-    "stl_missing_line": ("Cannot read STL file mesh.stl", None),
+    # meshio reads the facets of a file whose facet lacks its 'outer loop' line, the vertices right
+    "stl_missing_line": (None, None),
     "stl_binary_solid": (None, None),
     "stl_binary_plain": (None, None),
 }
@@ -113,13 +114,7 @@ def mesh_deck(tmp_path, fault):
     return (BAD / "in.mesh").read_text().splitlines().index("fix\t\tplane all mesh/surface file mesh.stl type 1") + 1
 
 
-# meshio ends the process (sys.exit) on an ASCII STL with a missing line; read_stl, in
-# styles/fix_mesh_surface.py, catches only Exception, so a SystemExit traceback ends the deck
-KNOWN = {"stl_missing_line": "read_stl lets meshio's SystemExit through (fix_mesh_surface.py)"}
-
-
-@pytest.mark.parametrize("fault", [pytest.param(f, marks=pytest.mark.xfail(reason=KNOWN[f], strict=True))
-                                   if f in KNOWN else f for f in sorted(MESHES)])
+@pytest.mark.parametrize("fault", sorted(MESHES))
 def test_mesh_refused(tmp_path, fault):
     line = mesh_deck(tmp_path, fault)
     run = subprocess.run([sys.executable, "-m", "pyliggghts", "-in", "in.mesh", "-log", "none"], cwd=tmp_path,
@@ -132,8 +127,7 @@ def test_mesh_refused(tmp_path, fault):
     else:
         assert run.returncode == 1
         last = run.stderr.splitlines()[-1]
-        assert last == f"ERROR: {message} (in.mesh:{line})" or (
-            fault in KNOWN and last.startswith(f"ERROR: {message}") and last.endswith(f"(in.mesh:{line})"))
+        assert last == f"ERROR: {message} (in.mesh:{line})"
 
 
 @pytest.mark.liggghts

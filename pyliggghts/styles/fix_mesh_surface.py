@@ -26,7 +26,9 @@ def read_stl(path, cmd):
             # meshio probes an ASCII file as binary first, which overflows a header count
             warnings.simplefilter("ignore", RuntimeWarning)
             data = meshio.read(path, file_format="stl")
-    except Exception as exc:  # meshio raises several types for malformed files
+    # meshio raises several types for malformed files, and ends the process (SystemExit) on an
+    # ASCII file with a line missing
+    except (Exception, SystemExit) as exc:
         raise cmd.error(f"Cannot read STL file {path}: {exc}") from None
     tris = [c.data for c in data.cells if c.type == "triangle"]
     if not tris:
