@@ -268,7 +268,7 @@ def _bounded_engine():
 
 def run_in_process(workdir, deck_name, extra_args=()):
     """Run ``pyliggghts -in deck_name`` in ``workdir`` in this process: (class, stdout, stderr)."""
-    from pyliggghts import cli
+    from pyliggghts import cli, numba_support
 
     _bounded_engine()
     out, err = io.StringIO(), io.StringIO()
@@ -280,6 +280,8 @@ def run_in_process(workdir, deck_name, extra_args=()):
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
+            # what the engine silences knowingly stays silent (numba's note on first-class functions)
+            numba_support.quiet_experimental_feature_warnings()
             try:
                 status = cli.main(["-in", deck_name, "-log", "log.fuzz", *extra_args])
             except _Endless:

@@ -27,10 +27,11 @@ thermo 100000
 """
 
 
-def data_file(atoms, velocities=None):
-    """atoms: (id, type, diameter, density, x, y, z); velocities: (id, vx, vy, vz, wx, wy, wz)."""
-    lines = ["test data", "", f"{len(atoms)} atoms", "2 atom types", "",
-             "-0.1 0.1 xlo xhi", "-0.1 0.1 ylo yhi", "-0.1 0.1 zlo zhi", "", "Atoms", ""]
+def data_file(atoms, velocities=None, half=0.1):
+    """atoms: (id, type, diameter, density, x, y, z); velocities: (id, vx, vy, vz, wx, wy, wz);
+    the box spans -half..half in each direction."""
+    bounds = [f"{-half} {half} {d}lo {d}hi" for d in "xyz"]
+    lines = ["test data", "", f"{len(atoms)} atoms", "2 atom types", "", *bounds, "", "Atoms", ""]
     lines += [" ".join(str(v) for v in a) for a in atoms]
     if velocities:
         lines += ["", "Velocities", ""] + [" ".join(str(v) for v in r) for r in velocities]
@@ -117,7 +118,8 @@ def test_sphere_on_the_diagonal_seam_feels_one_contact(run_text, offset):
     # exactly what a single plane would exert
     r = 0.01
     x, y, z = 0.08 + offset, 0.08 - offset, r - 2e-4
-    files = {"data.spheres": data_file([(1, 1, 2 * r, 1000, x, y, z)], [(1, 0, 0, -0.01, 0, 0, 0)]),
+    # a box that holds the piston (LIGGGHTS drops mesh elements outside the box)
+    files = {"data.spheres": data_file([(1, 1, 2 * r, 1000, x, y, z)], [(1, 0, 0, -0.01, 0, 0, 0)], half=0.2),
              "piston.stl": PISTON}
     mesh = ("fix pm all mesh/surface/stress file piston.stl type 1\n"
             "fix piston all wall/gran model hertz tangential history mesh n_meshes 1 meshes pm\n"
