@@ -48,6 +48,17 @@ def cut(text):
     return "\n".join(out) + "\n"
 
 
+def cpu_name():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
 def timed(cmd, cwd, env):
     """(wall s, CPU s of the child, stderr, return code)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -99,7 +110,7 @@ def main(argv=None):
     out = ["# Compile once, then every deck from the cache", "",
            f"Written by `python benchmarks/compile_once.py` on {datetime.now():%Y-%m-%d %H:%M} at commit {commit}.",
            "",
-           f"- Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores; "
+           f"- Machine: {cpu_name()}, {os.cpu_count()} cores; "
            f"load average at start {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, at end "
            f"{load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f} (a loaded machine stretches the wall times; "
            "the CPU column is the child's own)",

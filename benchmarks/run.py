@@ -288,7 +288,8 @@ def scene(name: str, scene_root: Path, steps: int | None = None) -> Scene:
 def _made(name: str, scene_root: Path) -> Path:
     d = scene_root / name
     deck = {"mesh_box": "in.mesh_box", "startup": "in.startup"}.get(name, "in.box")
-    if not (d / deck).is_file():
+    # a fresh clone holds the decks but not the generated data beside them (benchmarks/.gitignore)
+    if not (d / deck).is_file() or not any(d.glob("data*")):
         make_scenes.make(name, scene_root)
     return d
 
