@@ -48,8 +48,10 @@ DONE, NEED_REBUILD, NON_FINITE, RUNAWAY = 0, 1, 2, 3
  M_FACE_OUT, M_FACE_ONLY, M_CP_PTR, M_CP_IDX, M_CAND_PTR, M_CAND_IDX, M_SWEEP, M_BIT, M_TYPE, M_FLAGS, M_MAT,
  M_CHAR_VEL, M_PARTNER, M_KEEP, M_USED, M_HIST, M_F_TRI, M_F_TOTAL, M_TORQUE_TOTAL, M_P_REF, M_STRESS,
  M_ADD) = range(35)
-# mesh walls the compiled step takes (one slot each; a deck with more takes the Python step)
-MESH_SLOTS = 8
+# mesh walls the compiled step takes (one slot each; a deck with more takes the Python step): each
+# slot costs every step, used or not, as the tuple is handed from call to call (box_1000: 8 slots
+# added about 40 us a step against one)
+MESH_SLOTS = 4
 
 
 @njit(cache=True)
@@ -61,7 +63,18 @@ def _first_motion_of(slots, r):
 
 
 @njit(cache=True)
-def move_meshes(meshes, motions, dt):
+def used_slots(meshes):
+    """How many mesh slots hold a mesh wall (they fill from the first): the per-step loops visit
+    those only, since every slot visited costs a reference count on each of its arrays."""
+    n = 0
+    for s in range(MESH_SLOTS):
+        if meshes[s][M_ON]:
+            n = s + 1
+    return n
+
+
+@njit(cache=True)
+def move_meshes(meshes, nslots, motions, dt):
     """initial_integrate of the mesh motions, in deck order: the first motion of a mesh zeroes its
     node velocities, and a mesh that turned gets its directions again after its last motion."""
     table, slots, kid, fp = motions
@@ -70,21 +83,21 @@ def move_meshes(meshes, motions, dt):
         if _first_motion_of(slots, r):
             m[M_NODE_VEL][:, :, :] = 0.0
         table[kid[r]](m[M_NODES], m[M_NODE_VEL], m[M_P_REF], dt, fp[r])
-    for s in range(MESH_SLOTS):
+    for s in range(nslots):
         m = meshes[s]
-        if m[M_ON] and m[M_TURNING]:
+        if m[M_TURNING]:
             turn_geometry(m[M_NODES], m[M_EV], m[M_NORMAL], m[M_FACE_OUT], m[M_FACE_ONLY])
 
 
 @njit(cache=True)
-def first_half(atoms, nve_bits, dt, meshes, motions, chunks, integrate):
+def first_half(atoms, nve_bits, dt, meshes, nslots, motions, chunks, integrate):
     """initial_integrate of the mesh motions and (with ``integrate``) of every integrator."""
     x, v, omega, f, torque, radius, rmass, atype, mask = atoms
     if integrate:
         for b in nve_bits:
             nve_sphere_initial(x, v, omega, f, torque, radius, rmass, mask, b, dt, 0.5 * dt, chunks)
     if motions[1].shape[0] > 0:
-        move_meshes(meshes, motions, dt)
+        move_meshes(meshes, nslots, motions, dt)
 
 
 @njit(cache=True)
@@ -100,7 +113,8 @@ def mesh_wall(m, atoms, dt, close):
 
 
 @njit(cache=True, nogil=True)
-def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, mc, reach_moved, clear, final):
+def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, nslots, mc, reach_moved, clear,
+                final):
     """pre_force (multicontact), force clear (with ``clear``), forces, post_force fixes in deck
     order, final_integrate (with ``final``).
 
@@ -130,9 +144,9 @@ def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, 
     ac = atom_chunks(chunks, x.shape[0])
     if clear:
         clear_forces(f, torque, ac)
-    for s in range(MESH_SLOTS):
+    for s in range(nslots):
         m = meshes[s]
-        if m[M_ON] and m[M_STRESS]:
+        if m[M_STRESS]:
             m[M_F_TRI][:, :] = 0.0
             m[M_F_TOTAL][:] = 0.0
             m[M_TORQUE_TOTAL][:] = 0.0
@@ -172,10 +186,10 @@ def mesh_moved(nodes, last, dist):
 
 
 @njit(cache=True)
-def any_mesh_moved(meshes, dist):
-    for s in range(MESH_SLOTS):
+def any_mesh_moved(meshes, nslots, dist):
+    for s in range(nslots):
         m = meshes[s]
-        if m[M_ON] and m[M_MOVING] and mesh_moved(m[M_NODES], m[M_LAST], dist):
+        if m[M_MOVING] and mesh_moved(m[M_NODES], m[M_LAST], dist):
             return True
     return False
 
@@ -195,6 +209,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
     xhold, skin, delay, every, check = neighbor
     x, v, omega, f, torque, radius, rmass, atype, mask = atoms
     recorded = meshes[rec_slot]
+    nslots = used_slots(meshes)
     triggersq = 0.25 * skin * skin
     ac = atom_chunks(chunks, x.shape[0])
     seam = False  # whether the last step's end already began this one (step_seam)
@@ -205,7 +220,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
     for k in range(nsteps):
         if k > 0 or not resume:
             step += 1
-            first_half(atoms, nve_bits, dt, meshes, motions, ac, not seam)
+            first_half(atoms, nve_bits, dt, meshes, nslots, motions, ac, not seam)
             rebuild = False
             if step == next_reneighbor:
                 rebuild = True
@@ -223,14 +238,14 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
             if not seam:
                 reach_moved = np.inf
             # pre_force: a mesh that moved half the skin asks for a rebuild on the next step
-            if any_mesh_moved(meshes, 0.5 * skin):
+            if nslots > 0 and any_mesh_moved(meshes, nslots, 0.5 * skin):
                 if next_reneighbor < step or step + 1 < next_reneighbor:
                     next_reneighbor = step + 1
         # the step's end: its own passes before an output (or with several integrators), else one
         # pass with the next step's start
         own_end = k + 1 == nsteps or nve_bits.shape[0] != 1
-        worst, owner = second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, mc, reach_moved,
-                                   not seam, own_end)
+        worst, owner = second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, nslots, mc,
+                                   reach_moved, not seam, own_end)
         if owner >= 0 and not worst < 1.0:
             runaway[0] = worst
             runaway[1] = owner
