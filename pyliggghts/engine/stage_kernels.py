@@ -39,10 +39,9 @@ ATOM, MESH_MOTION = "atom", "mesh motion"
 # kind -> qualified name -> dispatcher, filled as the style modules are imported
 _KERNELS = {ATOM: {}, MESH_MOTION: {}}
 
-# the stages an atom kernel can take part in (LIGGGHTS' setmask); the loop calls them where
-# verlet.cpp calls the fixes of that stage
+# the stage an atom kernel takes part in (LIGGGHTS' setmask); the compiled loop calls it where
+# verlet.cpp calls the post_force fixes (the plan refuses other stages for now)
 POST_FORCE = "post_force"
-STAGES = (POST_FORCE,)
 
 
 def _register(kind, signature, func):
