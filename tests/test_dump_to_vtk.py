@@ -37,7 +37,7 @@ def read_with_vtk(paths):
     """[{'error', 'npoints', 'ncells', 'points', name: (ncomp, values)}] from VTK's legacy reader."""
     python = vtk_python()
     if python is None:
-        pytest.skip("VTK's Python bindings are not installed (Debian: python3-vtk9)")
+        pytest.skip("VTK's Python bindings are not installed (Debian: python3-paraview)")
     out = subprocess.run([python, "-c", READER, *map(str, paths)], capture_output=True, text=True, check=True)
     files = []
     for line in out.stdout.splitlines():

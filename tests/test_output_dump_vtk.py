@@ -228,7 +228,7 @@ def test_dump_modify_binary_and_compressor(tmp_path):
 
 # ---- the files open in VTK itself (the reader ParaView uses) --------------------------------------
 def vtk_python():
-    """A Python interpreter that can import VTK (in-process or Debian's python3-vtk9), or None."""
+    """A Python interpreter that can import VTK (in-process, or Debian's python3-paraview, which brings VTK's modules), or None."""
     try:
         import vtkmodules.vtkIOLegacy  # noqa: F401
 
@@ -261,7 +261,7 @@ for path in sys.argv[1:]:
 def test_files_read_back_with_vtk(tmp_path):
     python = vtk_python()
     if python is None:
-        pytest.skip("VTK's Python bindings are not installed (Debian: python3-vtk9)")
+        pytest.skip("VTK's Python bindings are not installed (Debian: python3-paraview)")
     sim = exact_sim(100)
     make_dump(sim, "p", "all", "custom/vtk", 1, tmp_path / "p*.vtk", *PART).write()
     msim = two_meshes()
