@@ -228,7 +228,7 @@ def test_dump_modify_binary_and_compressor(tmp_path):
 
 # ---- the files open in VTK itself (the reader ParaView uses) --------------------------------------
 def vtk_python():
-    """A Python interpreter that can import VTK (in-process, or Debian's python3-paraview, which brings VTK's modules), or None."""
+    """A Python interpreter that can import VTK (in-process, or Debian's python3-paraview), or None."""
     try:
         import vtkmodules.vtkIOLegacy  # noqa: F401
 
