@@ -10,7 +10,9 @@ The engine relies on more of numba than its public ``@njit``:
 * the threading layers' order of preference (``numba.config.THREADING_LAYER_PRIORITY``);
 * the class of numba's warnings about experimental features, silenced where the engine uses one;
 * what numba imports on its way in (SciPy, cffi, PyYAML), hidden from that import by the
-  command line.
+  command line;
+* an intrinsic (``monotonic_clock``) that reads the C library's monotonic clock from compiled
+  code, for LIGGGHTS' time breakdown of a run.
 
 Any of these may change in another numba release.  ``check_version`` says so, once, when the
 installed numba is not one the tests ran on (pyproject.toml pins the same range).
@@ -127,6 +129,42 @@ def quiet_experimental_feature_warnings():
     from numba.core.errors import NumbaExperimentalFeatureWarning
 
     warnings.filterwarnings("ignore", category=NumbaExperimentalFeatureWarning)
+
+
+_clock = None
+
+
+def monotonic_clock():
+    """A compiled function of no arguments that returns CLOCK_MONOTONIC in seconds (the clock of
+    Python's ``time.monotonic``).  It calls ``clock_gettime`` by its symbol name, so the kernels
+    that use it stay cacheable (a ctypes function pointer would make numba refuse to cache them)."""
+    global _clock
+    if _clock is not None:
+        return _clock
+    from llvmlite import ir
+    from numba import types
+    from numba.core import cgutils
+    from numba.extending import intrinsic
+
+    clock_monotonic = 1  # Linux's CLOCK_MONOTONIC
+
+    @intrinsic
+    def monotonic_seconds(typingctx):
+        def codegen(context, builder, signature, args):
+            i64, f64 = ir.IntType(64), ir.DoubleType()
+            timespec = ir.LiteralStructType([i64, i64])
+            fnty = ir.FunctionType(ir.IntType(32), [ir.IntType(32), timespec.as_pointer()])
+            clock_gettime = cgutils.get_or_insert_function(builder.module, fnty, "clock_gettime")
+            ts = cgutils.alloca_once(builder, timespec)
+            builder.call(clock_gettime, [ir.Constant(ir.IntType(32), clock_monotonic), ts])
+            sec = builder.sitofp(builder.load(cgutils.gep_inbounds(builder, ts, 0, 0)), f64)
+            nsec = builder.sitofp(builder.load(cgutils.gep_inbounds(builder, ts, 0, 1)), f64)
+            return builder.fadd(sec, builder.fmul(nsec, ir.Constant(f64, 1e-9)))
+
+        return types.float64(), codegen
+
+    _clock = monotonic_seconds
+    return _clock
 
 
 # ---- the cache's layout ---------------------------------------------------------------------------

@@ -64,3 +64,70 @@ def test_the_hydrogel_decks_first_run_has_liggghts_neighbour_lines(tmp_path, mon
     ref = (DATA / "hydrogel" / "log_default.txt").read_text().splitlines()
     assert block(ours, "Nlocal:", "Dangerous builds") == block(ref, "Nlocal:", "Dangerous builds")
     assert "Total # of neighbors = 2163" in ours
+
+
+TIME_LINE = re.compile(r"(Pair |Neigh|Comm |Outpt|Other) time \(%\) = (\S+) \((\S+)\)")
+
+
+def time_breakdown(lines, first):
+    """The five ``X time (%)`` lines after the ``Loop time`` line at ``first``: {part: (s, %)}."""
+    loop = float(lines[first].split()[3])
+    parts = {}
+    for ln in lines[first + 1:first + 9]:
+        m = TIME_LINE.fullmatch(ln)
+        if m:
+            parts[m.group(1).strip()] = (float(m.group(2)), float(m.group(3)))
+    return loop, parts
+
+
+def test_the_loop_time_is_broken_down_as_liggghts_does_on_both_steps(tmp_path, monkeypatch):
+    """Pair/Neigh/Comm/Outpt/Other in LIGGGHTS' layout, measured: the parts add up to the loop
+    time, the head-on collision's pair forces take time, and a deck whose list is rebuilt spends
+    time in Neigh."""
+    import io
+
+    from pyliggghts import run_deck
+
+    shutil.copy(DATA / "collision" / "data.headon", tmp_path)
+    deck = (DATA / "collision" / "in.collision").read_text()
+    (tmp_path / "in.deck").write_text(deck)
+    monkeypatch.chdir(tmp_path)
+    ref = (DATA / "collision" / "log_headon.txt").read_text().splitlines()
+    kr = next(i for i, ln in enumerate(ref) if ln.startswith("Loop time"))
+    for python_step in ("0", "1"):
+        monkeypatch.setenv("PYLIGGGHTS_PYTHON_LOOP", python_step)
+        screen = io.StringIO()
+        run_deck("in.deck", screen=screen)
+        ours = screen.getvalue().splitlines()
+        k = next(i for i, ln in enumerate(ours) if ln.startswith("Loop time"))
+        # the same lines as LIGGGHTS' up to the numbers
+        assert [ln[:17] for ln in ours[k + 2:k + 8]] == [ln[:17] for ln in ref[kr + 2:kr + 8]]
+        loop, parts = time_breakdown(ours, k)
+        assert sorted(parts) == ["Comm", "Neigh", "Other", "Outpt", "Pair"]
+        assert abs(sum(s for s, _ in parts.values()) - loop) <= 1e-5 * max(loop, 1e-3)
+        assert abs(sum(p for _, p in parts.values()) - 100.0) < 0.01
+        assert parts["Pair"][0] > 0.0 and parts["Outpt"][0] > 0.0
+        assert all(s >= 0.0 for name, (s, _) in parts.items() if name != "Other")
+
+
+def test_neighbour_builds_and_dangerous_builds_are_liggghts(tmp_path, monkeypatch):
+    """Three runs of the check/timestep deck, the last with a time step so large that every
+    build comes at the first step the displacement check may ask for one: LIGGGHTS counts those
+    as dangerous (2 of 2 builds); the builds of every run, compiled and Python step alike."""
+    import io
+
+    from pyliggghts import run_deck
+
+    for name in ("data.two_types", "plane.stl", "in.check_timestep"):
+        shutil.copy(DATA / "check_timestep" / name, tmp_path)
+    monkeypatch.chdir(tmp_path)
+    ref = (DATA / "check_timestep" / "log.check_timestep.txt").read_text().splitlines()
+    expected = [ln for ln in ref if ln.startswith(("Neighbor list builds", "Dangerous builds"))]
+    assert expected[-1] == "Dangerous builds = 2"
+    for python_step in ("0", "1"):
+        monkeypatch.setenv("PYLIGGGHTS_PYTHON_LOOP", python_step)
+        screen = io.StringIO()
+        run_deck("in.check_timestep", screen=screen)
+        ours = [ln for ln in screen.getvalue().splitlines()
+                if ln.startswith(("Neighbor list builds", "Dangerous builds"))]
+        assert ours == expected

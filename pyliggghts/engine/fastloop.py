@@ -36,6 +36,7 @@ from .stability import first_non_finite
 from .stage_kernels import MESH_MOTION, POST_FORCE, kernel_table, settings_rows
 from .step_seam import final_then_initial
 from .threads import atom_chunks, thread_chunks
+from .timer import PAIR, monotonic_seconds
 from .trimesh import turn_geometry
 from .wall_mesh import wall_mesh_compute
 
@@ -77,7 +78,8 @@ def used_slots(meshes):
 def move_meshes(meshes, nslots, motions, dt):
     """initial_integrate of the mesh motions, in deck order: the first motion of a mesh zeroes its
     node velocities, and a mesh that turned gets its directions again after its last motion."""
-    table, slots, kid, fp = motions
+    held, slots, kid, fp = motions
+    table = held.table
     for r in range(slots.shape[0]):
         m = meshes[slots[r]]
         if _first_motion_of(slots, r):
@@ -114,11 +116,12 @@ def mesh_wall(m, atoms, dt, close):
 
 @njit(cache=True, nogil=True)
 def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, nslots, mc, reach_moved, clear,
-                final):
+                final, clock):
     """pre_force (multicontact), force clear (with ``clear``), forces, post_force fixes in deck
     order, final_integrate (with ``final``).
 
     Returns (worst, owner) of the multicontact runaway check (-1: no correction computed).
+    ``clock[PAIR]`` gets the seconds of the pair style's forces (LIGGGHTS' Pair time).
     With multicontact off the correction arrays have no rows and the kernels use the base law.
     """
     x, v, omega, f, torque, radius, rmass, atype, mask = atoms
@@ -152,9 +155,11 @@ def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, 
             m[M_TORQUE_TOTAL][:] = 0.0
     if has_pair:
         # (np.bool_: a bare True would have numba compile the pair kernels once more, see pair_contact)
+        started = monotonic_seconds()
         pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
                           pair_flags, pair_mat, char_vel, dt, np.bool_(True), pair_add, pair_close, pair_work,
                           pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, pair_gap, reach_moved, chunks)
+        clock[PAIR] += monotonic_seconds() - started
     k = 0
     while k < ops.shape[0]:
         if ops[k, 0] != OP_MESH:
@@ -196,7 +201,7 @@ def any_mesh_moved(meshes, nslots, dist):
 
 @njit(cache=True, nogil=True)
 def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bits, dt, chunks, pair, ops, kernels,
-            walls, meshes, motions, mc, rec, rec_slot, rec0, runaway):
+            walls, meshes, motions, mc, rec, rec_slot, rec0, runaway, clock):
     """Up to ``nsteps`` whole steps.  Returns (status, steps done, step, next_reneighbor, ago).
 
     ``neighbor`` is (xhold, skin, delay, every, check); ``motions`` the mesh motions (table of mesh
@@ -205,6 +210,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
     With NEED_REBUILD the last step stopped after its first half; Python rebuilds
     and calls again with ``resume``, and the first step of that call starts at its forces.
     With RUNAWAY the last step stopped in its pre_force; ``runaway`` holds (worst, owner).
+    ``clock`` is the Timer's compiled part (see ``second_half``).
     """
     xhold, skin, delay, every, check = neighbor
     x, v, omega, f, torque, radius, rmass, atype, mask = atoms
@@ -245,7 +251,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
         # pass with the next step's start
         own_end = k + 1 == nsteps or nve_bits.shape[0] != 1
         worst, owner = second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, nslots, mc,
-                                   reach_moved, not seam, own_end)
+                                   reach_moved, not seam, own_end, clock)
         if owner >= 0 and not worst < 1.0:
             runaway[0] = worst
             runaway[1] = owner
@@ -494,6 +500,21 @@ class FastRunner:
         self._hist_block = block
         return block
 
+    def _advance(self, nsteps, resume, rec, k0, pw_hist, pw_add, runaway):
+        sim, integ = self.sim, self.integ
+        a = sim.atoms
+        return advance(
+            nsteps, resume, sim.ntimestep, sim.next_reneighbor, integ.ago,
+            (integ.xhold, sim.neighbor_skin, sim.neigh_delay, sim.neigh_every, sim.neigh_check),
+            (a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask), self.nve_bits, sim.dt,
+            thread_chunks(), self._pair(), self.ops, self.kernels, self._walls(pw_hist, pw_add),
+            self._meshes(), self.motions, self.mc, rec, self.rec_slot, k0, runaway, integ.timer.compiled)
+
+    def load(self):
+        """Call the compiled loop for no step, so that numba loads it from its cache (a few tenths
+        of a second on the first run of a process) before the run's loop time starts."""
+        self._advance(0, False, np.zeros((0, self.rec_width)), 0, self._pw_hist(), self._pw_add(), np.zeros(2))
+
     def run(self, nsteps, next_output):
         """Run ``nsteps`` steps, returning to Python at each step ``next_output()`` names."""
         sim, integ = self.sim, self.integ
@@ -509,15 +530,9 @@ class FastRunner:
             step0 = sim.ntimestep
             resume = False
             while k0 < target:
-                a = sim.atoms
                 if writer is not None:
                     writer.release()
-                status, k, step, nre, ago = advance(
-                    target - k0, resume, sim.ntimestep, sim.next_reneighbor, integ.ago,
-                    (integ.xhold, sim.neighbor_skin, sim.neigh_delay, sim.neigh_every, sim.neigh_check),
-                    (a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask), self.nve_bits, sim.dt,
-                    thread_chunks(), self._pair(), self.ops, self.kernels, self._walls(pw_hist, pw_add),
-                    self._meshes(), self.motions, self.mc, rec, self.rec_slot, k0, runaway)
+                status, k, step, nre, ago = self._advance(target - k0, resume, rec, k0, pw_hist, pw_add, runaway)
                 if writer is not None:
                     writer.hold()
                 sim.ntimestep, sim.next_reneighbor, integ.ago = step, nre, ago
@@ -534,6 +549,8 @@ class FastRunner:
                     break
                 # the step stopped before its forces: rebuild; the next call finishes it
                 self._store_wall_hist(pw_hist, pw_add)
+                if sim.neigh_check and step != nre:
+                    integ.count_dangerous()  # the displacement check asked for it
                 integ.rebuild_neighbors()
                 pw_hist = self._pw_hist()
                 pw_add = self._pw_add()

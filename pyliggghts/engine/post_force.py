@@ -12,7 +12,7 @@ walls and gravity entered six a step.
 The bundles are tuples of arrays, unpacked here:
 
     atoms   (x, v, omega, f, torque, radius, rmass, atype, mask)
-    kernels (table, kernel id per row, integer settings per row, float settings per row)
+    kernels (FunctionTable of the atom kernels, kernel id per row, integer settings per row, float settings per row)
     walls   (kind, axis, param, wall type, group bit, model flags, material table,
              characteristic velocity, history, near_ptr, near, multicontact radius_add, close)
 """
@@ -65,7 +65,8 @@ def _post_force_chunks(ops, table, settings, walls, atoms, dt, chunks):
 def post_force(ops, kernels, walls, atoms, dt, chunks):
     """The forces of the fixes ``ops`` (a run of atom-kernel and primitive-wall rows) on all atoms,
     cut into ``chunks`` parts of the atoms on the threads (one loop per fix with ``chunks`` 1)."""
-    table, kid, ip, fp = kernels
+    held, kid, ip, fp = kernels
+    table = held.table
     if chunks > 1:
         _post_force_chunks(ops, table, (kid, ip, fp), walls, atoms, dt, chunks)
     else:

@@ -26,6 +26,7 @@ import numpy as np
 from numba import njit, types
 
 from ..numba_support import quiet_experimental_feature_warnings
+from .function_table import hold
 
 _F2 = types.float64[:, ::1]
 _F1 = types.float64[::1]
@@ -60,15 +61,22 @@ def mesh_motion_kernel(func):
     return _register(MESH_MOTION, MOTION_SIGNATURE, func)
 
 
+_held = {}
+
+
 def kernel_table(kind=ATOM):
-    """Every registered kernel of a kind, in one fixed order, and the id of each: the same for
-    every deck once every style module is imported (registry.load_all)."""
+    """Every registered kernel of a kind, in one fixed order, held in a FunctionTable (its
+    ``table``), and the id of each: the same for every deck once every style module is imported
+    (registry.load_all)."""
     from ..registry import load_all
 
     load_all()
     table = _KERNELS[kind]
     names = sorted(table)
-    return tuple(table[n] for n in names), {table[n]: k for k, n in enumerate(names)}
+    kernels = tuple(table[n] for n in names)
+    if _held.get(kind, (None,))[0] != kernels:
+        _held[kind] = (kernels, hold(kernels))
+    return _held[kind][1], {table[n]: k for k, n in enumerate(names)}
 
 
 def settings_rows(rows, dtype):

@@ -19,6 +19,7 @@ from .domain import inside_box, lost_message, reset_box
 from .fastloop import FastPlan, FastRunner
 from .neighbor import max_displacement_exceeds, outside_fixed_box
 from .run_monitor import RunMonitor
+from .timer import Timer
 
 # periodic dimensions are refused before a run (domain.check_boundaries): every side can lose atoms
 _EVERY_DIMENSION = np.ones(3, dtype=np.bool_)
@@ -39,6 +40,12 @@ class Verlet:
         self.ago = 0
         self.nbuilds = 0
         self.ndanger = 0
+        self.timer = Timer()
+
+    @property
+    def timings(self):
+        """The loop's seconds per part of LIGGGHTS' summary (pair, neigh, comm, output)."""
+        return self.timer.timings()
 
     # ---- pieces of a step ------------------------------------------------------------------------
     def call(self, hook):
@@ -51,8 +58,11 @@ class Verlet:
         a.torque[:] = 0.0
 
     def rebuild_neighbors(self):
+        self.timer.timed("comm", self.drop_lost_atoms)
+        self.timer.timed("neigh", self.build_lists)
+
+    def build_lists(self):
         sim = self.sim
-        self.drop_lost_atoms()
         self.call("pre_neighbor")
         if sim.pair is not None:
             sim.pair.rebuild()
@@ -73,8 +83,17 @@ class Verlet:
             if not sim.neigh_check:
                 return True
             triggersq = 0.25 * sim.neighbor_skin * sim.neighbor_skin
-            return max_displacement_exceeds(sim.atoms.x, self.xhold, sim.atoms.n, triggersq)
+            if max_displacement_exceeds(sim.atoms.x, self.xhold, sim.atoms.n, triggersq):
+                self.count_dangerous()
+                return True
         return False
+
+    def count_dangerous(self):
+        """A build that the displacement check asked for at the first step it could: an atom may
+        have moved more than half the skin before it (LIGGGHTS' ``Dangerous builds``)."""
+        sim = self.sim
+        if self.ago == max(sim.neigh_every, sim.neigh_delay):
+            self.ndanger += 1
 
     def drop_lost_atoms(self):
         """LIGGGHTS' order before a neighbour build: the shrink-wrapped sides follow the atoms
@@ -109,6 +128,7 @@ class Verlet:
         sim.setupflag = True
         self.rebuild_neighbors()
         self.nbuilds = 0
+        self.ndanger = 0
         self.force_clear()
         self.call("setup_pre_force")
         if sim.pair is not None:
@@ -116,6 +136,7 @@ class Verlet:
         for fix in sim.fixes:
             fix.setup()
         sim.setupflag = False
+        self.timer.reset()  # LIGGGHTS times the loop, not its setup
 
     def step(self):
         sim = self.sim
@@ -127,7 +148,7 @@ class Verlet:
         self.force_clear()
         self.call("pre_force")
         if sim.pair is not None:
-            sim.pair.compute(True)
+            self.timer.timed("pair", sim.pair.compute, True)
         self.call("post_force")
         self.call("final_integrate")
         self.call("end_of_step")
@@ -183,18 +204,21 @@ def run_chunk(sim, nsteps):
     integrator.setup()
     out = OutputSchedule(sim)
     out.setup()
-    t0 = time.perf_counter()
     plan = FastPlan(sim) if os.environ.get("PYLIGGGHTS_PYTHON_LOOP") != "1" else None
+    runner = FastRunner(sim, integrator, plan) if plan is not None and plan.ok else None
+    if runner is not None:
+        runner.load()  # set-up, as in LIGGGHTS: the loop time is the steps' own
+    t0 = time.perf_counter()
     # between chunks: a SIGINT/SIGTERM ends the run after the current step; progress lines
     monitor = RunMonitor(sim, nsteps)
     try:
-        if plan is not None and plan.ok:
+        if runner is not None:
             # dumps are formatted on a second thread while the compiled loop runs on
             sim.start_writer()
             try:
-                for _ in FastRunner(sim, integrator, plan).run(nsteps, monitor.pace(out.next_output_step)):
+                for _ in runner.run(nsteps, monitor.pace(out.next_output_step)):
                     stop = monitor.after_chunk()
-                    out.maybe_write()
+                    integrator.timer.timed("output", out.maybe_write)
                     if stop:
                         break
             finally:
@@ -205,7 +229,7 @@ def run_chunk(sim, nsteps):
                 integrator.step()
                 check(integrator)
                 stop = monitor.after_chunk()
-                out.maybe_write()
+                integrator.timer.timed("output", out.maybe_write)
                 if stop:
                     break
     finally:
