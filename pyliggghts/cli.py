@@ -4,8 +4,10 @@
                [-screen FILE|none] [-progress none|auto|always] [-h]
     pyliggghts --list-styles
 
-Without ``-in`` the deck is read from standard input.  ``-suffix``, ``-partition``, ``-nocite``,
-``-package`` and ``-cuda`` are accepted and ignored with a warning.
+Without ``-in`` the deck is read from standard input.  ``-package omp N`` (``-pk``) runs ``package
+omp N`` before the deck, as in LAMMPS, and ``-suffix omp`` runs ``package omp *`` as LIGGGHTS does;
+``-suffix``, ``-partition``, ``-nocite``, ``-cuda`` and ``-reorder`` are otherwise accepted and
+ignored with a warning.
 """
 
 import ctypes
@@ -28,10 +30,12 @@ FLAGS = [
     (("-progress none|auto|always",), "steps/s and estimated end of long runs on standard error (auto: when "
                                       "it is a terminal; never in the log)"),
     (("-h", "-help"), "print this list of flags and tools"),
-    (("-suffix X", "-sf X"), "accepted, ignored with a warning (no accelerated styles)"),
+    (("-suffix X", "-sf X"), "accepted with a warning (no accelerated styles); -sf omp also runs "
+                              "package omp *, as LIGGGHTS does"),
     (("-partition ...", "-p"), "accepted, ignored with a warning (one partition only)"),
     (("-nocite", "-nc"), "accepted, ignored with a warning"),
-    (("-package ...", "-pk"), "accepted, ignored with a warning"),
+    (("-package omp N ...", "-pk"), "run package omp N ... before the deck: the threads of the run (0 or *: "
+                                    "every core)"),
     (("-cuda X", "-c X"), "accepted, ignored with a warning"),
     (("-reorder A B", "-ro A B"), "accepted, ignored with a warning"),
     (("--list-styles",), "every command and style pyliggghts knows"),
@@ -74,14 +78,15 @@ def readme_tables():
 
 # flags accepted for compatibility: name -> (aliases, number of values, warning)
 IGNORED = {
-    "-suffix": (("-sf",), 1, "-suffix has no effect in pyliggghts (no accelerated styles)"),
+    "-suffix": (("-sf",), 1, "-suffix: pyliggghts has no accelerated styles (-suffix omp runs package omp *, "
+                             "which sets the threads)"),
     "-partition": (("-p",), None, "-partition has no effect in pyliggghts (one partition only)"),
     "-nocite": (("-nc",), 0, "-nocite has no effect in pyliggghts"),
-    "-package": (("-pk",), None, "-package has no effect in pyliggghts"),
     "-cuda": (("-c",), 1, "-cuda has no effect in pyliggghts"),
     "-reorder": (("-ro",), 2, "-reorder has no effect in pyliggghts"),
 }
-ALIASES = {"-i": "-in", "-v": "-var", "-l": "-log", "-e": "-echo", "-sc": "-screen", "-help": "-h"}
+ALIASES = {"-i": "-in", "-v": "-var", "-l": "-log", "-e": "-echo", "-sc": "-screen", "-help": "-h",
+           "-pk": "-package"}
 for _flag, (_aliases, _n, _w) in IGNORED.items():
     for _a in _aliases:
         ALIASES[_a] = _flag
@@ -99,6 +104,15 @@ class Options:
         self.list_styles = False
         self.version = False
         self.warnings = []
+        self.commands = []  # deck commands the flags stand for, run before the deck
+
+
+def _values(argv, i):
+    """The values after flag i, up to the next flag: their end."""
+    j = i + 1
+    while j < len(argv) and not argv[j].startswith("-"):
+        j += 1
+    return j
 
 
 def parse_args(argv):
@@ -146,14 +160,19 @@ def parse_args(argv):
                 j += 1
             opts.variables.append((argv[i + 1], argv[i + 2 : j]))
             i = j
+        elif flag == "-package":
+            j = _values(argv, i)
+            if j == i + 1:
+                raise bad
+            opts.commands.append(" ".join(["package", *argv[i + 1:j]]))
+            i = j
         elif flag in IGNORED:
             _, count, warning = IGNORED[flag]
             opts.warnings.append(warning)
+            if flag == "-suffix" and i + 1 < n and argv[i + 1] == "omp":
+                opts.commands.append("package omp *")
             if count is None:  # all following values up to the next flag
-                j = i + 1
-                while j < n and not argv[j].startswith("-"):
-                    j += 1
-                i = j
+                i = _values(argv, i)
             else:
                 if i + count >= n:
                     raise bad
@@ -288,6 +307,8 @@ def _run(opts):
             interp.warning(warning)
         for name, values in opts.variables:
             interp.variables.set_index(name, values)
+        for text in opts.commands:
+            interp.one(text)
         if opts.infile is None:
             data = sys.stdin.buffer.read() if hasattr(sys.stdin, "buffer") else sys.stdin.read()
             if isinstance(data, bytes):

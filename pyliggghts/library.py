@@ -72,6 +72,8 @@ class LIGGGHTS:
             self.interp.warning(warning)
         for var, values in opts.variables:
             self.interp.variables.set_index(var, values)
+        for text in opts.commands:
+            self.interp.one(text)
         self._ncommand = 0
         self._closed = False
 

@@ -121,6 +121,13 @@ def prefer_openmp():
     config.THREADING_LAYER_PRIORITY = ["omp", "tbb", "workqueue"]
 
 
+def thread_limit():
+    """The most threads numba can run (NUMBA_NUM_THREADS as numba read it at its import)."""
+    from numba import config
+
+    return int(config.NUMBA_NUM_THREADS)
+
+
 def quiet_experimental_feature_warnings():
     """numba warns at every compilation that meets an experimental feature (a tuple of function
     pointers, for one); the engine uses such features knowingly, on a pinned numba."""

@@ -70,6 +70,7 @@ class Simulation:
         self.running = False  # LIGGGHTS' update->whichflag: a run (its every-commands included) is on
         self.run_start_step = self.run_stop_step = None  # the run command's start/stop keywords
         self.setupflag = False
+        self.package_threads = None  # the threads ``package omp N`` asked for
 
     # ---- messages ------------------------------------------------------------------------------
     def message(self, text):

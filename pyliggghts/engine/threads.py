@@ -1,7 +1,11 @@
-"""How the kernels share their loops among numba's threads."""
+"""How the kernels share their loops among numba's threads, and how many threads a run takes."""
+
+import os
 
 import numba
 from numba import njit
+
+from ..numba_support import thread_limit
 
 
 def thread_chunks():
@@ -63,3 +67,20 @@ def chunks_for_atoms(n):
 def thread_count():
     """``threads_of(thread_chunks())``, without a kernel."""
     return threads_of.py_func(thread_chunks())
+
+
+def run_threads(sim):
+    """The threads a run takes: what ``package omp N`` asked for (up to numba's limit); numba's
+    own count when the user set NUMBA_NUM_THREADS; else one thread below PARALLEL_ATOMS atoms,
+    where a step's passes are too short to share (docs/performance.md, "Threads by default"),
+    and every thread from there on."""
+    limit = thread_limit()
+    if sim.package_threads is not None:
+        return min(sim.package_threads, limit)
+    if os.environ.get("NUMBA_NUM_THREADS"):
+        return limit
+    return limit if sim.atoms.n >= PARALLEL_ATOMS else 1
+
+
+def set_run_threads(sim):
+    numba.set_num_threads(run_threads(sim))

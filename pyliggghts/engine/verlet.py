@@ -19,6 +19,7 @@ from .domain import inside_box, lost_message, reset_box
 from .fastloop import FastPlan, FastRunner
 from .neighbor import max_displacement_exceeds, outside_fixed_box
 from .run_monitor import RunMonitor
+from .threads import set_run_threads
 from .timer import Timer
 
 # periodic dimensions are refused before a run (domain.check_boundaries): every side can lose atoms
@@ -197,6 +198,7 @@ def run_chunk(sim, nsteps):
 
     announce_compilation(sim)
     sim.init_run()
+    set_run_threads(sim)
     integrator = Verlet(sim)
     sim.firststep = sim.ntimestep
     sim.laststep = sim.ntimestep + nsteps
