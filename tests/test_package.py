@@ -7,7 +7,6 @@ import subprocess
 
 import numba
 import pytest
-
 from conftest import DATA
 
 from pyliggghts import cli, run_deck
