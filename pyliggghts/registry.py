@@ -65,7 +65,8 @@ _liggghts_names = None
 
 def liggghts_names(category):
     """The set of LIGGGHTS 3.8.0 names of ``category`` (command, fix, compute, dump, pair, atom,
-    region, run_style)."""
+    region, run_style; and the contact sub-models by their deck keyword: model, tangential,
+    cohesion, rolling_friction, surface)."""
     global _liggghts_names
     if _liggghts_names is None:
         table, current = {}, None
