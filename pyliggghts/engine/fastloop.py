@@ -30,7 +30,7 @@ from .integrate import clear_forces, nve_sphere_final, nve_sphere_initial
 from .models.granular_model import N_FLAGS, N_MAT
 from .multicontact_lists import TO_MESH, TO_PRIMITIVE, multicontact_update, runaway_error
 from .neighbor import max_displacement_exceeds
-from .pair_contact import pair_gran_compute
+from .pair_contact import WORK_WIDTH, pair_gran_compute
 from .post_force import OP_KERNEL, OP_MESH, OP_PRIMITIVE, by_atoms_until, post_force
 from .stability import first_non_finite
 from .stage_kernels import MESH_MOTION, POST_FORCE, kernel_table, settings_rows
@@ -451,7 +451,7 @@ class FastRunner:
         """The pair bundle of ``second_half``: the pair style's current list and its law."""
         pair = self.sim.pair
         if pair is None:
-            lst = (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 1)), np.zeros((0, 10)),
+            lst = (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 1)), np.zeros((0, WORK_WIDTH)),
                    np.zeros(0, np.int64), np.zeros(0, np.uint8), 0, np.zeros((2, 1), np.int64),
                    np.zeros(1, np.int64), np.zeros(0))
             add = np.zeros((0, 2))

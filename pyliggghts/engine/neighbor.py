@@ -12,6 +12,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .pair_contact import WORK_WIDTH
 from .threads import chunk_bounds, chunks_for_atoms, dealt, thread_count, threads_of
 
 
@@ -524,7 +525,7 @@ class PairList:
         self.keys = np.empty(0, np.int64)
         self.order = np.empty(0, np.int64)  # sorts ``keys`` (no rows: they ascend as they are)
         self.hist = np.zeros((0, max(dnum, 1)))
-        self.work = np.zeros((0, 10))  # rows of the pairs the force routine resolves ahead
+        self.work = np.zeros((0, WORK_WIDTH))  # rows of the pairs the force routine resolves ahead
         self.cross = np.zeros(0, np.int64)  # and their indices
         self.touch = np.zeros(0, np.uint8)  # which pairs touched at the last force call (on threads)
         self.gap = np.zeros(0)  # how much closer each pair's atoms must come to touch (pair_facts)
@@ -555,7 +556,7 @@ class PairList:
         self.pi, self.pj, self.keys, self.order, self.hist, self.gap, self.touch = pi, pj, keys, order, hist, gap, touch
         # fresh, not kept: only the rows of pairs that cross between the threads' parts are written,
         # and which those are moves with the cut, so a kept buffer would come to be resident whole
-        self.work = np.empty((npair, 10))
+        self.work = np.empty((npair, WORK_WIDTH))
         self.cross = np.empty(npair, np.int64)
         self.span = span
         self._fresh_cut()

@@ -9,6 +9,8 @@ from .models.granular_model import (
     BETAEFF,
     FRICTION,
     GEFF,
+    HERTZ,
+    HISTORY,
     KT_TO_KN,
     LIMIT_FORCE,
     NORMAL,
@@ -16,15 +18,22 @@ from .models.granular_model import (
     TANGENTIAL,
     TANGENTIAL_DAMPING,
     YEFF,
+    check_law,
     load_shear,
     resolve_contact,
     store_shear,
 )
+from .models.surface_multicontact import PAIR_FN, PAIR_RAD_I, PAIR_RAD_J, PAIR_RECORD
 from .threads import dealt, threads_of
 
 # history columns of a pair with ``surface multicontact``: the surface model's record comes first
 # (radius of i, corrected radius of j, |F.n|), then the tangential model's shear
-MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = 0, 1, 2, 3
+MC_RAD_I, MC_RAD_J, MC_FN, MC_SHEAR = PAIR_RAD_I, PAIR_RAD_J, PAIR_FN, PAIR_RECORD
+
+# a row of ``work`` (a pair resolved ahead of the part that adds it): force on i, torque on i,
+# torque on j, and whether it touched
+W_TOUCHED = 9
+WORK_WIDTH = W_TOUCHED + 1
 
 
 @njit(cache=True)
@@ -66,6 +75,7 @@ def pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist
     and j's enlarged one (as LIGGGHTS 3.8 does), and each step leaves its record in
     ``hist[m, 0:3]`` for the next step's multicontact sums.
     """
+    check_law(flags)
     npair = pi.shape[0]
     parts = threads_of(chunks)
     if parts > 1 and npair > parts:
@@ -174,7 +184,7 @@ def _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char
             for c in range(slices[s, 0], slices[s, 0] + ncross[s]):
                 m = cross[c]
                 j = pj[m]
-                if work[m, 9] != 0.0 and lo <= j < top:
+                if work[m, W_TOUCHED] != 0.0 and lo <= j < top:
                     f[j, 0] -= work[m, 0]
                     f[j, 1] -= work[m, 1]
                     f[j, 2] -= work[m, 2]
@@ -258,13 +268,13 @@ def _list_block(b0, b1, top, mode, c, sparse, x, radius, pi, pj, hist, radius_ad
         if j >= top:
             if mode == OWN:
                 # a crossing pair was resolved into its row of ``work``; its i side is added here
-                if work[m, 9] != 0.0:
+                if work[m, W_TOUCHED] != 0.0:
                     listed[count] = ~m
                     count += 1
                 continue
             cross[c] = m
             c += 1
-            work[m, 9] = 0.0
+            work[m, W_TOUCHED] = 0.0
         elif mode == CROSSING:
             continue
         if bounded and gap[m] > reach_moved:
@@ -352,8 +362,8 @@ def _gather_block(count, listed, x, v, omega, radius, rmass, atype, pi, pj, hist
 def _resolve_block(count, flags, char_vel, dt, update_history, rows):
     # Hertz with shear history (the decks' usual law) has a loop of its own, with no branch on the
     # models left in it; every other composition shares one (each loop takes long to compile)
-    if flags[NORMAL] == 0 and flags[TANGENTIAL] == 0:
-        _resolve_contacts(count, 0, 0, flags, char_vel, dt, update_history, rows)
+    if flags[NORMAL] == HERTZ and flags[TANGENTIAL] == HISTORY:
+        _resolve_contacts(count, HERTZ, HISTORY, flags, char_vel, dt, update_history, rows)
     else:
         _resolve_contacts(count, flags[NORMAL], flags[TANGENTIAL], flags, char_vel, dt, update_history, rows)
 
@@ -435,9 +445,9 @@ def _apply_block(count, mode, listed, pi, pj, hist, radius, radius_add, work, up
             torque[j, 1] += rows[R_TJ2 * BLOCK + k]
             torque[j, 2] += rows[R_TJ3 * BLOCK + k]
         else:
-            for d in range(9):
+            for d in range(W_TOUCHED):
                 work[m, d] = rows[(R_FX + d) * BLOCK + k]
-            work[m, 9] = 1.0
+            work[m, W_TOUCHED] = 1.0
         if mc and update_history:
             hist[m, MC_RAD_I] = radius[i]
             hist[m, MC_RAD_J] = radius[j] + radius_add[m, 1]

@@ -19,6 +19,7 @@ The bundles are tuples of arrays, unpacked here:
 
 from numba import njit, prange
 
+from .models.granular_model import check_law
 from .threads import chunk_bounds
 from .wall_primitive import wall_primitive_rows
 
@@ -66,6 +67,10 @@ def post_force(ops, kernels, walls, atoms, dt, chunks):
     """The forces of the fixes ``ops`` (a run of atom-kernel and primitive-wall rows) on all atoms,
     cut into ``chunks`` parts of the atoms on the threads (one loop per fix with ``chunks`` 1)."""
     table, kid, ip, fp = kernels
+    flags = walls[5]  # each primitive wall's model flags (the bundle's order above)
+    for k in range(ops.shape[0]):
+        if ops[k, 0] == OP_PRIMITIVE:
+            check_law(flags[ops[k, 1]])
     if chunks > 1:
         _post_force_chunks(ops, table, (kid, ip, fp), walls, atoms, dt, chunks)
     else:

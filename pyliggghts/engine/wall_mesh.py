@@ -14,7 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .models.granular_model import contact_law, load_shear, store_shear
+from .models.granular_model import check_law, contact_law, load_shear, store_shear
 from .neighbor import bin_atoms, insertion_sort
 from .wall_primitive import MC_SHEAR, record_close_wall, record_wall_contact, wall_contact
 
@@ -262,6 +262,7 @@ def wall_mesh_compute(nodes, node_vel, ev, el, normal, rbound, obtuse, ea, ca, f
     rows, switches on ``surface multicontact``: atom i is enlarged by it for the contact in slot s,
     and the step's record goes into ``hist[i, s, 0:4]``.
     """
+    check_law(flags)
     nslot = partner.shape[1]
     mc = radius_add.shape[0] > 0
     for i in sweep:

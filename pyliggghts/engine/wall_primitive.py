@@ -5,7 +5,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .models.granular_model import contact_law, load_shear, resolve_contact, store_shear
+from .models.granular_model import check_law, contact_law, load_shear, resolve_contact, store_shear
+from .models.surface_multicontact import WALL_FN, WALL_RECORD, WALL_S
 from .threads import chunk_bounds
 
 PLANE, CYLINDER = 0, 1
@@ -63,7 +64,7 @@ def wall_contact(law, char_vel, radi, overlap, dx, dy, dz, v0, v1, v2, w0, w1, w
 
 # history columns of a wall contact with ``surface multicontact``: the vector from the centre to
 # the wall and |F.n| of the last step, then the shear
-MC_S, MC_FN, MC_SHEAR = 0, 3, 4
+MC_S, MC_FN, MC_SHEAR = WALL_S, WALL_FN, WALL_RECORD
 
 
 @njit(cache=True, inline="always")
@@ -155,6 +156,7 @@ def wall_primitive_compute(kind, axis, param, x, v, omega, radius, rmass, atype,
     Each atom is listed once and touches only its own rows, so the list is cut into ``chunks``
     parts on the threads (from PARALLEL_WALL_ATOMS listed atoms on) with the same bits as one loop.
     """
+    check_law(flags)
     parts = chunks if near.shape[0] >= PARALLEL_WALL_ATOMS else 1
     if parts > 1:
         _wall_parts(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit, f, torque, hist, flags,

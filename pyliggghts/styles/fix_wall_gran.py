@@ -4,7 +4,7 @@ with the same contact models as ``pair_style gran``."""
 import numpy as np
 
 from ..engine import materials
-from ..engine.models.granular_args import parse_model_words
+from ..engine.models.granular_args import parse_models, parse_settings
 from ..engine.threads import chunks_for_atoms, thread_chunks
 from ..engine.wall_mesh import mesh_candidates, sweep_atoms, wall_mesh_compute
 from ..engine.wall_primitive import CYLINDER, MC_SHEAR, PLANE, near_atoms, wall_primitive_compute
@@ -86,7 +86,7 @@ class FixWallGran(Fix):
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
         w = self.args
-        self.model, i = parse_model_words(w, 0, cmd, f"Fix wall/gran (id {self.id})")
+        self.model, i = parse_models(w, 0, self.fix_error)
         self.primitive = None
         self.meshes = []
         meshwall = None
@@ -139,7 +139,8 @@ class FixWallGran(Fix):
                     self.meshes.append(fm)
                 i += 1 + n_meshes
             else:
-                raise self.fix_error(f"unknown keyword {key}")
+                break  # LIGGGHTS reads the contact model's settings after the wall's own keywords
+        parse_settings(w, i, self.model, self.fix_error)
         if meshwall is None:
             raise self.fix_error("Need to use define style 'mesh' or 'primitive'")
         if meshwall and not self.meshes:
@@ -154,9 +155,8 @@ class FixWallGran(Fix):
     # --- run --------------------------------------------------------------------------------------
     def init(self):
         sim = self.sim
-        caller = f"model {self.model.normal}"
-        self.mat = materials.mix(sim, sim.ntypes, self.model.normal, self.model.tangential, caller)
-        self.char_vel = materials.characteristic_velocity(sim, caller) if self.model.normal == "hooke" else 0.0
+        # the wall's own model and its parameters, whatever the pair style's are
+        self.mat, self.char_vel = materials.mix(sim, self.model)
         self.flags = self.model.flags()
         n = sim.atoms.n
         self.multicontact = sim.active_multicontact() if self.model.surface == "multicontact" else None

@@ -3,7 +3,7 @@
 import numpy as np
 
 from ..engine import materials
-from ..engine.models.granular_args import parse_model_words
+from ..engine.models.granular_args import parse_models, parse_settings
 from ..engine.neighbor import PairList
 from ..engine.pair_contact import MC_SHEAR, pair_gran_compute
 from ..engine.threads import thread_chunks
@@ -18,11 +18,8 @@ class PairGran:
         self.sim = sim
         self.cmd = cmd
         words = list(cmd.args[1:])
-        if not words:
-            raise cmd.error("Illegal pair_style gran command: expecting keyword 'model'")
-        self.model, end = parse_model_words(words, 0, cmd, "pair gran")
-        if end != len(words):
-            raise cmd.error(f"Illegal pair_style gran command: unknown keyword '{words[end]}'")
+        self.model, end = parse_models(words, 0, cmd.error)
+        parse_settings(words, end, self.model, cmd.error)
         self.coeff_set = False
         self.list = PairList(self.model.history_values)
         self.mat = None
@@ -36,10 +33,7 @@ class PairGran:
         sim = self.sim
         if not self.coeff_set:
             raise self.cmd.error("All pair coeffs are not set")
-        caller = f"model {self.model.normal}"
-        self.mat = materials.mix(sim, sim.ntypes, self.model.normal, self.model.tangential, caller)
-        if self.model.normal == "hooke":
-            self.char_vel = materials.characteristic_velocity(sim, caller)
+        self.mat, self.char_vel = materials.mix(sim, self.model)
         self.flags = self.model.flags()
         if self.model.surface == "multicontact" and not sim.fixes_of_style("multicontact/halfspace"):
             raise self.cmd.error("No suitable multicontact fix found.")

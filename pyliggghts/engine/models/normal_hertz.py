@@ -4,6 +4,8 @@ import math
 
 from numba import njit
 
+from .entry import Setting, SubModel, unsupported
+
 SQRT_FIVE_OVER_SIX = 0.91287092917527685576161630466800355658790782499663875
 
 
@@ -23,3 +25,14 @@ def hertz(Yeff, Geff, betaeff, reff, meff, deltan, vn, tangential_damping):
     gammat = -2.0 * SQRT_FIVE_OVER_SIX * betaeff * math.sqrt(St * meff) if tangential_damping else 0.0
     Fn = -gamman * vn + kn * deltan
     return Fn, kt, gammat
+
+
+ENTRY = SubModel(
+    "normal", "hertz", 0,
+    properties=("youngsModulus", "poissonsRatio", "coefficientRestitution"),
+    parameters=("Yeff", "Geff", "betaeff"),
+    settings=(Setting("tangential_damping", True), Setting("limitForce"),
+              *unsupported("heating_normal_hertz", "heating_tracking", "computeElasticPotential",
+                           "computeDissipatedEnergy", "disableNormalWhenBonded")),
+    kernel=hertz,
+)

@@ -4,6 +4,8 @@ import math
 
 from numba import njit
 
+from .entry import Setting, SubModel, unsupported
+
 
 @njit(cache=True, inline="always")
 def hooke(Yeff, coeff_rest_log, char_vel, reff, meff, deltan, vn, tangential_damping, kt_to_kn):
@@ -17,3 +19,16 @@ def hooke(Yeff, coeff_rest_log, char_vel, reff, meff, deltan, vn, tangential_dam
     gammat = gamman if tangential_damping else 0.0
     Fn = -gamman * vn + kn * deltan
     return Fn, kt, gammat
+
+
+ENTRY = SubModel(
+    "normal", "hooke", 1,
+    # (LIGGGHTS asks for the characteristic velocity before the restitution)
+    properties=("youngsModulus", "poissonsRatio", "characteristicVelocity", "coefficientRestitution"),
+    parameters=("Yeff", "coeffRestLog"),
+    scalars=("charVel",),
+    settings=(Setting("tangential_damping", True), Setting("limitForce"), Setting("ktToKnUser"),
+              *unsupported("viscous", "heating_normal_hooke", "heating_tracking", "computeElasticPotential",
+                           "computeDissipatedEnergy", "disableNormalWhenBonded")),
+    kernel=hooke,
+)

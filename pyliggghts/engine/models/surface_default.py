@@ -3,6 +3,8 @@ tangential slip velocity including rotation about the contact point)."""
 
 from numba import njit
 
+from .entry import SubModel, unsupported
+
 
 @njit(cache=True, inline="always")
 def surface_default(radi, radj, deltan, dx, dy, dz, enx, eny, enz, rinv, vr1, vr2, vr3,
@@ -31,3 +33,10 @@ def surface_default(radi, radj, deltan, dx, dy, dz, enx, eny, enz, rinv, vr1, vr
     vtr2 = vt2 - (dx * wr3 - dz * wr1)
     vtr3 = vt3 - (dy * wr1 - dx * wr2)
     return vn, vtr1, vtr2, vtr3, cri, crj
+
+
+ENTRY = SubModel(
+    "surface", "default", 0,
+    settings=unsupported("computeElasticPotential", "computeDissipatedEnergy"),
+    kernel=surface_default,
+)

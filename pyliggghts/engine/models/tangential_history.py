@@ -5,6 +5,8 @@ import math
 
 from numba import njit
 
+from .entry import SubModel, unsupported
+
 
 @njit(cache=True, inline="always")
 def tangential_history(s0, s1, s2, vtr1, vtr2, vtr3, enx, eny, enz, kt, gammat, xmu, Fn, dt, update_history):
@@ -49,3 +51,17 @@ def tangential_history(s0, s1, s2, vtr1, vtr2, vtr3, enx, eny, enz, kt, gammat, 
         Ft2 -= gammat * vtr2
         Ft3 -= gammat * vtr3
     return Ft1, Ft2, Ft3, s0, s1, s2
+
+
+# the history it keeps per contact: the tangential displacement (shearx, sheary, shearz)
+SHEAR_VALUES = 3
+
+ENTRY = SubModel(
+    "tangential", "history", 0,
+    properties=("coefficientFriction",),
+    parameters=("coeffFrict",),
+    settings=unsupported("heating_tangential_history", "heating_tracking", "computeElasticPotential",
+                         "computeDissipatedEnergy"),
+    history=SHEAR_VALUES,
+    kernel=tangential_history,
+)
