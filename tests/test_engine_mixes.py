@@ -70,6 +70,25 @@ def test_hertz_pair_style_with_a_hooke_wall_and_fix_viscous_agree_with_liggghts(
 
 
 @pytest.mark.parametrize("python_step", [False, True], ids=["compiled", "python"])
+def test_hooke_pair_style_with_hertz_mesh_and_primitive_walls_agree_with_liggghts(tmp_path, monkeypatch,
+                                                                                   python_step):
+    sim, ours = run_mix("hertz_walls", tmp_path / "run", monkeypatch, python_step)
+    plan = FastPlan(sim)
+    assert plan.ok, plan.reason
+    floor, side = sim.find_fix("bottom"), sim.find_fix("side")
+    assert (sim.pair.model.normal, floor.model.normal, side.model.normal) == ("hooke", "hertz", "hertz")
+    assert sim.pair.model.settings["ktToKnUser"] and side.model.settings["limitForce"]
+    assert (floor.model.tangential, side.model.tangential) == ("no_history", "history")
+    # each wall carries its own law: the Hertz walls read no characteristic velocity
+    assert sim.pair.char_vel == 2.0 and floor.char_vel == 0.0 and side.char_vel == 0.0
+    theirs = snapshots(MIXES / "hertz_walls" / "dump_liggghts.txt")
+    # sphere 1 bounced on the mesh floor, sphere 3 on the floor and off the side wall
+    assert any(rows[0, 6] > 0.0 for rows in theirs.values())
+    assert any(rows[2, 4] < 0.0 for step, rows in theirs.items() if step > 5000)
+    assert_agrees(ours, theirs)
+
+
+@pytest.mark.parametrize("python_step", [False, True], ids=["compiled", "python"])
 def test_two_mesh_walls_one_moving_linearly_one_turning_agree_with_liggghts(tmp_path, monkeypatch, python_step):
     sim, ours = run_mix("moving_meshes", tmp_path / "run", monkeypatch, python_step)
     plan = FastPlan(sim)
@@ -85,7 +104,7 @@ def test_two_mesh_walls_one_moving_linearly_one_turning_agree_with_liggghts(tmp_
 
 @pytest.mark.liggghts
 @pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")
-@pytest.mark.parametrize("name", ["hooke_wall", "moving_meshes"])
+@pytest.mark.parametrize("name", ["hooke_wall", "hertz_walls", "moving_meshes"])
 def test_liggghts_still_writes_the_committed_dump(tmp_path, name):
     work = tmp_path / name
     shutil.copytree(MIXES / name, work)
