@@ -8,6 +8,8 @@ import sys
 from pathlib import Path
 
 from pyliggghts import registry
+from pyliggghts.engine.models.entry import KEYWORD, SLOTS
+from pyliggghts.engine.models.table import BY_SLOT
 
 CATEGORY = {"fix": "fix", "compute": "compute", "dump": "dump", "pair": "pair_style", "atom": "atom_style"}
 
@@ -31,7 +33,26 @@ def render():
         lines += ["", f"## {CATEGORY[cat]} styles", "", "| style | |", "|---|---|"]
         for name in sorted(table):
             lines.append(f"| `{name}` | {summary(table[name])} |")
+    lines += submodels()
     return "\n".join(lines) + "\n"
+
+
+def submodels():
+    """The contact sub-models of ``pair_style gran`` and ``fix wall/gran``, from their table."""
+    lines = ["", "## Contact sub-models (pair_style gran, fix wall/gran)", "",
+             "From the table of sub-models (`pyliggghts/engine/models/table.py`); the settings in italics are",
+             "LIGGGHTS' that pyliggghts accepts at their default only.", "",
+             "| keyword | sub-model | settings (default) | LIGGGHTS 3.8 sub-models not supported yet |",
+             "|---|---|---|---|"]
+    for slot in SLOTS:
+        keyword = KEYWORD[slot]
+        lacking = sorted(set(registry.liggghts_names(keyword)) - set(BY_SLOT[slot]))
+        for k, e in enumerate(sorted(BY_SLOT[slot].values(), key=lambda e: e.code)):
+            settings = ", ".join((f"`{s.name}` ({'on' if s.default else 'off'})" if s.supported
+                                  else f"_{s.name}_") for s in e.settings)
+            others = ", ".join(f"`{name}`" for name in lacking) if k == 0 else ""
+            lines.append(f"| `{keyword}` | `{e.name}` | {settings} | {others} |")
+    return lines
 
 
 if __name__ == "__main__":
