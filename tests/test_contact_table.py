@@ -83,24 +83,46 @@ def test_every_entry_is_a_liggghts_sub_model():
         assert e.name in registry.liggghts_names(e.keyword), e
 
 
-@pytest.mark.parametrize("name", ["hertz", "hooke"])
-def test_every_normal_entry_is_dispatched_to_its_own_kernel(name):
-    """resolve_contact branches on the code to the entry's kernel (a sphere pressed on a wall)."""
-    e = table.entry("normal", name)
+def pressed_on_a_wall(normal, tangential, vt=0.0):
+    """resolve_contact of a sphere pressed on a wall (and sliding along x at ``vt``)."""
     mat = np.zeros((table.N_MAT, 2, 2))
-    mat[:, 1, 1] = [3e6, 1e6, -0.2, 0.5, -0.1]  # Yeff, Geff, betaeff, coeffFrict, coeffRestLog
+    mat[:, 1, 1] = [MIXED_VALUES[name] for name in table.MIXED]
     flags = np.zeros(table.N_FLAGS, np.int64)
-    flags[NORMAL] = e.code
-    assert [name for name, row in table.ROW.items() if row == 0] == ["Yeff"]
+    flags[NORMAL] = normal
+    flags[TANGENTIAL] = tangential
+    flags[table.SETTING_FLAG["tangential_damping"]] = 1  # LIGGGHTS' default
+    check_law(flags)
     law = contact_law(flags, mat, 1, 1)
-    radi, deltan, vn, meff, char_vel = 0.01, 1e-5, -0.1, 1e-3, 2.0
+    radi, deltan = 0.01, 1e-5
     r = radi - deltan
-    got = resolve_contact(law, char_vel, radi, 0.0, deltan, deltan, r, 1.0 / r, r, 0.0, 0.0, vn, 0.0, 0.0,
-                          0.0, 0.0, 0.0, 0.0, 0.0, 0.0, meff, 0.0, 0.0, 0.0, 1e-6, True, True)
-    kernel_args = {"hertz": (3e6, 1e6, -0.2, radi, meff, deltan, vn, False),
-                   "hooke": (3e6, -0.1, char_vel, radi, meff, deltan, vn, False, False)}[name]
+    return resolve_contact(law, CHAR_VEL, radi, 0.0, deltan, deltan, r, 1.0 / r, 0.0, 0.0, r, vt, 0.0, VN, 0.0,
+                           0.0, 0.0, 0.0, 0.0, 0.0, MEFF, 0.0, 0.0, 0.0, 1e-6, True, True)
+
+
+MIXED_VALUES = {"Yeff": 3e6, "Geff": 1e6, "betaeff": -0.2, "coeffFrict": 0.5, "coeffRestLog": -0.1}
+CHAR_VEL, VN, MEFF = 2.0, -0.1, 1e-3
+# each normal kernel's arguments for that contact (a new normal entry needs its line here)
+NORMAL_ARGS = {"hertz": (3e6, 1e6, -0.2, 0.01, MEFF, 1e-5, VN, True),
+               "hooke": (3e6, -0.1, CHAR_VEL, 0.01, MEFF, 1e-5, VN, True, False)}
+
+
+@pytest.mark.parametrize("name", sorted(table.BY_SLOT["normal"]))
+def test_every_normal_entry_is_dispatched_to_its_own_kernel(name):
+    e = table.entry("normal", name)
     assert e.kernel in (hertz, hooke)
-    assert got[9] == e.kernel(*kernel_args)[0] > 0.0  # Fn
+    got = pressed_on_a_wall(e.code, table.entry("tangential", "off").code)
+    assert got[9] == e.kernel(*NORMAL_ARGS[name])[0] > 0.0  # Fn
+    assert got[2] == got[9] and got[0] == got[1] == 0.0  # along the wall's normal only
+
+
+@pytest.mark.parametrize("name", sorted(table.BY_SLOT["tangential"]))
+def test_every_tangential_entry_is_dispatched(name):
+    e = table.entry("tangential", name)
+    got = pressed_on_a_wall(table.entry("normal", "hertz").code, e.code, vt=0.05)
+    assert np.all(np.isfinite(got))
+    # sliding along x: a tangential model resists it, ``off`` does not
+    assert (got[0] < 0.0) == (name != "off") and (got[0] == 0.0) == (name == "off")
+    assert (got[10] != 0.0) == (e.history > 0)  # only a model with history keeps a shear
 
 
 def test_check_law_accepts_every_entry_and_refuses_other_codes():
