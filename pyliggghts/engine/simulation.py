@@ -70,6 +70,9 @@ class Simulation:
         self.running = False  # LIGGGHTS' update->whichflag: a run (its every-commands included) is on
         self.run_start_step = self.run_stop_step = None  # the run command's start/stop keywords
         self.setupflag = False
+        self.restart_output = None  # the restart command's files (io/restart_state.RestartOutput)
+        self.restart_pending = None  # what read_restart keeps for the styles and the first run
+        self.restart_step_end = None  # (step, atoms' fingerprint, integrator) at the end of the last run
 
     # ---- messages ------------------------------------------------------------------------------
     def message(self, text):
@@ -142,6 +145,8 @@ class Simulation:
             self.fixes[idx] = fix
         else:
             self.fixes.append(fix)
+        if self.restart_pending is not None:
+            self.restart_pending.offer(self, fix)  # a fix of a restart file's ID and style takes its state
 
     def remove_fix(self, ident, cmd):
         fix = self.find_fix(ident)

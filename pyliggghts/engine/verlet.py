@@ -103,10 +103,16 @@ class Verlet:
                 hook(inside)
 
     # ---- setup and loop ------------------------------------------------------------------------
-    def setup(self):
+    def setup(self, resume=None):
+        """The run's set-up; ``resume`` (io/restart_state.Continuation): the first run after a
+        read_restart that continues the file's step, whose lists and forces it puts back instead."""
         sim = self.sim
         sim.message(f"Setting up run at {datetime.now().strftime('%a %b %d %H:%M:%S %Y')}\n")
         sim.setupflag = True
+        if resume is not None:
+            resume.setup(self)
+            sim.setupflag = False
+            return
         self.rebuild_neighbors()
         self.nbuilds = 0
         self.force_clear()
@@ -172,6 +178,7 @@ def announce_compilation(sim):
 
 
 def run_chunk(sim, nsteps):
+    from ..io import restart_state
     from ..io.schedule import OutputSchedule
 
     announce_compilation(sim)
@@ -180,8 +187,9 @@ def run_chunk(sim, nsteps):
     sim.firststep = sim.ntimestep
     sim.laststep = sim.ntimestep + nsteps
     sim.run_start = time.perf_counter()
-    integrator.setup()
-    out = OutputSchedule(sim)
+    pending = sim.restart_pending
+    integrator.setup(pending.before_setup(sim, integrator) if pending is not None else None)
+    out = OutputSchedule(sim, integrator)
     out.setup()
     t0 = time.perf_counter()
     plan = FastPlan(sim) if os.environ.get("PYLIGGGHTS_PYTHON_LOOP") != "1" else None
@@ -211,6 +219,7 @@ def run_chunk(sim, nsteps):
     finally:
         monitor.end()
     loop = time.perf_counter() - t0
+    restart_state.mark_step_end(sim, integrator)
     if monitor.stopped:
         stopped_by_signal(sim, out)
     out.finish(loop, sim.ntimestep - sim.firststep, integrator)

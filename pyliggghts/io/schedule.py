@@ -49,8 +49,12 @@ def neighbor_count(sim):
 
 
 class OutputSchedule:
-    def __init__(self, sim):
+    def __init__(self, sim, integrator=None):
         self.sim = sim
+        self.integrator = integrator  # the run's (restart files hold its neighbour list state)
+        restart = getattr(sim, "restart_output", None)
+        self.restart = restart if restart is not None and restart.on else None
+        self.next_restart = None
         from .thermo import get_thermo
 
         self.thermo = get_thermo(sim)
@@ -70,6 +74,8 @@ class OutputSchedule:
             if self._due_at_setup(dump, step):
                 self._write_dump(dump)
             dump.next_step = self._next_multiple(dump.every)
+        # restart files: on multiples of N, never at the first step of a run (LIGGGHTS' Output)
+        self.next_restart = self.restart.next_step(step) if self.restart is not None else None
         sim.message(f"Memory usage per processor = {memory_bytes(sim) / 1048576.0:g} Mbytes")
         self.thermo.emit_header()
         self.thermo.emit_line()
@@ -96,6 +102,9 @@ class OutputSchedule:
             if step == dump.next_step:
                 self._write_dump(dump)
                 dump.next_step += dump.every
+        if step == self.next_restart:
+            self.restart.write_due(sim, self.integrator)
+            self.next_restart = self.restart.next_step(step)
         if step == self.next_thermo:
             self.thermo.emit_line()
             self.last_thermo = step
@@ -106,13 +115,20 @@ class OutputSchedule:
 
     def stop(self):
         """The run stops early (a signal): the thermo line of this step, unless it is written."""
-        if getattr(self, "last_thermo", None) != self.sim.ntimestep:
+        sim = self.sim
+        if self.restart is not None:
+            name = self.restart.write_at_stop(sim, self.integrator)
+            if name is not None:
+                sim.warning(f"Forced restart written: {name}")
+        if getattr(self, "last_thermo", None) != sim.ntimestep:
             self.thermo.emit_line()
-            self.last_thermo = self.sim.ntimestep
+            self.last_thermo = sim.ntimestep
 
     def next_output_step(self):
         """The next step at which a dump or a thermo line is due."""
         steps = [d.next_step for d in self.sim.dumps]
+        if self.next_restart is not None:
+            steps.append(self.next_restart)
         if self.next_thermo > self.sim.ntimestep:
             steps.append(self.next_thermo)
         return min(steps) if steps else self.sim.laststep
