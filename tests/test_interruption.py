@@ -102,7 +102,7 @@ def test_liggghts_prints_the_same_message_and_summary(tmp_path):
     proc.send_signal(signal.SIGINT)
     rest, _ = proc.communicate(timeout=300)
     lines = ("".join(seen) + rest).splitlines()
-    # LIGGGHTS 3.8 writes a restart file on a signal by default (pyliggghts has no restart yet):
+    # LIGGGHTS 3.8 writes a restart file on a signal by default (pyliggghts only with a restart command):
     # "SIGINT/SIGTERM caught - Writing restart on next occasion and quitting after that."
     k = next(i for i, line in enumerate(lines) if line.startswith("SIGINT/SIGTERM caught - "))
     # its handler writes the message at once, possibly inside a thermo line being written: the

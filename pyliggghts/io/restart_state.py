@@ -22,7 +22,7 @@ gone on.  Otherwise the run is set up as LIGGGHTS does (neighbour lists built ag
 history carried over by tags, forces computed again), and pyliggghts says why.
 """
 
-import hashlib
+import zlib
 
 import numpy as np
 
@@ -46,11 +46,12 @@ FINGERPRINT_FIELDS = ("x", "v", "omega", "radius", "rmass", "type", "tag", "mask
 
 
 def fingerprint(atoms):
-    h = hashlib.blake2b(digest_size=16)
-    h.update(str(atoms.n).encode())
+    """A checksum of the atoms' values (CRC-32 per field: about 10 ms for 100 000 atoms): what tells
+    whether they changed since a run ended or since read_restart."""
+    sums = [atoms.n]
     for name in FINGERPRINT_FIELDS:
-        h.update(np.ascontiguousarray(atoms.field(name)).tobytes())
-    return h.hexdigest()
+        sums.append(zlib.crc32(np.ascontiguousarray(atoms.field(name)).data))
+    return sums
 
 
 def mark_step_end(sim, integrator):
@@ -149,8 +150,15 @@ def gather(sim, integrator):
 
 def read(ctx, cmd, path):
     """``read_restart``: the box, the atoms and the step now; the styles' state when they are declared."""
-    sim = ctx.sim
     meta, arrays = restart_file.read(path)
+    try:
+        _read_into(ctx, meta, arrays)
+    except (KeyError, ValueError, TypeError, AttributeError):  # a well-formed container of other contents
+        raise DeckError(f"Restart file {path} is truncated or damaged") from None
+
+
+def _read_into(ctx, meta, arrays):
+    sim = ctx.sim
     if meta.get("units") != sim.units:
         from ..commands.box import UNITS_DT
 
