@@ -207,7 +207,7 @@ def test_syntax_errors_as_liggghts(tmp_path, case):
     if shutil.which("liggghts"):
         (tmp_path / "in.lig").write_text(deck)
         done = subprocess.run(["liggghts", "-in", "in.lig", "-log", "none", "-echo", "none"], cwd=tmp_path,
-                              capture_output=True, text=True, timeout=120)
+                              capture_output=True, text=True, errors="replace", timeout=120)
         errors = [x for x in (done.stdout + done.stderr).splitlines() if x.startswith("ERROR")]
         assert errors and errors[0].split(": ", 1)[1].rsplit(" (", 1)[0] == message
 
