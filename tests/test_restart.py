@@ -313,3 +313,15 @@ def test_signal_stop_writes_a_restart_that_continues_exactly(tmp_path):
     a = frames(tmp_path / "post" / "full.txt")
     b = frames(tmp_path / "post" / "second.txt")
     assert max(b) == end and all(b[s] == a[s] for s in b if s > stopped)
+
+
+def test_a_file_holds_the_continuation_only_at_the_end_of_a_step(tmp_path):
+    """Before any run, or after a command changed the atoms since the run, a file holds no
+    continuation; reading it sets the run up as LIGGGHTS does, without a word."""
+    run_in(tmp_path, "in.first", BOX + "write_restart post/before\nrun 10\nwrite_restart post/after\n"
+                                       "group g type 1\nwrite_restart post/changed\n")
+    assert [restart_file.read(tmp_path / "post" / name)[0]["continuation"] for name in ("before", "after", "changed")] \
+        == [False, True, False]
+    screen = run_in(tmp_path, "in.second", "atom_style granular\nread_restart post/changed\n" + BOX.split(
+        "create_atoms\t1 single 0 0 0\n")[1] + "run 10\nprint \"step $(step) atoms $(atoms)\"\n")
+    assert "step 20 atoms 1" in screen and "set up afresh" not in screen
