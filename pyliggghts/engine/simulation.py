@@ -71,6 +71,9 @@ class Simulation:
         self.run_start_step = self.run_stop_step = None  # the run command's start/stop keywords
         self.setupflag = False
         self.package_threads = None  # the threads ``package omp N`` asked for
+        self.restart_output = None  # the restart command's files (io/restart_state.RestartOutput)
+        self.restart_pending = None  # what read_restart keeps for the styles and the first run
+        self.restart_step_end = None  # (step, atoms' fingerprint, integrator) at the end of the last run
 
     # ---- messages ------------------------------------------------------------------------------
     def message(self, text):
@@ -143,6 +146,8 @@ class Simulation:
             self.fixes[idx] = fix
         else:
             self.fixes.append(fix)
+        if self.restart_pending is not None:
+            self.restart_pending.offer(self, fix)  # a fix of a restart file's ID and style takes its state
 
     def remove_fix(self, ident, cmd):
         fix = self.find_fix(ident)
