@@ -264,12 +264,18 @@ class _Guard:
         if dispatchers:
             sys.stderr.write("pyliggghts: compiling the engine's kernels afresh (this run needs one the "
                              "cache does not hold; cached afterwards)\n")
-        # all dropped first: a kernel compiled again then compiles its callees again too
+        # all dropped first: a kernel compiled again then compiles its callees again too.  Each
+        # compiles again at its next call, outside the compilation that asked for this: compiled
+        # here, one that calls the kernel being compiled would find it half made (numba's
+        # "unsupported recursion").  A kernel of fixed signatures cannot compile at a call, so
+        # it compiles here (none of those calls another engine kernel).
         signatures = [(d, list(d.overloads)) for d in dispatchers]
         for d in dispatchers:
             d._make_finalizer()()
             d._reset_overloads()
         for d, sigs in signatures:
+            if d._can_compile:
+                continue
             for sig in sigs:
                 d.compile(sig)
 

@@ -58,7 +58,8 @@ def test_misspelt_command_keeps_liggghts_wording(run_text, tmp_path):
 def test_every_registered_name_is_a_liggghts_name():
     """pyliggghts' commands and styles are LIGGGHTS' own names (the list is the real one)."""
     registry.load_all()
-    extra = {"hard_particles", "soft_particles", "comm_modify"}  # LIGGGHTS has them, outside the manual's table
+    # LIGGGHTS has them (its input.cpp reads them), outside the manual's table
+    extra = {"hard_particles", "soft_particles", "comm_modify", "package"}
     assert set(registry.COMMANDS) - registry.liggghts_names("command") <= extra
     for category in ("fix", "compute", "dump", "pair"):
         assert set(registry.STYLES[category]) - registry.liggghts_names(category) <= {"mesh/surface/stress"}
