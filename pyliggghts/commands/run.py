@@ -41,8 +41,10 @@ def neighbor(ctx, cmd):
         raise cmd.error("Illegal neighbor command")
     if cmd.args[1] not in ("bin", "nsq", "multi"):
         raise cmd.error("Illegal neighbor command")
-    # bin, nsq and multi build the same list; only the way of finding pairs differs
+    # bin, nsq and multi build the same list; only the way of finding pairs differs (and bin's
+    # check of the box against the cutoff, engine/neighbor.check_bins)
     ctx.sim.neighbor_skin = skin
+    ctx.sim.neighbor_style = cmd.args[1]
 
 
 @command("neigh_modify")

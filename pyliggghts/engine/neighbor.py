@@ -471,6 +471,28 @@ def pair_facts_into(tag, pi, pj, x, radius, factor, extra, chunks, keys, overlap
     return _facts_rows(tag, pi, pj, x, radius, factor, extra, keys, overlapping, gap, 0, pi.shape[0])
 
 
+MAXSMALLINT = 2**31 - 1
+CUT2BIN_RATIO = 100.0
+
+
+def check_bins(lo, hi, cutneighmax):
+    """LIGGGHTS' refusals of neighbour bins (Neighbor::setup_bins, one process, no periodic
+    images): a box too large for the bins of half the cutoff, or a box side so much smaller than
+    the cutoff that its one bin would be far narrower than the others."""
+    from ..errors import DeckError
+
+    size = [float(h - l) for l, h in zip(lo, hi, strict=True)]
+    binsize = 0.5 * cutneighmax if cutneighmax > 0.0 else size[0]
+    if binsize <= 0.0:
+        return
+    if any(s / binsize > MAXSMALLINT for s in size):
+        raise DeckError("Domain too large for neighbor bins")
+    for s in size:
+        nbin = max(1, int(s / binsize))
+        if s > 0.0 and binsize * nbin / s > CUT2BIN_RATIO:
+            raise DeckError("Cannot use neighbor bins - box size << cutoff")
+
+
 @njit(cache=True)
 def outside_fixed_box(x, lo, hi, fixed):
     """Whether an atom lies outside [lo, hi) along a dimension with a fixed boundary."""

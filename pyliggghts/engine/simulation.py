@@ -71,6 +71,7 @@ class Simulation:
         self.run_start_step = self.run_stop_step = None  # the run command's start/stop keywords
         self.setupflag = False
         self.package_threads = None  # the threads ``package omp N`` asked for
+        self.neighbor_style = "bin"
         self.restart_output = None  # the restart command's files (io/restart_state.RestartOutput)
         self.restart_pending = None  # what read_restart keeps for the styles and the first run
         self.restart_step_end = None  # (step, atoms' fingerprint, integrator) at the end of the last run

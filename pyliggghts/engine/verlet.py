@@ -17,7 +17,7 @@ from ..numba_support import is_cached
 from ..styles.base import HOOKS
 from .domain import inside_box, lost_message, reset_box
 from .fastloop import FastPlan, FastRunner
-from .neighbor import max_displacement_exceeds, outside_fixed_box
+from .neighbor import check_bins, max_displacement_exceeds, outside_fixed_box
 from .run_monitor import RunMonitor
 from .threads import set_run_threads
 from .timer import Timer
@@ -89,6 +89,14 @@ class Verlet:
                 return True
         return False
 
+    def check_bins(self):
+        """The set-up's check of the neighbour bins against the box (LIGGGHTS' setup_bins)."""
+        sim = self.sim
+        a = sim.atoms
+        if sim.neighbor_style != "bin" or sim.box is None or sim.pair is None or a.n == 0:
+            return
+        check_bins(sim.box[0], sim.box[1], 2.0 * float(a.radius[:a.n].max()) + sim.neighbor_skin)
+
     def count_dangerous(self):
         """A build that the displacement check asked for at the first step it could: an atom may
         have moved more than half the skin before it (LIGGGHTS' ``Dangerous builds``)."""
@@ -133,6 +141,7 @@ class Verlet:
             resume.setup(self)
             sim.setupflag = False
             return
+        self.check_bins()
         self.rebuild_neighbors()
         self.nbuilds = 0
         self.ndanger = 0
