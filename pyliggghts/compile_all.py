@@ -50,6 +50,7 @@ thermo_style custom step atoms ke c_rke
 thermo 50
 dump d all custom 50 post/dump.txt id type x y z vx vy vz fx fy fz omegax omegay omegaz radius
 dump_modify d format "%d %d %.15g %.15g %.15g %.15g %.15g %.15g %.15g %.15g %.15g %.15g %.15g %.15g %.15g" sort id
+dump plain all custom 50 post/plain.txt id type radius x y z vx vy vz
 run 200
 """,
     "meshes": """

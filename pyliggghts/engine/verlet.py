@@ -230,15 +230,20 @@ def run_chunk(sim, nsteps):
     t0 = time.perf_counter()
     # between chunks: a SIGINT/SIGTERM ends the run after the current step; progress lines
     monitor = RunMonitor(sim, nsteps)
+
+    def between_chunks():
+        """The outputs due now; whether a signal stops the run here."""
+        stop = monitor.after_chunk()
+        integrator.timer.timed("output", out.maybe_write)
+        return stop
+
     try:
         if runner is not None:
             # dumps are formatted on a second thread while the compiled loop runs on
             sim.start_writer()
             try:
                 for _ in runner.run(nsteps, monitor.pace(out.next_output_step)):
-                    stop = monitor.after_chunk()
-                    integrator.timer.timed("output", out.maybe_write)
-                    if stop:
+                    if between_chunks():
                         break
             finally:
                 sim.stop_writer()
@@ -247,9 +252,7 @@ def run_chunk(sim, nsteps):
             for _ in range(nsteps):
                 integrator.step()
                 check(integrator)
-                stop = monitor.after_chunk()
-                integrator.timer.timed("output", out.maybe_write)
-                if stop:
+                if between_chunks():
                     break
     finally:
         monitor.end()
