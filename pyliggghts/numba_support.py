@@ -4,6 +4,7 @@ versions it was tested with.
 The engine relies on more of numba than its public ``@njit``:
 
 * the cache guard (``install_cache_guard``) wraps ``numba.core.caching.Cache.load_overload``;
+* calls between kernels (``unliteral_kernel_calls``) wrap ``numba.core.types.Dispatcher.get_call_type``;
 * the cache's layout: the folders numba keeps a source folder's kernels in (beside it, or under
   ``NUMBA_CACHE_DIR`` named by ``UserProvidedCacheLocator``) and its index/data file names
   (``<module>.<function>-<line>.pyXY.nbi`` / ``.nbc``);
@@ -296,3 +297,41 @@ def install_cache_guard(prefix):
 
     load_overload._pyliggghts_guard = True
     caching.Cache.load_overload = load_overload
+
+
+# ---- calls between kernels ------------------------------------------------------------------------
+
+def unliteral_kernel_calls(prefix):
+    """Have a kernel of the modules named ``prefix...`` that calls another one type a constant
+    argument by its type, not by its value.
+
+    numba types ``f(0, n)`` or ``f(x, True)`` in compiled code with the literal types ``Literal[int](0)``
+    and ``Literal[bool](True)``, and compiles ``f`` once for each constant a call site hands it, and
+    once more for the Python step, which calls it with plain ``int64`` and ``bool``: the same
+    machine code up to folded branches, compiled two to four times (``pyliggghts compile`` on an
+    empty cache: 128 s of CPU with them, 114 s without).  A kernel that folds branches on a
+    constant says so with ``literal_args``."""
+    from numba.core import types
+    from numba.core.types import functions
+
+    get_call_type = functions.Dispatcher.get_call_type
+    if getattr(get_call_type, "_pyliggghts_unliteral", False):
+        return
+
+    def unliteral_call_type(self, context, args, kws):
+        py_func = getattr(self.dispatcher, "py_func", None)
+        if (getattr(py_func, "__module__", None) or "").startswith(prefix) and not getattr(
+                py_func, "_pyliggghts_literal_args", False):
+            args = tuple(types.unliteral(a) for a in args)
+            kws = {k: types.unliteral(a) for k, a in kws.items()}
+        return get_call_type(self, context, args, kws)
+
+    unliteral_call_type._pyliggghts_unliteral = True
+    functions.Dispatcher.get_call_type = unliteral_call_type
+
+
+def literal_args(dispatcher):
+    """Keep the constants that calls in compiled code hand ``dispatcher`` literal (one compilation
+    per constant, each with the branches on it folded away), against ``unliteral_kernel_calls``."""
+    dispatcher.py_func._pyliggghts_literal_args = True
+    return dispatcher

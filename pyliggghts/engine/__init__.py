@@ -4,6 +4,7 @@ from .. import numba_support as _numba_support
 
 _numba_support.check_version()
 _numba_support.prefer_openmp()
+_numba_support.unliteral_kernel_calls("pyliggghts.")
 
 from . import kernel_cache as _kernel_cache  # noqa: E402
 

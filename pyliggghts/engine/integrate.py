@@ -74,7 +74,7 @@ def nve_sphere_final(v, omega, f, torque, radius, rmass, mask, groupbit, dtf, ch
         _final_rows(0, v.shape[0], v, omega, f, torque, radius, rmass, mask, groupbit, dtf)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def gravity_rows(lo, hi, f, rmass, mask, groupbit, xacc, yacc, zacc):
     """fix gravity's post_force on atoms lo..hi-1."""
     for i in range(lo, hi):

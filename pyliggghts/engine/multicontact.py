@@ -44,7 +44,7 @@ def force_epsilon(youngs_i, radius_i):
     return youngs_i * radius_i * radius_i * FORCE_EPS_FACTOR
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _receiver_terms(wx, wy, wz, rnx, rny, rnz, snx, sny, snz):
     """For w from a source to a receiver: |w|^2, 1/|w|, n_receiver.n_source, A and B (see below)."""
     d2 = wx * wx + wy * wy + wz * wz
@@ -195,7 +195,7 @@ def _cutoff(start, end, overlap_ratio, mpr, out):
             out[m] = 0.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def outward_normal(s0, s1, s2, floor):
     """LIGGGHTS' contact normal of a point s: s / max(|s|, floor), zero for a zero s."""
     mag = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2)

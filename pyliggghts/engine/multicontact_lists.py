@@ -35,7 +35,7 @@ RECORD_EPS = 1e-14  # wall records with |s|^2 below this carry no contact point 
 
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _place(k, s0, s1, s2, floor, cpos, normal):
     """Contact point k and its outward normal."""
     cpos[k, 0] = s0
@@ -116,7 +116,7 @@ def _place_pairs(x, radius, youngs, pi, pj, hist, plen, scaled, slot, cpos, norm
         ratio[kj] = overlap / rj if scaled else overlap
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _has_point(s0, s1, s2):
     return s0 * s0 + s1 * s1 + s2 * s2 > RECORD_EPS
 

@@ -5,6 +5,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from ..numba_support import literal_args
 from .models.granular_model import (
     BETAEFF,
     FRICTION,
@@ -197,8 +198,8 @@ def _add_parts(x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char
 
 
 # (numba compiles _resolve_rows once for each literal value handed to it: ``mode`` is one on
-# purpose, the branches of the other mode fold away; other constants go as np.int64, as
-# _resolve_block's count, whose vectorised loops take long to compile)
+# purpose (``literal_args``), the branches of the other mode fold away; other constants go as
+# np.int64, as _resolve_block's count, whose vectorised loops take long to compile)
 # what _resolve_rows does with the pairs lo..hi-1: CROSSING resolves only those whose j is at or
 # beyond ``top`` into their rows of ``work``; OWN resolves and adds the others and adds the i side
 # of the crossing ones' rows (with ``top`` = the atom count it is the plain serial loop)
@@ -225,6 +226,7 @@ SPARSE = 10
 
 # numpy's error model, as in the parallel loops: a division by zero gives inf (caught by the
 # non-finite check with a deck-level message) instead of raising, and the loop runs faster
+@literal_args
 @njit(cache=True, error_model="numpy")
 def _resolve_rows(lo, hi, top, mode, c, x, v, omega, radius, rmass, atype, pi, pj, hist, flags, mat, char_vel,
                   dt, update_history, radius_add, close, work, cross, touch, gap, reach_moved, f, torque):

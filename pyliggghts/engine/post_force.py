@@ -34,7 +34,7 @@ def by_atoms_until(ops, k):
     return k
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def post_force_rows(lo, hi, ops, table, settings, walls, atoms, dt):
     """The forces of the fixes ``ops`` (atom kernels and primitive walls only) on atoms lo..hi-1,
     fix after fix; wall w's near atoms are near[near_ptr[w]:near_ptr[w + 1]], ascending, and

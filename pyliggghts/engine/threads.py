@@ -34,7 +34,7 @@ def chunk_bounds(n, chunks, c):
     return c * size, min(n, (c + 1) * size)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def dealt(t, count, threads):
     """The piece that iteration t of ``prange(count)`` stands for, so that the pieces are dealt out
     to the threads in turn: numba gives each thread one contiguous block of the iterations, and

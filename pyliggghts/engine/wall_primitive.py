@@ -175,7 +175,7 @@ def _wall_parts(kind, axis, param, x, v, omega, radius, rmass, atype, mask, grou
                     mat, char_vel, wall_type, dt, update_history, radius_add, close, near[lo:hi])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def wall_primitive_rows(lo, hi, kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit, f, torque,
                         hist, flags, mat, char_vel, wall_type, dt, update_history, radius_add, close, near):
     """The forces of ``wall_primitive_compute`` on the atoms of ``near`` (ascending, as
@@ -186,9 +186,10 @@ def wall_primitive_rows(lo, hi, kind, axis, param, x, v, omega, radius, rmass, a
                 char_vel, wall_type, dt, update_history, radius_add, close, near[a:b])
 
 
-# inlined: a call that hands over arrays takes and drops a reference count on each of them, at
-# every step of every wall
-@njit(cache=True, error_model="numpy", inline="always")
+# a call of its own per wall and part of the atoms (not inlined): the reference counts a call
+# takes on its arrays cost less than numba's copying this loop, the contact law included, into
+# every caller when it compiles them
+@njit(cache=True, error_model="numpy")
 def _wall_atoms(kind, axis, param, x, v, omega, radius, rmass, atype, mask, groupbit, f, torque, hist, flags, mat,
                 char_vel, wall_type, dt, update_history, radius_add, close, near):
     mc = radius_add.shape[0] > 0

@@ -33,7 +33,7 @@ INT, DOUBLE = 0, 1
 _WIDTH = 21
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _scaled(a, e):
     """a * 10**e in at most four correctly rounded operations (|e| <= 88)."""
     t = a
@@ -49,7 +49,7 @@ def _scaled(a, e):
     return t / _POW10[e]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _nibbles(digits, prec):
     """The ``prec`` decimal digits of ``digits``, four bits each, the first highest (divisions
     by constants, which the compiler turns into multiplications)."""
@@ -60,7 +60,7 @@ def _nibbles(digits, prec):
     return packed
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _digit(packed, prec, k):
     """Digit k (0 the first) of ``_nibbles``' packing."""
     return (packed >> (4 * (prec - 1 - k))) & 15
