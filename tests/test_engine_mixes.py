@@ -102,9 +102,22 @@ def test_two_mesh_walls_one_moving_linearly_one_turning_agree_with_liggghts(tmp_
     assert_agrees(ours, theirs)
 
 
+@pytest.mark.parametrize("python_step", [False, True], ids=["compiled", "python"])
+def test_six_mesh_walls_three_of_them_moving_agree_with_liggghts(tmp_path, monkeypatch, python_step):
+    sim, ours = run_mix("six_meshes", tmp_path / "run", monkeypatch, python_step)
+    plan = FastPlan(sim)
+    assert plan.ok, plan.reason
+    assert len(plan.mesh_walls) == 6 and len(plan.motions) == 3
+    theirs = snapshots(MIXES / "six_meshes" / "dump_liggghts.txt")
+    # every sphere met a side plate: each one's velocity along x or y changed sign
+    signs = np.sign(np.stack([rows[:, 4:6] for _, rows in sorted(theirs.items())]))
+    assert np.all(np.any(signs[1:] != signs[:1], axis=(0, 2)))
+    assert_agrees(ours, theirs)
+
+
 @pytest.mark.liggghts
 @pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")
-@pytest.mark.parametrize("name", ["hooke_wall", "hertz_walls", "moving_meshes"])
+@pytest.mark.parametrize("name", ["hooke_wall", "hertz_walls", "moving_meshes", "six_meshes"])
 def test_liggghts_still_writes_the_committed_dump(tmp_path, name):
     work = tmp_path / name
     shutil.copytree(MIXES / name, work)

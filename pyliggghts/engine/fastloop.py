@@ -7,7 +7,7 @@ at a stage (stage_kernels.py: fix gravity, fix viscous, …), a primitive or mes
 motion, a stress mesh, a mesh-force average, the multicontact corrections; a style with none says
 why, and the deck takes the Python step (``Verlet.step``).  Both call the same kernels in the same
 order, so they give the same numbers to the last bit (tests/test_fastloop.py).  What the compiled
-step cannot take yet: more than one mesh wall, mesh motions other than one ``linear``, atom
+step cannot take yet: a mesh in two mesh walls, multicontact with more than one mesh wall, atom
 kernels at stages other than post_force.
 
 The compiled ``advance`` returns early when a step needs a neighbour rebuild (which reallocates
@@ -17,14 +17,16 @@ that step from its forces (``resume``).  Each step records the mesh's total forc
 of one step and the start of the next are one pass over the atoms (``step_seam``).
 
 Its arguments are bundles (tuples of arrays) of one kind each, unpacked in the kernels: the atoms,
-the pair style, the atom kernels, the primitive walls, the mesh wall, the multicontact settings.
-Their types do not depend on the deck, so one compilation serves every deck.
+the pair style, the atom kernels, the primitive walls, the mesh walls (a typed list of one bundle
+per mesh wall, any number of them), the multicontact settings.  Their types do not depend on the
+deck, so one compilation serves every deck.
 """
 
 import math
 
 import numpy as np
 from numba import njit
+from numba.typed import List
 
 from .integrate import clear_forces, nve_sphere_final, nve_sphere_initial
 from .models.granular_model import N_FLAGS, N_MAT
@@ -44,15 +46,11 @@ DONE, NEED_REBUILD, NON_FINITE, RUNAWAY = 0, 1, 2, 3
 
 
 
-# the mesh bundle of one mesh-wall slot (``FastRunner._mesh_slot``), by position
+# the mesh bundle of one mesh wall (``FastRunner._mesh_slot``), by position
 (M_ON, M_TURNING, M_MOVING, M_NODES, M_LAST, M_NODE_VEL, M_EV, M_EL, M_NORMAL, M_RBOUND, M_OBTUSE, M_EA, M_CA,
  M_FACE_OUT, M_FACE_ONLY, M_CP_PTR, M_CP_IDX, M_CAND_PTR, M_CAND_IDX, M_SWEEP, M_BIT, M_TYPE, M_FLAGS, M_MAT,
  M_CHAR_VEL, M_PARTNER, M_KEEP, M_USED, M_HIST, M_F_TRI, M_F_TOTAL, M_TORQUE_TOTAL, M_P_REF, M_STRESS,
  M_ADD) = range(35)
-# mesh walls the compiled step takes (one slot each; a deck with more takes the Python step): each
-# slot costs every step, used or not, as the tuple is handed from call to call (box_1000: 8 slots
-# added about 40 us a step against one)
-MESH_SLOTS = 4
 
 
 @njit(cache=True)
@@ -63,15 +61,22 @@ def _first_motion_of(slots, r):
     return True
 
 
+# The mesh walls go to the loop as a typed list of their bundles, one type for any number of
+# them, followed by one unused bundle: the slot that multicontact and the mesh-force record read
+# when the deck has no mesh wall.  A tuple of bundles would make the count part of the loop's
+# type (a compilation per count), and a tuple of a fixed number of slots cost every step for each
+# slot, used or not, and numba's typing of the loop several seconds for each.
 @njit(cache=True)
-def used_slots(meshes):
-    """How many mesh slots hold a mesh wall (they fill from the first): the per-step loops visit
-    those only, since every slot visited costs a reference count on each of its arrays."""
-    n = 0
-    for s in range(MESH_SLOTS):
-        if meshes[s][M_ON]:
-            n = s + 1
-    return n
+def mesh_list(first):
+    """A typed list of mesh bundles that holds ``first``."""
+    meshes = List()
+    meshes.append(first)
+    return meshes
+
+
+@njit(cache=True)
+def add_mesh(meshes, bundle):
+    meshes.append(bundle)
 
 
 @njit(cache=True)
@@ -215,7 +220,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
     xhold, skin, delay, every, check = neighbor
     x, v, omega, f, torque, radius, rmass, atype, mask = atoms
     recorded = meshes[rec_slot]
-    nslots = used_slots(meshes)
+    nslots = len(meshes) - 1  # the mesh walls: all bundles but the unused last one
     triggersq = 0.25 * skin * skin
     ac = atom_chunks(chunks, x.shape[0])
     seam = False  # whether the last step's end already began this one (step_seam)
@@ -325,8 +330,6 @@ class FastPlan:
         for c in fix.contacts:
             if any(c.mesh is other.mesh for _, other in self.mesh_walls):
                 return "a mesh in two mesh walls"
-            if len(self.mesh_walls) == MESH_SLOTS:
-                return f"more than {MESH_SLOTS} mesh walls"
             self.ops.append((OP_MESH, len(self.mesh_walls)))
             self.mesh_walls.append((fix, c))
         return None
@@ -449,9 +452,18 @@ class FastRunner:
                 c.hist, m.f_tri, m.f_total, m.torque_total, c.fix_mesh.reference_point, stress, c.radius_add)
 
     def _meshes(self):
-        """The mesh slots of ``second_half``: every mesh wall's, then unused ones."""
-        slots = [self._mesh_slot(fix, c) for fix, c in self.plan.mesh_walls]
-        return tuple(slots + [self._empty_slot] * (MESH_SLOTS - len(slots)))
+        """The mesh bundles of ``advance``: every mesh wall's, then the unused one."""
+        meshes = None
+        for fix, c in self.plan.mesh_walls:
+            bundle = self._mesh_slot(fix, c)
+            if meshes is None:
+                meshes = mesh_list(bundle)
+            else:
+                add_mesh(meshes, bundle)
+        if meshes is None:
+            return mesh_list(self._empty_slot)
+        add_mesh(meshes, self._empty_slot)
+        return meshes
 
     def _pair(self):
         """The pair bundle of ``second_half``: the pair style's current list and its law."""
