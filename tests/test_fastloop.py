@@ -54,6 +54,43 @@ def test_compiled_loop_equals_python_step_with_multicontact(tmp_path, monkeypatc
     assert (fast.pair.radius_add == slow.pair.radius_add).all() and fast.pair.radius_add.any()
 
 
+def test_compiled_loop_equals_python_step_with_multicontact_and_two_mesh_walls(tmp_path, monkeypatch):
+    # the floor as a mesh beside the piston: multicontact reads both mesh walls' contacts
+    floor = ("fix wall_bottom all wall/gran model hertz tangential history surface multicontact primitive type 2 "
+             "zplane 0.0\n")
+    piston = "mesh   n_meshes 1   meshes piston_m"
+    runs = []
+    for name, python_loop in (("fast", False), ("slow", True)):
+        work = copy_example("hydrogel", tmp_path / name)
+        a, b = 0.2, -0.02
+        (work / "meshes" / "floor.stl").write_text(
+            "solid floor\n" + "".join(
+                f"facet normal 0 0 1\nouter loop\n{v}endloop\nendfacet\n" for v in (
+                    f"vertex {b} {b} 0\nvertex {a} {b} 0\nvertex {a} {a} 0\n",
+                    f"vertex {b} {b} 0\nvertex {a} {a} 0\nvertex {b} {a} 0\n")) + "endsolid floor\n")
+        deck = (work / "in.hydrogel_multicontact").read_text()
+        assert floor in deck and piston in deck
+        deck = deck.replace(floor, "fix floor_m all mesh/surface file meshes/floor.stl type 2\n")
+        deck = deck.replace(piston, "mesh n_meshes 2 meshes piston_m floor_m")
+        deck = deck.replace("run             ${ts_move} upto", "run 700 upto\nquit")
+        (work / "in.short").write_text(deck)
+        monkeypatch.chdir(work)
+        monkeypatch.setenv("PYLIGGGHTS_PYTHON_LOOP", "1" if python_loop else "0")
+        sim = run_deck(str(work / "in.short"), screen=False).sim
+        runs.append((work, sim))
+    (fast_dir, fast), (slow_dir, slow) = runs
+    plan = FastPlan(fast)
+    assert plan.ok and plan.multicontact is not None and len(plan.mesh_walls) == 2, plan.reason
+    floor_contacts = next(c for _, c in plan.mesh_walls if c.fix_mesh.id == "floor_m")
+    assert floor_contacts.radius_add.any()
+    name = "piston_force_multicontact.txt"
+    text = (fast_dir / "post" / name).read_text()
+    assert len(text.splitlines()) > 5 and text == (slow_dir / "post" / name).read_text()
+    for field in ("x", "v", "omega", "f", "torque"):
+        assert (getattr(fast.atoms, field) == getattr(slow.atoms, field)).all(), field
+    assert (fast.pair.radius_add == slow.pair.radius_add).all()
+
+
 @pytest.mark.parametrize("nums, extra, keywords", [
     ("7 4 28", "", ""),  # windows cut by the outputs every 100 steps (91 98 | 105 112)
     ("2 5 10", " f_piston_m[4]", " ave running off 2"),

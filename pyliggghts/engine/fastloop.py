@@ -7,8 +7,7 @@ at a stage (stage_kernels.py: fix gravity, fix viscous, …), a primitive or mes
 motion, a stress mesh, a mesh-force average, the multicontact corrections; a style with none says
 why, and the deck takes the Python step (``Verlet.step``).  Both call the same kernels in the same
 order, so they give the same numbers to the last bit (tests/test_fastloop.py).  What the compiled
-step cannot take yet: a mesh in two mesh walls, multicontact with more than one mesh wall, atom
-kernels at stages other than post_force.
+step cannot take yet: a mesh in two mesh walls, atom kernels at stages other than post_force.
 
 The compiled ``advance`` returns early when a step needs a neighbour rebuild (which reallocates
 the list) or an atom went non-finite; Python rebuilds and calls ``advance`` again, which completes
@@ -119,6 +118,42 @@ def mesh_wall(m, atoms, dt, close):
                              close)
 
 
+@njit(cache=True)
+def mesh_contacts(meshes, nslots, n):
+    """The mesh walls' contacts as multicontact_update reads them, a block per wall (slot order):
+    one wall (or none) hands over its own arrays, several are copied into blocks padded to the
+    widest wall, as the Python step stacks them; their corrections then go back by
+    ``spread_corrections``."""
+    if nslots <= 1:
+        m = meshes[0]
+        partner, hist, add = m[M_PARTNER], m[M_HIST], m[M_ADD]
+        return (partner.reshape((1, partner.shape[0], partner.shape[1])),
+                hist.reshape((1, hist.shape[0], hist.shape[1], hist.shape[2])),
+                add.reshape((1, add.shape[0], add.shape[1])))
+    ns = 1
+    width = 1
+    for s in range(nslots):
+        ns = max(ns, meshes[s][M_PARTNER].shape[1])
+        width = max(width, meshes[s][M_HIST].shape[2])
+    partner = np.full((nslots, n, ns), -1, dtype=np.int64)
+    hist = np.zeros((nslots, n, ns, width))
+    for s in range(nslots):
+        m = meshes[s]
+        p, h = m[M_PARTNER], m[M_HIST]
+        partner[s, :, : p.shape[1]] = p[:n]
+        hist[s, :, : h.shape[1], : h.shape[2]] = h[:n]
+    return partner, hist, np.zeros((nslots, n, ns))
+
+
+@njit(cache=True)
+def spread_corrections(meshes, nslots, m_add):
+    """Each mesh wall's block of ``m_add`` back to the wall's own corrections."""
+    for s in range(nslots):
+        add = meshes[s][M_ADD]
+        n = min(add.shape[0], m_add.shape[1])
+        add[:n, :] = m_add[s, :n, : add.shape[1]]
+
+
 @njit(cache=True, nogil=True)
 def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, nslots, mc, reach_moved, clear,
                 final, clock):
@@ -138,15 +173,12 @@ def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, 
     worst = 0.0
     owner = -1
     if mc_on:
-        # with multicontact the plan takes one mesh wall at most, in slot 0
-        m0 = meshes[0]
-        partner, m_hist, m_add = m0[M_PARTNER], m0[M_HIST], m0[M_ADD]
-        ns = partner.shape[1]
+        m_partner, m_hist, m_add = mesh_contacts(meshes, nslots, x.shape[0])
         worst, owner = multicontact_update(
             x, radius, atype, youngs_t, poisson_t, gamma, mpr, pair_close[0], pair_close[1], pi, pj, hist,
-            pair_add, mc_walls, pw_kind, pw_axis, pw_param, pw_hist, pw_add,
-            partner.reshape((1, partner.shape[0], ns)), m_hist.reshape((1, m_hist.shape[0], ns, m_hist.shape[2])),
-            m_add.reshape((1, m_add.shape[0], m_add.shape[1])), chunks)
+            pair_add, mc_walls, pw_kind, pw_axis, pw_param, pw_hist, pw_add, m_partner, m_hist, m_add, chunks)
+        if nslots > 1:
+            spread_corrections(meshes, nslots, m_add)
         if owner >= 0 and not worst < 1.0:
             return worst, owner
     ac = atom_chunks(chunks, x.shape[0])
@@ -358,8 +390,6 @@ class FastPlan:
     def _check_meshes(self):
         if any(self.slot_of(fm.mesh) is None for fm, _, _ in self.motions):
             return "moving mesh without a wall"
-        if self.multicontact is not None and len(self.mesh_walls) > 1:
-            return "multicontact with more than one mesh wall"
         # a stress mesh no wall touches keeps zero force: nothing to compute for it
         self.stress_fixes = [sf for sf in self.stress_fixes if self.slot_of(sf.mesh) is not None]
         return None
