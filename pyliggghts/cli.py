@@ -3,6 +3,7 @@
     pyliggghts -in in.deck [-var NAME VALUE ...] [-log FILE|none] [-echo none|screen|log|both]
                [-screen FILE|none] [-progress none|auto|always] [-h]
     pyliggghts --list-styles
+    pyliggghts --help-style "fix multicontact/halfspace"
 
 Without ``-in`` the deck is read from standard input.  ``-package omp N`` (``-pk``) runs ``package
 omp N`` before the deck, as in LAMMPS, and ``-suffix omp`` runs ``package omp *`` as LIGGGHTS does;
@@ -39,6 +40,8 @@ FLAGS = [
     (("-cuda X", "-c X"), "accepted, ignored with a warning"),
     (("-reorder A B", "-ro A B"), "accepted, ignored with a warning"),
     (("--list-styles",), "every command and style pyliggghts knows"),
+    (("--help-style \"fix NAME\"",), "the syntax, keywords, defaults and ranges of a style (fix, compute, "
+                                      "dump, pair_style) or a command, from its signature"),
     (("--version",), "the version"),
 ]
 TOOLS = [
@@ -102,6 +105,7 @@ class Options:
         self.progress = "auto"
         self.help = False
         self.list_styles = False
+        self.help_style = None
         self.version = False
         self.warnings = []
         self.commands = []  # deck commands the flags stand for, run before the deck
@@ -115,6 +119,18 @@ def _values(argv, i):
     return j
 
 
+def _help_style_words(argv, i, bad):
+    """``--help-style "fix NAME"`` or ``--help-style fix NAME``: the next index and the text."""
+    from .registry import HELP_CATEGORY
+
+    if i + 1 >= len(argv):
+        raise bad
+    text = argv[i + 1]
+    if text in HELP_CATEGORY and i + 2 < len(argv):
+        return i + 3, f"{text} {argv[i + 2]}"
+    return i + 2, text
+
+
 def parse_args(argv):
     """Parse argv as liggghts does; raise DeckError('Invalid command-line argument') on misuse."""
     opts = Options()
@@ -126,6 +142,8 @@ def parse_args(argv):
         if flag == "--list-styles":
             opts.list_styles = True
             i += 1
+        elif flag == "--help-style":
+            i, opts.help_style = _help_style_words(argv, i, bad)
         elif flag == "--version":
             opts.version = True
             i += 1
@@ -224,6 +242,8 @@ def main(argv=None):
     if opts.version:
         print(f"pyliggghts {__version__}")
         return 0
+    if opts.help_style is not None:
+        return _print_help_style(opts.help_style)
     if opts.list_styles:
         from . import registry
 
@@ -231,6 +251,18 @@ def main(argv=None):
         print("tools (pyliggghts TOOL -h): " + ", ".join(sp[0].split()[1] for sp, _ in TOOLS))
         return 0
     return run(opts)
+
+
+def _print_help_style(text):
+    from . import registry
+
+    try:
+        signature = registry.signature_of(text)
+    except DeckError as err:
+        print(err, file=sys.stderr)
+        return 1
+    print("\n".join(signature.help_lines()))
+    return 0
 
 
 def console_main():
@@ -346,6 +378,8 @@ def _report(interp, err):
             interp.logfile.write(text + "\n")
     sys.stdout.flush()
     print(text, file=sys.stderr)
+    if err.note:
+        print(err.note, file=sys.stderr)
 
 
 def _close(interp, screen, raise_errors=False):

@@ -12,6 +12,8 @@ class DeckError(Exception):
         self.message = message
         self.file = file
         self.line = line
+        # a hint printed on the line after the error (the keywords a style takes), or None
+        self.note = None
 
     def located(self, file, line):
         """Attach a source location unless a more precise one is already known."""

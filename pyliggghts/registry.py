@@ -14,7 +14,10 @@ import importlib
 import pkgutil
 from pathlib import Path
 
+from .errors import DeckError
+
 COMMANDS = {}
+COMMAND_SIGNATURES = {}  # name -> deck/signature.Signature, for the commands that declare one
 STYLES = {"fix": {}, "compute": {}, "dump": {}, "pair": {}, "atom": {}}
 
 # LIGGGHTS' wording for an unknown style, per category
@@ -30,9 +33,21 @@ UNKNOWN_STYLE = {
 CATEGORY_WORD = {"pair": "pair", "atom": "atom", "region": "region"}
 
 
-def command(name):
+def command(name, signature=None):
+    """Register ``handler(ctx, cmd)``; with a ``signature``, ``handler(ctx, cmd, params)``, params
+    being the command's words parsed by it."""
+
     def register(handler):
-        COMMANDS[name] = handler
+        if signature is None:
+            COMMANDS[name] = handler
+        else:
+            COMMAND_SIGNATURES[name] = signature
+
+            def parsed(ctx, cmd):
+                return handler(ctx, cmd, signature.parse(cmd.args, cmd, cmd.error))
+
+            parsed.__module__, parsed.__doc__, parsed.__wrapped__ = handler.__module__, handler.__doc__, handler
+            COMMANDS[name] = parsed
         return handler
 
     return register
@@ -129,6 +144,34 @@ def load_all():
         pkg = importlib.import_module(pkg_name)
         for info in pkgutil.walk_packages(pkg.__path__, pkg_name + "."):
             importlib.import_module(info.name)
+
+
+# the words a user may put before a style's name in --help-style
+HELP_CATEGORY = {"fix": "fix", "compute": "compute", "dump": "dump", "pair_style": "pair", "pair": "pair",
+                 "atom_style": "atom"}
+
+
+def signature_of(text):
+    """The signature that ``pyliggghts --help-style TEXT`` prints: TEXT is ``fix wall/gran``,
+    ``pair_style gran``, ``compute ke``, … or a command's name (``timestep``).  Raises a
+    DeckError naming what is not known, or what has no signature."""
+    load_all()
+    words = text.split()
+    if len(words) == 2 and words[0] in HELP_CATEGORY:
+        category, name = HELP_CATEGORY[words[0]], words[1]
+        cls = STYLES[category].get(name)
+        if cls is None:
+            raise DeckError(unknown_style_message(category, name))
+        found = getattr(cls, "signature", None)
+    elif len(words) == 1 and words[0] in COMMANDS:
+        found = COMMAND_SIGNATURES.get(words[0])
+    elif len(words) == 1:
+        raise DeckError(unsupported_command_message(words[0]) or f"Unknown command: {words[0]}")
+    else:
+        raise DeckError(f"--help-style takes a command or a category and a style name, not '{text}'")
+    if found is None:
+        raise DeckError(f"{text} has no signature yet: it reads its words in its own code")
+    return found
 
 
 def listing():

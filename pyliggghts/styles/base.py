@@ -35,6 +35,7 @@ STEP_HOOKS = HOOKS[2:]
 
 class Fix:
     style_name = None
+    signature = None
     # how many values f_ID[i] can take (0 = none), and whether f_ID alone is a scalar
     size_vector = 0
     has_scalar = False
@@ -48,6 +49,9 @@ class Fix:
         self.group = cmd.args[1]
         self.groupbit = sim.group_bit(self.group, cmd)
         self.args = list(cmd.args[3:])
+        # a style with a signature (deck/signature.py) reads its words through it, into params
+        if self.signature is not None:
+            self.params = self.signature.parse(self.args, cmd, self.style_error)
 
     def overrides(self, hook):
         return getattr(type(self), hook) is not getattr(Fix, hook)
@@ -63,6 +67,9 @@ class Fix:
     # argument reading with LIGGGHTS' wording (error->fix_error, force->numeric/inumeric)
     def fix_error(self, text):
         return self.cmd.error(f"Fix {self.style_name} (id {self.id}): {text}")
+
+    def style_error(self, text):
+        return self.fix_error(text)
 
     def number(self, word):
         return numbers.numeric(word)
@@ -127,6 +134,7 @@ class Fix:
 
 class Compute:
     style_name = None
+    signature = None
     size_vector = 0
     has_scalar = False
 
@@ -139,6 +147,13 @@ class Compute:
         self.group = cmd.args[1]
         self.groupbit = sim.group_bit(self.group, cmd)
         self.args = list(cmd.args[3:])
+        # a style with a signature (deck/signature.py) reads its words through it, into params
+        if self.signature is not None:
+            self.params = self.signature.parse(self.args, cmd, self.style_error)
+
+    def style_error(self, text):
+        """A signature's message as LIGGGHTS' compute styles word theirs: the message alone."""
+        return self.cmd.error(text)
 
     def modify(self, cmd, words):
         """compute_modify keywords; unknown ones are a user error."""

@@ -14,7 +14,7 @@ are ``pyliggghts.engine.multicontact``.
 """
 
 
-from ..deck import numbers
+from ..deck.signature import Float, Keyword, Signature
 from ..engine import materials
 from ..engine.multicontact_lists import MulticontactLists
 from ..errors import DeckError
@@ -23,51 +23,31 @@ from .base import Fix
 
 DEFAULT_GAMMA = 1.125
 
-def numeric(word, cmd):
-    """A floating point parameter the way LIGGGHTS reads one (force->numeric)."""
-    try:
-        return numbers.numeric(word)
-    except DeckError as err:
-        raise cmd.error(err.message) from None
+SIGNATURE = Signature("fix multicontact/halfspace", keywords=(
+    Keyword("geometric_prefactor", Float(gt=0.0), default=DEFAULT_GAMMA, meta=("gamma",),
+            doc="the prefactor of the contact's geometry (LIGGGHTS 3.8's only keyword)"),
+    Keyword("contact_property_cutOff", Float(gt=0.0), default=None, meta=("d",),
+            doc="range of the multicontact sums (none: LIGGGHTS 3.8's)"),
+    Keyword("max_penetration_ratio", Float(ge=0.0, le=1.0), default=1.0, meta=("mpr",),
+            doc="1: the standard model; 0: the base contact law alone"),
+), syntax="fix ID group-ID multicontact/halfspace [geometric_prefactor gamma] "
+          "[contact_property_cutOff d] [max_penetration_ratio mpr]")
 
 
 @style("fix", "multicontact/halfspace")
 class FixMultiContactHalfSpace(Fix):
     # its material checks come before the pair style's, as LIGGGHTS reports them
     init_before_pair = True
+    signature = SIGNATURE
+
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        self.gamma = DEFAULT_GAMMA
-        self.cutoff = None  # contact_property_cutOff; None: LIGGGHTS 3.8's range
-        self.mpr = 1.0  # max_penetration_ratio; 1: the standard model
-        words = self.args
-        i = 0
-        while i < len(words):
-            key = words[i]
-            if key not in ("geometric_prefactor", "contact_property_cutOff", "max_penetration_ratio"):
-                raise self.fix_error(f"unknown keyword or wrong keyword order: {key}")
-            if i + 2 > len(words):
-                raise self.fix_error(f"not enough arguments for keyword '{key}'")
-            value = numeric(words[i + 1], cmd)
-            if key == "geometric_prefactor":
-                if value <= 0.0:
-                    raise self.fix_error("geometric_prefactor > 0 required")
-                self.gamma = value
-            elif key == "contact_property_cutOff":
-                if value <= 0.0:
-                    raise self.fix_error("contact_property_cutOff > 0 required")
-                self.cutoff = value
-            else:
-                if not 0.0 <= value <= 1.0:
-                    raise self.fix_error("0 <= max_penetration_ratio <= 1 required")
-                self.mpr = value
-            i += 2
+        self.gamma = self.params.geometric_prefactor
+        self.cutoff = self.params.contact_property_cutOff  # None: LIGGGHTS 3.8's range
+        self.mpr = self.params.max_penetration_ratio  # 1: the standard model
         # per-type material of the particle that deforms (index 0 unused), read in init()
         self.youngs = None
         self.poisson = None
-
-    def fix_error(self, text):
-        return self.cmd.error(f"Fix {self.style_name} (id {self.id}): {text}")
 
     @property
     def standard(self):

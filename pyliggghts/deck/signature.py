@@ -1,0 +1,347 @@
+"""Signatures: what a command or style takes after its name, declared once, next to its code.
+
+A signature lists the positional arguments and the keyword groups (a keyword and its values), each
+with a type (``Float``, ``Int``, ``BigInt``, ``Word``, ``Choice``, ``ID``, ``GroupID``,
+``StyleName``, ``File``, ``VarRef``), a default and a range.  ``parse`` turns the words of one
+substituted deck line into a ``Params`` object with one attribute per argument and keyword::
+
+    SIGNATURE = Signature("fix multicontact/halfspace", keywords=(
+        Keyword("geometric_prefactor", Float(gt=0.0), default=1.125),
+        Keyword("contact_property_cutOff", Float(gt=0.0), default=None),
+        Keyword("max_penetration_ratio", Float(ge=0.0, le=1.0), default=1.0)))
+
+    SIGNATURE.parse(("geometric_prefactor", "1.125"), cmd, error).max_penetration_ratio  # 1.0
+
+Numbers go through ``deck/numbers.py`` (LIGGGHTS' ``Force::numeric``/``inumeric``/``bnumeric``).
+The messages are LIGGGHTS': the signature holds the wording of a missing value, an unknown keyword
+and a count of words that is wrong; a range gives ``name > 0 required`` unless it names its own.
+The words were split by the deck grammar (``grammar/liggghts.lark``); a signature walks them once,
+with tables built when the style's module is imported, so a line costs microseconds.
+
+An unknown keyword keeps LIGGGHTS' message and carries a note naming the keywords the style does
+take, which the command line prints on the line after the error.
+"""
+
+from dataclasses import dataclass
+from types import SimpleNamespace
+
+from ..errors import DeckError
+from . import numbers
+
+_MISSING = object()
+
+
+def _fmt(value):
+    """A bound as LIGGGHTS' messages write it: ``0``, ``1``, ``0.5``."""
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+# ---- value types ---------------------------------------------------------------------------------
+
+class Value:
+    """One word of a deck line read into a Python value."""
+
+    meta = "word"
+
+    def read(self, word):
+        return word
+
+    def describe(self):
+        return self.meta
+
+
+class Number(Value):
+    """A number with an optional range: ``gt``/``ge`` below, ``lt``/``le`` above.
+
+    ``message``, when given, is the whole wording of a value out of range (``{name}`` is the
+    argument's name); otherwise it is ``lo <= name <= hi required`` and its one-sided forms.
+    """
+
+    reader = None
+
+    def __init__(self, gt=None, ge=None, lt=None, le=None, message=None):
+        self.gt, self.ge, self.lt, self.le, self.message = gt, ge, lt, le, message
+
+    def read(self, word):
+        return type(self).reader(word)
+
+    def in_range(self, value):
+        return not ((self.gt is not None and value <= self.gt) or (self.ge is not None and value < self.ge)
+                    or (self.lt is not None and value >= self.lt) or (self.le is not None and value > self.le))
+
+    def range_text(self, name):
+        """``0 <= name <= 1``, ``name > 0``, ``name <= 1``: how LIGGGHTS' messages write a range."""
+        low = (f"{_fmt(self.gt)} < " if self.gt is not None
+               else f"{_fmt(self.ge)} <= " if self.ge is not None else "")
+        high = (f" < {_fmt(self.lt)}" if self.lt is not None
+                else f" <= {_fmt(self.le)}" if self.le is not None else "")
+        if low and not high:
+            return f"{name} > {_fmt(self.gt)}" if self.gt is not None else f"{name} >= {_fmt(self.ge)}"
+        return f"{low}{name}{high}"
+
+    def range_message(self, name):
+        if self.message is not None:
+            return self.message.format(name=name)
+        return f"{self.range_text(name)} required"
+
+    def describe(self):
+        if self.gt is None and self.ge is None and self.lt is None and self.le is None:
+            return self.meta
+        return f"{self.meta}, {self.range_text('x')}"
+
+
+class Float(Number):
+    meta = "float"
+    reader = staticmethod(numbers.numeric)
+
+
+class Int(Number):
+    meta = "int"
+    reader = staticmethod(numbers.inumeric)
+
+
+class BigInt(Number):
+    meta = "bigint"
+    reader = staticmethod(numbers.bnumeric)
+
+
+class Word(Value):
+    meta = "word"
+
+
+class ID(Word):
+    """The ID of a fix, compute, dump or region; LIGGGHTS allows letters, digits and '_'."""
+    meta = "ID"
+
+
+class GroupID(Word):
+    meta = "group-ID"
+
+
+class StyleName(Word):
+    meta = "style"
+
+
+class File(Word):
+    meta = "file"
+
+
+class VarRef(Value):
+    """``v_name``: a reference to a variable; the value is the variable's name."""
+
+    meta = "v_name"
+
+    def __init__(self, message=None):
+        self.message = message
+
+    def read(self, word):
+        if not word.startswith("v_") or len(word) == 2:
+            raise DeckError(self.message or f"Expected a variable reference (v_name), got {word}")
+        return word[2:]
+
+
+class Choice(Value):
+    """One word of a fixed set; ``message`` (with ``{word}``) when another word comes."""
+
+    def __init__(self, *words, message=None):
+        self.words = words
+        self.message = message
+
+    @property
+    def meta(self):
+        return "|".join(self.words)
+
+    def read(self, word):
+        if word not in self.words:
+            raise DeckError((self.message or "expecting one of {choices}, got '{word}'")
+                            .format(word=word, choices=", ".join(self.words)))
+        return word
+
+
+YES_NO = Choice("yes", "no")
+
+
+# ---- arguments and keywords -------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Arg:
+    """A positional argument; ``attr`` is its attribute in the parsed object (default: name)."""
+
+    name: str
+    type: Value = Word()
+    doc: str = ""
+    attr: str = None
+
+    @property
+    def key(self):
+        return self.attr or self.name
+
+
+@dataclass(frozen=True)
+class Keyword:
+    """A keyword and the values after it.
+
+    ``values``: one Value, a tuple of them (``scale type ratio``), or ``()`` for a keyword alone
+    (then the attribute is True when it is there).  ``repeat``: ``"last"`` keeps the last
+    occurrence, ``"list"`` keeps all of them, in deck order (the attribute is then a list).
+    """
+
+    name: str
+    values: object = Word()
+    default: object = None
+    doc: str = ""
+    attr: str = None
+    repeat: str = "last"
+    meta: tuple = ()
+
+    @property
+    def key(self):
+        return self.attr or self.name
+
+    @property
+    def types(self):
+        return self.values if isinstance(self.values, tuple) else (self.values,)
+
+    def initial(self):
+        if self.repeat == "list":
+            return []
+        return False if not self.types else self.default
+
+    def metas(self):
+        return self.meta or tuple(t.describe().split(",")[0] for t in self.types)
+
+
+class Params(SimpleNamespace):
+    """The parsed arguments of one line: one attribute per argument and keyword, and ``given``,
+    the keywords the line named."""
+
+
+@dataclass(frozen=True)
+class Messages:
+    """LIGGGHTS' wording for the ways a line's shape is wrong (``{keyword}``, ``{word}`` fill in).
+
+    ``too_few``: fewer words than the positional arguments; ``missing``: a keyword without all
+    its values; ``unknown``: a word where a keyword should be, or a keyword out of order.
+    """
+
+    too_few: str = "not enough arguments"
+    missing: str = "not enough arguments for keyword '{keyword}'"
+    unknown: str = "unknown keyword or wrong keyword order: {word}"
+
+
+class Signature:
+    """The syntax of one command or style: positional ``args``, then ``keywords``.
+
+    ``order``: ``"any"`` (the keywords in any order) or ``"fixed"`` (each at most once, in the
+    declared order, as LIGGGHTS reads ``model … tangential …``).  ``syntax`` is the line that
+    ``--help-style`` prints first.
+    """
+
+    def __init__(self, name, args=(), keywords=(), order="any", messages=Messages(), syntax=None, refused=()):
+        self.name = name
+        self.args = tuple(args)
+        self.keywords = tuple(keywords)
+        self.by_name = {k.name: i for i, k in enumerate(self.keywords)}
+        self.order = order
+        self.messages = messages
+        self.syntax = syntax
+        self.refused = tuple(refused)  # LIGGGHTS keywords this style does not take
+
+    def parse(self, words, cmd=None, error=None):
+        """The Params of ``words`` (the words after the style name), or a DeckError located at
+        ``cmd``'s line; ``error(text)`` makes the style's error (its prefix) from a message."""
+        try:
+            return self._parse(tuple(words), error or DeckError)
+        except DeckError as err:
+            raise err.located(cmd.file, cmd.line) if cmd is not None else err from None
+
+    def _parse(self, words, error):
+        msgs = self.messages
+        if len(words) < len(self.args):
+            raise error(msgs.too_few)
+        out = Params(given=[])
+        for arg, word in zip(self.args, words, strict=False):
+            setattr(out, arg.key, self._value(arg.name, arg.type, word, error))
+        for k in self.keywords:
+            setattr(out, k.key, k.initial())
+        i, last = len(self.args), -1
+        while i < len(words):
+            word = words[i]
+            index = self.by_name.get(word)
+            if index is None or (self.order == "fixed" and index <= last):
+                raise self.unknown(word, error)
+            last = index
+            i = self._keyword(self.keywords[index], words, i + 1, out, error)
+        return out
+
+    def _keyword(self, k, words, i, out, error):
+        types = k.types
+        if i + len(types) > len(words):
+            raise error(self.messages.missing.format(keyword=k.name))
+        got = tuple(self._value(k.name, t, w, error) for t, w in zip(types, words[i:i + len(types)], strict=True))
+        value = True if not types else got[0] if len(types) == 1 else got
+        if k.repeat == "list":
+            getattr(out, k.key).append(value)
+        else:
+            setattr(out, k.key, value)
+        out.given.append(k.name)
+        return i + len(types)
+
+    @staticmethod
+    def _value(name, kind, word, error):
+        try:
+            value = kind.read(word)
+        except DeckError as err:
+            # a number's own message is LIGGGHTS' Force::numeric's, without the style's prefix
+            if isinstance(kind, Number):
+                raise
+            raise error(err.message) from None
+        if isinstance(kind, Number) and not kind.in_range(value):
+            raise error(kind.range_message(name))
+        return value
+
+    def unknown(self, word, error):
+        err = error(self.messages.unknown.format(word=word))
+        if self.keywords:
+            err.note = f"{self.name} takes: " + ", ".join(k.name for k in self.keywords)
+        return err
+
+    # ---- help ---------------------------------------------------------------------------------
+    def usage(self):
+        if self.syntax:
+            return self.syntax
+        parts = [self.name] + [a.name for a in self.args]
+        for k in self.keywords:
+            parts.append("[" + " ".join((k.name,) + k.metas()) + "]")
+        return " ".join(parts)
+
+    def help_lines(self):
+        lines = [self.usage(), ""]
+        if self.args:
+            lines.append("arguments:")
+        for a in self.args:
+            lines += _entry(a.name, a.type.describe(), a.doc)
+        if self.keywords:
+            lines.append("keywords (" + ("in this order" if self.order == "fixed" else "in any order") + "):")
+        for k in self.keywords:
+            values = "; ".join(t.describe() for t in k.types) or "alone"
+            if k.repeat == "list":
+                values += "; may repeat"
+            elif k.types:
+                values += f"; default {_fmt_default(k.default)}"
+            lines += _entry(k.name, values, k.doc)
+        if self.refused:
+            lines.append("LIGGGHTS keywords refused: " + ", ".join(self.refused))
+        return lines
+
+
+def _entry(name, what, doc):
+    return [f"  {name:<24} {what}"] + ([f"  {'':<24}   {doc}"] if doc else [])
+
+
+def _fmt_default(value):
+    if value is None:
+        return "none"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    return _fmt(value)
