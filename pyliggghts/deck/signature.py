@@ -141,7 +141,8 @@ class VarRef(Value):
 
 
 class Choice(Value):
-    """One word of a fixed set; ``message`` (with ``{word}``) when another word comes."""
+    """One word of a fixed set; ``message`` when another word comes (``{word}``, ``{choices}``,
+    ``{keyword}``: the keyword or argument it belongs to)."""
 
     def __init__(self, *words, message=None):
         self.words = words
@@ -151,14 +152,26 @@ class Choice(Value):
     def meta(self):
         return "|".join(self.words)
 
-    def read(self, word):
+    def read(self, word, name=""):
         if word not in self.words:
             raise DeckError((self.message or "expecting one of {choices}, got '{word}'")
-                            .format(word=word, choices=", ".join(self.words)))
+                            .format(word=word, choices=", ".join(self.words), keyword=name))
         return word
 
 
 YES_NO = Choice("yes", "no")
+
+
+class Plain(str):
+    """A message LIGGGHTS raises with ``error->all`` alone, without the style's prefix
+    (``Illegal fix property/global command, not enough arguments``)."""
+
+    def format(self, *args, **kwargs):
+        return Plain(str.format(self, *args, **kwargs))
+
+
+def _raise(error, text):
+    return DeckError(text) if isinstance(text, Plain) else error(text)
 
 
 # ---- arguments and keywords -------------------------------------------------------------------------
@@ -171,6 +184,7 @@ class Arg:
     type: Value = Word()
     doc: str = ""
     attr: str = None
+    missing: str = None  # the message when the line ends before it (default: Messages.too_few)
 
     @property
     def key(self):
@@ -212,8 +226,9 @@ class Keyword:
 
 
 class Params(SimpleNamespace):
-    """The parsed arguments of one line: one attribute per argument and keyword, and ``given``,
-    the keywords the line named."""
+    """The parsed arguments of one line: one attribute per argument and keyword; ``given``, the
+    keywords the line named, and ``sequence``, (keyword, value) in the line's order (for keywords
+    whose order acts, as ``move``/``rotate``/``scale`` of a mesh)."""
 
 
 @dataclass(frozen=True)
@@ -221,12 +236,14 @@ class Messages:
     """LIGGGHTS' wording for the ways a line's shape is wrong (``{keyword}``, ``{word}`` fill in).
 
     ``too_few``: fewer words than the positional arguments; ``missing``: a keyword without all
-    its values; ``unknown``: a word where a keyword should be, or a keyword out of order.
+    its values; ``unknown``: a word where a keyword should be, or a keyword out of order;
+    ``too_many``: more words than ``Signature(most=…)`` allows, counted before any is read.
     """
 
     too_few: str = "not enough arguments"
     missing: str = "not enough arguments for keyword '{keyword}'"
     unknown: str = "unknown keyword or wrong keyword order: {word}"
+    too_many: str = "too many arguments"
 
 
 class Signature:
@@ -237,9 +254,12 @@ class Signature:
     ``--help-style`` prints first.
     """
 
-    def __init__(self, name, args=(), keywords=(), order="any", messages=Messages(), syntax=None, refused=()):
+    def __init__(self, name, args=(), keywords=(), order="any", messages=Messages(), syntax=None, refused=(),
+                 rest=None, most=None):
         self.name = name
+        self.most = most
         self.args = tuple(args)
+        self.rest = rest  # an Arg: every word after the positional ones, each of its type (no keywords)
         self.keywords = tuple(keywords)
         self.by_name = {k.name: i for i, k in enumerate(self.keywords)}
         self.order = order
@@ -256,12 +276,19 @@ class Signature:
             raise err.located(cmd.file, cmd.line) if cmd is not None else err from None
 
     def _parse(self, words, error):
-        msgs = self.messages
         if len(words) < len(self.args):
-            raise error(msgs.too_few)
-        out = Params(given=[])
+            raise _raise(error, self.args[len(words)].missing or self.messages.too_few)
+        if self.most is not None and len(words) > self.most:
+            raise _raise(error, self.messages.too_many)
+        out = Params(given=[], sequence=[])
         for arg, word in zip(self.args, words, strict=False):
             setattr(out, arg.key, self._value(arg.name, arg.type, word, error))
+        if self.rest is not None:
+            tail = words[len(self.args):]
+            if not tail and self.rest.missing:
+                raise _raise(error, self.rest.missing)
+            setattr(out, self.rest.key, [self._value(self.rest.name, self.rest.type, w, error) for w in tail])
+            return out
         for k in self.keywords:
             setattr(out, k.key, k.initial())
         i, last = len(self.args), -1
@@ -277,7 +304,7 @@ class Signature:
     def _keyword(self, k, words, i, out, error):
         types = k.types
         if i + len(types) > len(words):
-            raise error(self.messages.missing.format(keyword=k.name))
+            raise _raise(error, self.messages.missing.format(keyword=k.name))
         got = tuple(self._value(k.name, t, w, error) for t, w in zip(types, words[i:i + len(types)], strict=True))
         value = True if not types else got[0] if len(types) == 1 else got
         if k.repeat == "list":
@@ -285,23 +312,24 @@ class Signature:
         else:
             setattr(out, k.key, value)
         out.given.append(k.name)
+        out.sequence.append((k.name, value))
         return i + len(types)
 
     @staticmethod
     def _value(name, kind, word, error):
         try:
-            value = kind.read(word)
+            value = kind.read(word, name) if isinstance(kind, Choice) else kind.read(word)
         except DeckError as err:
             # a number's own message is LIGGGHTS' Force::numeric's, without the style's prefix
             if isinstance(kind, Number):
                 raise
-            raise error(err.message) from None
+            raise _raise(error, err.message) from None
         if isinstance(kind, Number) and not kind.in_range(value):
-            raise error(kind.range_message(name))
+            raise _raise(error, kind.range_message(name))
         return value
 
     def unknown(self, word, error):
-        err = error(self.messages.unknown.format(word=word))
+        err = _raise(error, self.messages.unknown.format(word=word))
         if self.keywords:
             err.note = f"{self.name} takes: " + ", ".join(k.name for k in self.keywords)
         return err
@@ -310,7 +338,7 @@ class Signature:
     def usage(self):
         if self.syntax:
             return self.syntax
-        parts = [self.name] + [a.name for a in self.args]
+        parts = [self.name] + [a.name for a in self.args] + ([f"{self.rest.name} ..."] if self.rest else [])
         for k in self.keywords:
             parts.append("[" + " ".join((k.name,) + k.metas()) + "]")
         return " ".join(parts)
@@ -319,7 +347,7 @@ class Signature:
         lines = [self.usage(), ""]
         if self.args:
             lines.append("arguments:")
-        for a in self.args:
+        for a in self.args + ((self.rest,) if self.rest else ()):
             lines += _entry(a.name, a.type.describe(), a.doc)
         if self.keywords:
             lines.append("keywords (" + ("in this order" if self.order == "fixed" else "in any order") + "):")
@@ -345,3 +373,53 @@ def _fmt_default(value):
     if isinstance(value, bool):
         return "yes" if value else "no"
     return _fmt(value)
+
+
+class Variants:
+    """Signatures chosen by one word of the line (``at``: its index among the words after the
+    style's name), as ``fix property/global``'s data style or ``fix external``'s mode choose
+    what follows.  ``unknown`` is the message for a word that chooses none (``{word}``)."""
+
+    def __init__(self, name, at, table, unknown=None, missing=None, syntax=None, least=None, default=None):
+        self.name, self.at, self.table, self.least = name, at, dict(table), least
+        self.default = default  # the signature when the word chooses none (else: ``unknown``)
+        self.unknown_message, self.missing, self.syntax = unknown, missing, syntax
+
+    @property
+    def keywords(self):
+        seen = {}
+        for sig in self.signatures():
+            for k in sig.keywords:
+                seen.setdefault(k.name, k)
+        return tuple(seen.values())
+
+    @property
+    def refused(self):
+        return tuple(dict.fromkeys(r for sig in self.signatures() for r in sig.refused))
+
+    def parse(self, words, cmd=None, error=None):
+        error = error or DeckError
+        try:
+            words = tuple(words)
+            if len(words) <= self.at or (self.least is not None and len(words) < self.least):
+                raise _raise(error, self.missing or Messages.too_few)
+            sig = self.table.get(words[self.at], self.default)
+            if sig is None:
+                raise _raise(error, self.unknown_message.format(word=words[self.at]))
+        except DeckError as err:
+            raise err.located(cmd.file, cmd.line) if cmd is not None else err from None
+        params = sig.parse(words, cmd, error)
+        params.variant = words[self.at]
+        return params
+
+    def usage(self):
+        return self.syntax or "\n".join(sig.usage() for sig in self.table.values())
+
+    def signatures(self):
+        return tuple(dict.fromkeys(tuple(self.table.values()) + ((self.default,) if self.default else ())))
+
+    def help_lines(self):
+        lines = []
+        for sig in dict.fromkeys(tuple(self.table.values()) + ((self.default,) if self.default else ())):
+            lines += sig.help_lines() + [""]
+        return lines[:-1]

@@ -3,7 +3,7 @@ I = 0.4 m r^2 (compute_erotate_sphere.cpp).  ``halfstep`` uses w + dt/(2I) torqu
 """
 
 from ..registry import style
-from .compute_ke import MVV2E, EnergyCompute, ordered_sum
+from .compute_ke import MVV2E, EnergyCompute, energy_signature, ordered_sum
 
 INERTIA = 0.4  # moment of inertia prefactor of a solid sphere
 SPHERE_STYLES = ("sphere", "granular")
@@ -11,6 +11,8 @@ SPHERE_STYLES = ("sphere", "granular")
 
 @style("compute", "erotate/sphere")
 class ComputeERotateSphere(EnergyCompute):
+    signature = energy_signature("erotate/sphere")
+
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
         if sim.atom_style is not None and sim.atom_style not in SPHERE_STYLES:

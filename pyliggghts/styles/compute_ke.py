@@ -6,6 +6,7 @@ atoms in storage order, as LIGGGHTS' loop does (numpy's pairwise sum would round
 
 import numpy as np
 
+from ..deck.signature import Keyword, Messages, Signature
 from ..registry import style
 from .base import Compute
 
@@ -30,6 +31,13 @@ def kinetic_energy(sim, sel=slice(None), halfstep=False):
     return 0.5 * MVV2E.get(sim.units, 1.0) * ordered_sum(m * v2)
 
 
+def energy_signature(name):
+    """compute ke's and compute erotate/sphere's: one optional word, ``halfstep``."""
+    return Signature(f"compute {name}", keywords=(
+        Keyword("halfstep", (), doc="the velocities half a step ahead, v + dt/(2m) f"),
+    ), most=1, messages=Messages(unknown=f"Illegal compute {name} option", too_many=f"Illegal compute {name} command"))
+
+
 class EnergyCompute(Compute):
     """Shared by compute ke and compute erotate/sphere: one optional keyword, ``halfstep``."""
 
@@ -38,13 +46,7 @@ class EnergyCompute(Compute):
 
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        if len(self.args) > 1:
-            raise cmd.error(f"Illegal compute {self.style_name} command")
-        self.halfstep = False
-        if self.args:
-            if self.args[0] != "halfstep":
-                raise cmd.error(f"Illegal compute {self.style_name} option")
-            self.halfstep = True
+        self.halfstep = self.params.halfstep
 
     def selected(self):
         a = self.sim.atoms
@@ -55,5 +57,7 @@ class EnergyCompute(Compute):
 
 @style("compute", "ke")
 class ComputeKE(EnergyCompute):
+    signature = energy_signature("ke")
+
     def scalar(self):
         return kinetic_energy(self.sim, self.selected(), self.halfstep)

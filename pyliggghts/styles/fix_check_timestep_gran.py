@@ -21,10 +21,33 @@ import math
 
 import numpy as np
 
-from ..deck import numbers
+from ..deck.signature import Arg, Choice, Float, Int, Keyword, Messages, Plain, Signature, Variants
 from ..errors import DeckError
 from ..registry import style
 from .base import Fix
+
+ILLEGAL = Plain("Illegal fix check/timestep/gran command")
+TOO_FEW = Plain("Illegal fix check/timestep/gran command, not enough arguments")
+# LIGGGHTS 3.8 dies of a division by zero at the first step of nevery 0
+LIMITS = (Arg("nevery", Int(gt=0, message=ILLEGAL), doc="steps between two checks"),
+          Arg("fraction_r", Float(), doc="largest dt / t_Rayleigh before a warning"),
+          Arg("fraction_h", Float(), doc="largest dt / t_Hertz before a warning"))
+KEYWORDS = (
+    Keyword("warn", Choice("yes", "no", message="expecting 'yes' or 'no' after '{keyword}'"), default="yes",
+            doc="print LIGGGHTS' warning when a limit is passed"),
+    Keyword("error", Choice("yes", "no", message="expecting 'yes' or 'no' after '{keyword}'"), default="no",
+            doc="stop the run instead"),
+    Keyword("vmax", Float(), default=0.0, doc="a velocity the estimate takes at least"),
+)
+# LIGGGHTS 3.8 loops forever on an unknown keyword; pyliggghts stops with its wording instead
+MESSAGES = Messages(too_few=TOO_FEW, missing="not enough arguments for '{keyword}'")
+SIGNATURE = Variants("fix check/timestep/gran", at=0, least=3, missing=TOO_FEW,
+                     table={"check_every_time": Signature(
+                         "fix ID group-ID check/timestep/gran check_every_time",
+                         args=(Arg("check_every_time", Choice("check_every_time")),) + LIMITS,
+                         keywords=KEYWORDS, messages=MESSAGES)},
+                     default=Signature("fix ID group-ID check/timestep/gran", args=LIMITS, keywords=KEYWORDS,
+                                       messages=MESSAGES))
 
 BIG = 1.0e20
 NO_HERTZ = 1000000.0  # what LIGGGHTS reports when nothing moves
@@ -35,57 +58,22 @@ COMP_PREC = 1e-13  # LIGGGHTS' compDouble tolerance for "the velocity is zero"
 class FixCheckTimestepGran(Fix):
     size_vector = 3
 
+    signature = SIGNATURE
+
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        args = cmd.args
-        if len(args) < 6:
-            raise cmd.error("Illegal fix check/timestep/gran command, not enough arguments")
-        first = 3
-        if args[3] == "check_every_time":
-            first = 4
-            if len(args) < 7:
-                raise cmd.error("Illegal fix check/timestep/gran command, not enough arguments")
-        self.nevery = self._int(args[first])
-        self.fraction_rayleigh_lim = self._float(args[first + 1])
-        self.fraction_hertz_lim = self._float(args[first + 2])
-        if self.nevery <= 0:  # LIGGGHTS 3.8 dies of a division by zero at the first step
-            raise cmd.error("Illegal fix check/timestep/gran command")
+        params = self.params
+        self.nevery = params.nevery
+        self.fraction_rayleigh_lim = params.fraction_r
+        self.fraction_hertz_lim = params.fraction_h
         self.global_freq = self.nevery
-        self.warnflag = True
-        self.errorflag = False
-        self.vmax_user = 0.0
-        iarg = first + 3
-        while iarg < len(args):
-            key = args[iarg]
-            if key in ("warn", "error"):
-                if iarg + 2 > len(args):
-                    raise self.fix_error(f"not enough arguments for '{key}'")
-                if args[iarg + 1] not in ("yes", "no"):
-                    raise self.fix_error(f"expecting 'yes' or 'no' after '{key}'")
-                setattr(self, key + "flag", args[iarg + 1] == "yes")
-                iarg += 2
-            elif key == "vmax":
-                if iarg + 2 > len(args):
-                    raise self.fix_error("not enough arguments for 'vmax'")
-                self.vmax_user = self._float(args[iarg + 1])
-                iarg += 2
-            else:
-                # LIGGGHTS 3.8 loops forever on an unknown keyword; stop with its wording instead
-                raise self.fix_error(f"unknown keyword or wrong keyword order: {key}")
+        self.warnflag = params.warn == "yes"
+        self.errorflag = params.error == "yes"
+        self.vmax_user = params.vmax
         self.fraction_rayleigh = self.fraction_hertz = self.fraction_skin = 0.0
         self.rayleigh_time = self.hertz_time = BIG
         self.v_rel_max = 0.0
         self.r_min = BIG
-
-    # ---- parsing ---------------------------------------------------------------------------------
-    def fix_error(self, text):
-        return self.cmd.error(f"Fix {self.style_name} (id {self.id}): {text}")
-
-    def _int(self, word):
-        return numbers.inumeric(word)
-
-    def _float(self, word):
-        return numbers.numeric(word)
 
     # ---- run -------------------------------------------------------------------------------------
     def init(self):

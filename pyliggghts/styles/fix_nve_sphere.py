@@ -1,18 +1,28 @@
 """fix nve/sphere: constant-energy integration of translation and rotation of spheres."""
 
+from ..deck.signature import Choice, Keyword, Messages, Signature
 from ..engine.integrate import nve_sphere_final, nve_sphere_initial
 from ..registry import style
 from .base import Fix
 
+ILLEGAL = "Illegal fix nve/sphere command"
+
+SIGNATURE = Signature("fix nve/sphere", keywords=(
+    Keyword("update", Choice("dipole", message=ILLEGAL), doc="LIGGGHTS' dipole update: refused"),
+), messages=Messages(too_few=ILLEGAL, missing=ILLEGAL, unknown=ILLEGAL), refused=("update dipole",))
+
 
 @style("fix", "nve/sphere")
 class FixNVESphere(Fix):
+    signature = SIGNATURE
+
+    def style_error(self, text):
+        return self.cmd.error(text)
+
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        if self.args:
-            if self.args[0] == "update" and len(self.args) == 2 and self.args[1] == "dipole":
-                raise cmd.error("Fix nve/sphere update dipole is not supported by pyliggghts")
-            raise cmd.error("Illegal fix nve/sphere command")
+        if self.params.update == "dipole":
+            raise cmd.error("Fix nve/sphere update dipole is not supported by pyliggghts")
         if sim.atom_style not in ("sphere", "granular"):
             raise cmd.error("Fix nve/sphere requires atom style sphere")
 

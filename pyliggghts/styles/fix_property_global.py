@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ..deck import numbers
+from ..deck.signature import Arg, Float, Int, Plain, Signature, Variants
 from ..registry import style
 from .base import Fix
 
@@ -15,32 +15,42 @@ STYLES = {
     "atomtypepair": "matrix",
     "peratomtypepair": "matrix",
 }
+NAME = Arg("variablename", doc="the property's name (youngsModulus, coefficientFriction, ...)")
+VALUES = Arg("values", Float(), missing="not enough arguments")
+
+
+def data_signature(kind):
+    """The words after ``variablename style``: the values, a matrix's column count first."""
+    args = (NAME, Arg("style", doc=kind))
+    if STYLES[kind] == "matrix":
+        args += (Arg("nCols", Int(gt=0, message="the number of columns must be a positive integer")),)
+    return Signature(f"fix property/global ... {kind}", args=args, rest=VALUES)
+
+
+_VECTOR = data_signature("peratomtype")
+_MATRIX = data_signature("peratomtypepair")
+SIGNATURE = Variants("fix property/global", at=1, least=3,
+                     missing=Plain("Illegal fix property/global command, not enough arguments"),
+                     table={kind: _MATRIX if STYLES[kind] == "matrix" else _VECTOR for kind in STYLES},
+                     unknown="Unknown style. Valid styles are scalar, vector, atomtype/peratomtype, matrix, "
+                             "or atomtypepair/peratomtypepair",
+                     syntax="fix ID group-ID property/global variablename scalar|vector|peratomtype value ...\n"
+                            "fix ID group-ID property/global variablename matrix|peratomtypepair nCols value ...")
 
 
 @style("fix", "property/global")
 class FixPropertyGlobal(Fix):
+    signature = SIGNATURE
+
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        if len(cmd.args) < 6:
-            raise cmd.error("Illegal fix property/global command, not enough arguments")
-        self.variable_name = self.args[0]
-        kind = self.args[1]
-        if kind not in STYLES:
-            raise self.fix_error(
-                "Unknown style. Valid styles are scalar, vector, atomtype/peratomtype, matrix, "
-                "or atomtypepair/peratomtypepair")
+        params = self.params
+        self.variable_name = params.variablename
+        kind = params.variant
         self.data_style = STYLES[kind]
-        words = self.args[2:]
+        values = params.values
         if self.data_style == "matrix":
-            ncols = numbers.inumeric(words[0])  # LIGGGHTS reads the count with inumeric
-            words = words[1:]
-            if ncols <= 0:
-                raise self.fix_error("the number of columns must be a positive integer")
-            self.ncols = int(ncols)
-        values = [self._number(w) for w in words]
-        if not values:
-            raise self.fix_error("not enough arguments")
-        if self.data_style == "matrix":
+            self.ncols = params.nCols
             if len(values) % self.ncols:
                 raise self.fix_error("the number of default values must be a multiple of nCols.")
             arr = np.array(values).reshape(-1, self.ncols)
@@ -52,12 +62,6 @@ class FixPropertyGlobal(Fix):
         for other in sim.fixes:
             if getattr(other, "variable_name", None) == self.variable_name and other.id != self.id:
                 raise self.fix_error("There is already a fix that registers a variable of the same name")
-
-    def fix_error(self, text):
-        return self.cmd.error(f"Fix {self.style_name} (id {self.id}): {text}")
-
-    def _number(self, word):
-        return numbers.numeric(word)
 
     def per_type(self, ntypes, caller):
         """Values for atom types 1..ntypes as an array indexed by type (index 0 unused)."""
