@@ -34,7 +34,63 @@ def render():
         for name in sorted(table):
             lines.append(f"| `{name}` | {summary(table[name])} |")
     lines += submodels()
+    lines += signatures()
     return "\n".join(lines) + "\n"
+
+
+def _cell(text):
+    return text.replace("|", "\\|")
+
+
+def signature_section(title, sig):
+    """One style's or command's syntax, keywords (values, default) and refused LIGGGHTS keywords."""
+    lines = ["", f"### {title}", "", "```"] + sig.usage().splitlines() + ["```"]
+    keywords = sig.keywords
+    if keywords:
+        lines += ["", "| keyword | values | default |", "|---|---|---|"]
+        for k in keywords:
+            values = k.describe() or "(alone)"
+            default = "may repeat" if k.repeat == "list" else _fmt_default(k) if k.types else "off"
+            lines.append(f"| `{k.name}` | {_cell(values)} | {_cell(default)} |")
+    if sig.refused:
+        lines += ["", "LIGGGHTS keywords refused (not supported yet): " + ", ".join(f"`{r}`" for r in sig.refused)]
+    return lines
+
+
+def _fmt_default(keyword):
+    from pyliggghts.deck.signature import _fmt_default as fmt
+
+    return fmt(keyword.default)
+
+
+# the commands that name a style: what follows the style's name is the style's signature
+STYLE_COMMANDS = ("fix", "compute", "dump", "pair_style", "atom_style")
+
+
+def signatures():
+    """Every signature (``pyliggghts --help-style`` prints the same), then what has none yet."""
+    lines = ["", "## Keywords", "",
+             "From each style's and command's signature (`pyliggghts/deck/signature.py`), the same as",
+             "`pyliggghts --help-style \"fix NAME\"` prints."]
+    unconverted = []
+    for cat, table in registry.STYLES.items():
+        for name in sorted(table):
+            sig = getattr(table[name], "signature", None)
+            title = f"{CATEGORY[cat]} {name}" if cat in ("pair", "atom") else f"{cat} {name}"
+            if sig is None:
+                unconverted.append(title)
+            else:
+                lines += signature_section(title, sig)
+    for name in sorted(set(registry.COMMANDS) - set(STYLE_COMMANDS)):
+        sig = registry.COMMAND_SIGNATURES.get(name)
+        if sig is None:
+            unconverted.append(name)
+        else:
+            lines += signature_section(name, sig)
+    lines += ["", "### Without a signature yet", "",
+              "These read their words in their own code, with LIGGGHTS' messages:",
+              ", ".join(f"`{t}`" for t in unconverted) + "."]
+    return lines
 
 
 def submodels():

@@ -33,9 +33,11 @@ UNKNOWN_STYLE = {
 CATEGORY_WORD = {"pair": "pair", "atom": "atom", "region": "region"}
 
 
-def command(name, signature=None):
+def command(name, signature=None, before=None, counted=None):
     """Register ``handler(ctx, cmd)``; with a ``signature``, ``handler(ctx, cmd, params)``, params
-    being the command's words parsed by it."""
+    being the command's words parsed by it.  ``before(ctx, cmd)`` and ``counted(ctx, cmd)`` are
+    the checks of the state that LIGGGHTS makes before it looks at the words (``pair_coeff``
+    before a box) or once it counted them (``create_box`` after a box)."""
 
     def register(handler):
         if signature is None:
@@ -44,7 +46,10 @@ def command(name, signature=None):
             COMMAND_SIGNATURES[name] = signature
 
             def parsed(ctx, cmd):
-                return handler(ctx, cmd, signature.parse(cmd.args, cmd, cmd.error))
+                if before is not None:
+                    before(ctx, cmd)
+                state = (lambda: counted(ctx, cmd)) if counted is not None else None
+                return handler(ctx, cmd, signature.parse(cmd.args, cmd, cmd.error, state))
 
             parsed.__module__, parsed.__doc__, parsed.__wrapped__ = handler.__module__, handler.__doc__, handler
             COMMANDS[name] = parsed

@@ -2,8 +2,9 @@
 
 import numpy as np
 
-from ..deck import numbers
+from ..deck.signature import ID, Arg, Choice, Float, Int, Keyword, Messages, Signature, Value, Variants, Word
 from ..engine.domain import set_initial_box
+from ..errors import DeckError
 from ..registry import command, unknown_style_message
 
 UNITS_DT = {"lj": 0.005, "real": 1.0, "metal": 0.001, "si": 1.0e-8, "cgs": 1.0e-8, "electron": 0.001,
@@ -11,18 +12,22 @@ UNITS_DT = {"lj": 0.005, "real": 1.0, "metal": 0.001, "si": 1.0e-8, "cgs": 1.0e-
 UNITS_SKIN = {"lj": 0.3, "real": 2.0, "metal": 2.0, "si": 0.001, "cgs": 0.1, "electron": 2.0, "micro": 0.1}
 
 
-@command("units")
-def units(ctx, cmd):
-    sim = ctx.sim
-    if len(cmd.args) != 1:
-        raise cmd.error("Illegal units command")
-    if sim.box is not None:
+ILLEGAL_UNITS = "Illegal units command"
+UNITS = Signature("units", most=1, messages=Messages(too_few=ILLEGAL_UNITS, too_many=ILLEGAL_UNITS),
+                  args=(Arg("style", Choice(*UNITS_DT, message=ILLEGAL_UNITS), doc="si, cgs and lj run"),))
+
+
+def units_before_box(ctx, cmd):
+    if ctx.sim.box is not None:
         raise cmd.error("Units command after simulation box is defined")
-    if cmd.args[0] not in UNITS_DT:
-        raise cmd.error("Illegal units command")
-    if cmd.args[0] not in ("si", "cgs", "lj"):
-        raise cmd.error(f"units {cmd.args[0]} is not supported by pyliggghts (use si, cgs or lj)")
-    sim.units = cmd.args[0]
+
+
+@command("units", UNITS, counted=units_before_box)
+def units(ctx, cmd, params):
+    sim = ctx.sim
+    if params.style not in ("si", "cgs", "lj"):
+        raise cmd.error(f"units {params.style} is not supported by pyliggghts (use si, cgs or lj)")
+    sim.units = params.style
     sim.dt = UNITS_DT[sim.units]
 
 
@@ -56,113 +61,129 @@ def atom_modify(ctx, cmd):
     ctx.warning(f"atom_modify {' '.join(w)} has no effect in pyliggghts (atoms keep their input order)")
 
 
-@command("boundary")
-def boundary(ctx, cmd):
-    sim = ctx.sim
-    if sim.box is not None:
-        raise cmd.error("Boundary command after simulation box is defined")
-    if len(cmd.args) != 3:
-        raise cmd.error("Illegal boundary command")
-    flags = []
-    for word in cmd.args:
-        # Domain::set_boundary reads the first letter for the lower side and the second (or the
-        # first again) for the upper one; further letters are not read
+class Sides(Value):
+    """One dimension's boundary: ``p``, ``f``, ``s``, ``m`` or two of them (lower, upper side).
+    Domain::set_boundary reads the first letter for the lower side and the second (or the first
+    again) for the upper one; further letters are not read."""
+
+    meta = "p|f|s|m|fs|..."
+
+    def read(self, word):
         lo_side, hi_side = word[0], word[1] if len(word) > 1 else word[0]
         if lo_side not in "pfsm" or hi_side not in "pfsm":
-            raise cmd.error("Illegal boundary command")
+            raise DeckError("Illegal boundary command")
         if (lo_side == "p") != (hi_side == "p"):
-            raise cmd.error("Both sides of boundary must be periodic")
+            raise DeckError("Both sides of boundary must be periodic")
         if lo_side == "p":
-            raise cmd.error("Periodic boundaries (p) are not supported by pyliggghts yet")
+            raise DeckError("Periodic boundaries (p) are not supported by pyliggghts yet")
         # s and m sides follow the atoms (engine/domain.py); atoms are lost only through f sides
-        flags.append(lo_side + hi_side if lo_side != hi_side else lo_side)
-    sim.boundary = tuple(flags)
+        return lo_side + hi_side if lo_side != hi_side else lo_side
 
 
-@command("newton")
-def newton(ctx, cmd):
-    if not cmd.args or cmd.args[0] not in ("on", "off") or len(cmd.args) > 2:
-        raise cmd.error("Illegal newton command")
+ILLEGAL_BOUNDARY = "Illegal boundary command"
+BOUNDARY = Signature("boundary", most=3, messages=Messages(too_few=ILLEGAL_BOUNDARY, too_many=ILLEGAL_BOUNDARY),
+                     args=tuple(Arg(d, Sides()) for d in ("x", "y", "z")))
+
+
+def boundary_before_box(ctx, cmd):
+    if ctx.sim.box is not None:
+        raise cmd.error("Boundary command after simulation box is defined")
+
+
+@command("boundary", BOUNDARY, before=boundary_before_box)
+def boundary(ctx, cmd, params):
+    ctx.sim.boundary = (params.x, params.y, params.z)
+
+
+ILLEGAL_NEWTON = "Illegal newton command"
+_ON_OFF_NEWTON = Choice("on", "off", message=ILLEGAL_NEWTON)
+NEWTON = Signature("newton", most=2, messages=Messages(too_few=ILLEGAL_NEWTON, too_many=ILLEGAL_NEWTON),
+                   args=(Arg("flag", _ON_OFF_NEWTON),), rest=Arg("bond_flag", Word(), doc="not read"))
+
+
+@command("newton", NEWTON)
+def newton(ctx, cmd, params):
     # one process and a half neighbour list: every pair force is applied to both atoms either way
-    ctx.sim.newton = cmd.args[0] == "on"
+    ctx.sim.newton = params.flag == "on"
 
 
-@command("soft_particles")
-def soft_particles(ctx, cmd):
-    if len(cmd.args) != 1 or cmd.args[0] not in ("yes", "no"):
-        raise cmd.error("soft_particles expects 'yes' or 'no'")
-    ctx.sim.soft_particles = cmd.args[0] == "yes"
+def particles_signature(name):
+    """soft_particles' and hard_particles': yes or no."""
+    text = f"{name} expects 'yes' or 'no'"
+    return Signature(name, most=1, messages=Messages(too_few=text, too_many=text),
+                     args=(Arg("flag", Choice("yes", "no", message=text)),))
 
 
-@command("hard_particles")
-def hard_particles(ctx, cmd):
-    if len(cmd.args) != 1 or cmd.args[0] not in ("yes", "no"):
-        raise cmd.error("hard_particles expects 'yes' or 'no'")
-    ctx.sim.hard_particles = cmd.args[0] == "yes"
+@command("soft_particles", particles_signature("soft_particles"))
+def soft_particles(ctx, cmd, params):
+    ctx.sim.soft_particles = params.flag == "yes"
 
 
-@command("communicate")
-def communicate(ctx, cmd):
-    if not cmd.args or cmd.args[0] not in ("single", "multi"):
-        raise cmd.error("Illegal communicate command")
+@command("hard_particles", particles_signature("hard_particles"))
+def hard_particles(ctx, cmd, params):
+    ctx.sim.hard_particles = params.flag == "yes"
+
+
+_IGNORED = Arg("keywords", Word(), doc="accepted, not read")
+COMMUNICATE = Signature("communicate", messages=Messages(too_few="Illegal communicate command"), rest=_IGNORED,
+                        args=(Arg("style", Choice("single", "multi", message="Illegal communicate command")),))
+
+
+@command("communicate", COMMUNICATE)
+def communicate(ctx, cmd, params):
     ctx.warning("communicate has no effect in pyliggghts (one process, no ghost atoms)")
 
 
-@command("comm_modify")
-def comm_modify(ctx, cmd):
-    if not cmd.args:
-        raise cmd.error("Illegal comm_modify command")
+@command("comm_modify", Signature("comm_modify", rest=Arg("keywords", Word(), missing="Illegal comm_modify command",
+                                                           doc="accepted, not read")))
+def comm_modify(ctx, cmd, params):
     ctx.warning("comm_modify has no effect in pyliggghts (one process, no ghost atoms)")
 
 
-@command("processors")
-def processors(ctx, cmd):
-    if len(cmd.args) < 3:
-        raise cmd.error("Illegal processors command")
+@command("processors", Signature("processors", messages=Messages(too_few="Illegal processors command"),
+                                 args=(Arg("Px"), Arg("Py"), Arg("Pz")), rest=_IGNORED))
+def processors(ctx, cmd, params):
     ctx.warning("processors has no effect in pyliggghts (one process)")
 
 
-@command("region")
-def region(ctx, cmd):
-    w = cmd.args
-    if len(w) < 2:
-        raise cmd.error("Illegal region command")
-    rid, kind = w[0], w[1]
-    if kind != "block":
-        raise cmd.error(unknown_style_message("region", kind))
-    if len(w) < 8:
-        raise cmd.error("Illegal region command")
-    vals = []
-    for word in w[2:8]:
-        vals.append(numbers.numeric(word))
-    rest = w[8:]
-    i = 0
-    while i < len(rest):
-        if rest[i] == "units" and i + 1 < len(rest) and rest[i + 1] in ("box", "lattice"):
-            if rest[i + 1] == "lattice":
-                raise cmd.error("Region units lattice is not supported by pyliggghts (use units box)")
-            i += 2
-        elif rest[i] == "side" and i + 1 < len(rest) and rest[i + 1] in ("in", "out"):
-            i += 2
-        else:
-            raise cmd.error("Illegal region command")
-    ctx.sim.regions[rid] = np.array(vals).reshape(3, 2)
+ILLEGAL_REGION = "Illegal region command"
+BLOCK = Signature("region", messages=Messages(too_few=ILLEGAL_REGION, missing=ILLEGAL_REGION, unknown=ILLEGAL_REGION),
+                  args=(Arg("ID", ID()), Arg("style", Choice("block")))
+                  + tuple(Arg(f"{d}{end}", Float()) for d in "xyz" for end in ("lo", "hi")),
+                  keywords=(Keyword("units", Choice("box", "lattice", message=ILLEGAL_REGION), default="box",
+                                    doc="lattice is refused"),
+                            Keyword("side", Choice("in", "out", message=ILLEGAL_REGION), default="in",
+                                    doc="accepted; the block is only the box of create_box")))
+REGION = Variants("region", at=1, least=2, missing=ILLEGAL_REGION, table={"block": BLOCK},
+                  unknown=lambda kind: unknown_style_message("region", kind))
 
 
-@command("create_box")
-def create_box(ctx, cmd):
-    sim = ctx.sim
-    if len(cmd.args) < 2:
-        raise cmd.error("Illegal create_box command")
-    if sim.box is not None:
+@command("region", REGION)
+def region(ctx, cmd, params):
+    if params.units == "lattice":
+        raise cmd.error("Region units lattice is not supported by pyliggghts (use units box)")
+    bounds = [params.xlo, params.xhi, params.ylo, params.yhi, params.zlo, params.zhi]
+    ctx.sim.regions[params.ID] = np.array(bounds).reshape(3, 2)
+
+
+CREATE_BOX = Signature("create_box", messages=Messages(too_few="Illegal create_box command"),
+                       args=(Arg("N", Int(gt=0, message="Illegal create_box command"), doc="the number of atom types"),
+                             Arg("region-ID", ID(), attr="region")),
+                       rest=Arg("keywords", Word(), doc="accepted, not read"))
+
+
+def create_box_once(ctx, cmd):
+    if ctx.sim.box is not None:
         raise cmd.error("Cannot create_box after simulation box is defined")
-    ntypes = numbers.inumeric(cmd.args[0])
-    if ntypes <= 0:
-        raise cmd.error("Illegal create_box command")
-    reg = sim.regions.get(cmd.args[1])
+
+
+@command("create_box", CREATE_BOX, counted=create_box_once)
+def create_box(ctx, cmd, params):
+    sim = ctx.sim
+    reg = sim.regions.get(params.region)
     if reg is None:
         raise cmd.error("Create_box region ID does not exist")
-    sim.ntypes = ntypes
+    sim.ntypes = params.N
     sim.box = (reg[:, 0].copy(), reg[:, 1].copy())
     ctx.message(f"Created orthogonal box = ({reg[0, 0]:g} {reg[1, 0]:g} {reg[2, 0]:g}) to "
                 f"({reg[0, 1]:g} {reg[1, 1]:g} {reg[2, 1]:g})")

@@ -1,112 +1,85 @@
 """Commands that set up and drive the time integration: neighbor, neigh_modify, timestep, run,
 reset_timestep, fix, unfix."""
 
-import re
-
 import numpy as np
 
 from .. import compile_progress
 from ..deck import numbers
+from ..deck.signature import Arg, Choice, Float, Int, Keyword, Messages, Signature, Steps, Word
 from ..engine.domain import check_boundaries
 from ..engine.verlet import run as verlet_run
 from ..errors import DeckError
 from ..registry import command, lookup_style
 
-
-def _float(cmd, word):
-    return numbers.numeric(word)
-
-
-def _int(cmd, word):
-    return numbers.inumeric(word)
-
-
-def _steps(cmd, word):
-    """A step count: LIGGGHTS reads it with ``atoll`` (``run 2000.5`` runs 2000 steps); a word that
-    is no number at all is refused rather than read as 0."""
-    if not re.fullmatch(r"[0-9eE.+\-]*\r?", word) or not re.match(r"\s*[+-]?\d", word):
-        raise cmd.error(numbers.INT_MESSAGE)
-    value = numbers.atoi(word)
-    if abs(value) > numbers.BIGINT_MAX:
-        raise cmd.error(f"Integer parameter {word} is out of range")
-    return value
+ILLEGAL_NEIGHBOR = "Illegal neighbor command"
+NEIGHBOR = Signature("neighbor", most=2, messages=Messages(too_few=ILLEGAL_NEIGHBOR, too_many=ILLEGAL_NEIGHBOR), args=(
+    Arg("skin", Float(ge=0.0, message=ILLEGAL_NEIGHBOR), doc="the skin added to the contact distance"),
+    Arg("style", Choice("bin", "nsq", "multi", message=ILLEGAL_NEIGHBOR),
+        doc="how pairs are found; all three build the same list"),
+))
 
 
-@command("neighbor")
-def neighbor(ctx, cmd):
-    if len(cmd.args) != 2:
-        raise cmd.error("Illegal neighbor command")
-    skin = _float(cmd, cmd.args[0])
-    if skin < 0.0:
-        raise cmd.error("Illegal neighbor command")
-    if cmd.args[1] not in ("bin", "nsq", "multi"):
-        raise cmd.error("Illegal neighbor command")
+@command("neighbor", NEIGHBOR)
+def neighbor(ctx, cmd, params):
     # bin, nsq and multi build the same list; only the way of finding pairs differs (and bin's
     # check of the box against the cutoff, engine/neighbor.check_bins)
-    ctx.sim.neighbor_skin = skin
-    ctx.sim.neighbor_style = cmd.args[1]
+    ctx.sim.neighbor_skin = params.skin
+    ctx.sim.neighbor_style = params.style
 
 
-@command("neigh_modify")
-def neigh_modify(ctx, cmd):
+ILLEGAL_MODIFY = "Illegal neigh_modify command"
+_MODIFY_YES_NO = Choice("yes", "no", message=ILLEGAL_MODIFY)
+NEIGH_MODIFY = Signature("neigh_modify", messages=Messages(missing=ILLEGAL_MODIFY, unknown=ILLEGAL_MODIFY), keywords=(
+    Keyword("every", Int(gt=0, message=ILLEGAL_MODIFY), default=1, doc="steps between two checks for a rebuild"),
+    Keyword("delay", Int(ge=0, message=ILLEGAL_MODIFY), default=0, doc="steps after a rebuild before the next"),
+    Keyword("check", _MODIFY_YES_NO, default="yes", doc="rebuild only when an atom moved half the skin"),
+    Keyword("once", _MODIFY_YES_NO, default="no", doc="accepted"),
+    Keyword("cluster", _MODIFY_YES_NO, default="no", doc="accepted"),
+    Keyword("page", Float(), doc="no effect: the lists grow as needed"),
+    Keyword("one", Float(), doc="no effect: the lists grow as needed"),
+    Keyword("binsize", Float(), doc="no effect: the lists grow as needed"),
+    Keyword("contact_distance_factor", Float(ge=1.0, message=ILLEGAL_MODIFY + ". Please set contact_distance_factor "
+                                                             "value >=1"), default=1.0,
+            doc="the contact distance's factor for the neighbour lists"),
+    Keyword("exclude", Word(), rest=True, doc="refused: pyliggghts excludes no pairs"),
+))
+_NEIGH_SETTING = {"every": "neigh_every", "delay": "neigh_delay", "contact_distance_factor": "contact_distance_factor"}
+
+
+@command("neigh_modify", NEIGH_MODIFY)
+def neigh_modify(ctx, cmd, params):
     sim = ctx.sim
-    w = cmd.args
-    if not w:
-        raise cmd.error("Illegal neigh_modify command")
-    i = 0
-    while i < len(w):
-        key = w[i]
-        if i + 1 >= len(w):
-            raise cmd.error("Illegal neigh_modify command")
-        val = w[i + 1]
-        if key == "every":
-            sim.neigh_every = _int(cmd, val)
-            if sim.neigh_every <= 0:
-                raise cmd.error("Illegal neigh_modify command")
-        elif key == "delay":
-            sim.neigh_delay = _int(cmd, val)
-            if sim.neigh_delay < 0:
-                raise cmd.error("Illegal neigh_modify command")
+    if not params.given:
+        raise cmd.error(ILLEGAL_MODIFY)
+    for key, value in params.sequence:
+        if key in _NEIGH_SETTING:
+            setattr(sim, _NEIGH_SETTING[key], value)
         elif key == "check":
-            if val not in ("yes", "no"):
-                raise cmd.error("Illegal neigh_modify command")
-            sim.neigh_check = val == "yes"
-        elif key in ("once", "cluster"):
-            if val not in ("yes", "no"):
-                raise cmd.error("Illegal neigh_modify command")
+            sim.neigh_check = value == "yes"
         elif key in ("page", "one", "binsize"):
-            _float(cmd, val)
             ctx.warning(f"neigh_modify {key} has no effect in pyliggghts (lists grow as needed)")
-        elif key == "contact_distance_factor":
-            factor = _float(cmd, val)
-            if factor < 1.0:
-                raise cmd.error("Illegal neigh_modify command. Please set contact_distance_factor value >=1")
-            sim.contact_distance_factor = factor
         elif key == "exclude":
             raise cmd.error("neigh_modify exclude is not supported by pyliggghts")
-        else:
-            raise cmd.error("Illegal neigh_modify command")
-        i += 2
 
 
-@command("timestep")
-def timestep(ctx, cmd):
-    if len(cmd.args) != 1:
-        raise cmd.error("Illegal timestep command")
-    dt = _float(cmd, cmd.args[0])
-    if dt <= 0.0:
-        raise cmd.error("Timestep must be > 0")
-    ctx.sim.dt = dt
+TIMESTEP = Signature("timestep", most=1, messages=Messages(too_few="Illegal timestep command",
+                                                           too_many="Illegal timestep command"),
+                     args=(Arg("dt", Float(gt=0.0, message="Timestep must be > 0"), doc="the time step"),))
 
 
-@command("reset_timestep")
-def reset_timestep(ctx, cmd):
-    if len(cmd.args) != 1:
-        raise cmd.error("Illegal reset_timestep command")
-    step = _steps(cmd, cmd.args[0])
-    if step < 0:
-        raise cmd.error("Timestep must be >= 0")
-    ctx.sim.ntimestep = step
+@command("timestep", TIMESTEP)
+def timestep(ctx, cmd, params):
+    ctx.sim.dt = params.dt
+
+
+RESET_TIMESTEP = Signature("reset_timestep", most=1, messages=Messages(too_few="Illegal reset_timestep command",
+                                                                       too_many="Illegal reset_timestep command"),
+                           args=(Arg("N", Steps(ge=0, message="Timestep must be >= 0"), doc="the new step"),))
+
+
+@command("reset_timestep", RESET_TIMESTEP)
+def reset_timestep(ctx, cmd, params):
+    ctx.sim.ntimestep = params.N
 
 
 @command("run")
@@ -114,7 +87,7 @@ def run(ctx, cmd):
     w = cmd.args
     if not w:
         raise cmd.error("Illegal run command")
-    nsteps = _steps(cmd, w[0])
+    nsteps = numbers.steps(w[0])
     upto, pre, post, every, commands = False, True, True, None, ()
     start = stop = None
     i = 1
@@ -126,7 +99,7 @@ def run(ctx, cmd):
         elif key in ("start", "stop"):
             if i + 1 >= len(w):
                 raise cmd.error("Illegal run command")
-            value = _steps(cmd, w[i + 1])
+            value = numbers.steps(w[i + 1])
             if key == "start":
                 start = value
             else:
@@ -144,7 +117,7 @@ def run(ctx, cmd):
         elif key == "every":
             if i + 1 >= len(w):
                 raise cmd.error("Illegal run command")
-            every = _int(cmd, w[i + 1])
+            every = numbers.inumeric(w[i + 1])
             if every <= 0:
                 raise cmd.error("Illegal run command")
             commands = tuple(w[i + 2:])

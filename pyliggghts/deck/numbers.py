@@ -63,3 +63,18 @@ def inumeric(word, lo=-INT_MAX - 1, hi=INT_MAX):
 def bnumeric(word):
     """``force->bnumeric``: a 64-bit integer (LIGGGHTS' bigint), or a DeckError."""
     return inumeric(word, -BIGINT_MAX - 1, BIGINT_MAX)
+
+
+_STEP_START = re.compile(r"\s*[+-]?\d")
+
+
+def steps(word):
+    """A step count as ``run`` and ``reset_timestep`` read it: LIGGGHTS' ``ATOBIGINT`` (C's
+    ``atoll``: ``run 2000.5`` runs 2000 steps); a word that is no number at all, which ``atoll``
+    would read as 0, is refused, and so is one beyond a bigint."""
+    if not _FLOAT_CHARS.fullmatch(word) or not _STEP_START.match(word):
+        raise DeckError(INT_MESSAGE)
+    value = atoi(word)
+    if abs(value) > BIGINT_MAX:
+        raise DeckError(f"Integer parameter {word} is out of range")
+    return value

@@ -105,6 +105,12 @@ class BigInt(Number):
     reader = staticmethod(numbers.bnumeric)
 
 
+class Steps(Number):
+    """A step count (``run N``, ``reset_timestep N``), read as LIGGGHTS' ``ATOBIGINT`` reads it."""
+    meta = "steps"
+    reader = staticmethod(numbers.steps)
+
+
 class Word(Value):
     meta = "word"
 
@@ -196,7 +202,8 @@ class Keyword:
     """A keyword and the values after it.
 
     ``values``: one Value, a tuple of them (``scale type ratio``), or ``()`` for a keyword alone
-    (then the attribute is True when it is there).  ``repeat``: ``"last"`` keeps the last
+    (then the attribute is True when it is there); with ``rest``, the words after them, which no
+    other keyword may follow, come as one more value, a tuple of words.  ``repeat``: ``"last"`` keeps the last
     occurrence, ``"list"`` keeps all of them, in deck order (the attribute is then a list).
     """
 
@@ -207,6 +214,7 @@ class Keyword:
     attr: str = None
     repeat: str = "last"
     meta: tuple = ()
+    rest: bool = False  # the keyword takes every word after its values too (``run every N cmd ...``)
 
     @property
     def key(self):
@@ -220,6 +228,13 @@ class Keyword:
         if self.repeat == "list":
             return []
         return False if not self.types else self.default
+
+    def describe(self):
+        """The values' types; several values are named by their metas (``dx: float; ...``)."""
+        types = [t.describe() for t in self.types]
+        if len(types) > 1 and len(self.meta) == len(types):
+            return "; ".join(f"{m}: {t}" if m != t else m for m, t in zip(self.meta, types, strict=True))
+        return "; ".join(types)
 
     def metas(self):
         return self.meta or tuple(t.describe().split(",")[0] for t in self.types)
@@ -255,8 +270,11 @@ class Signature:
     """
 
     def __init__(self, name, args=(), keywords=(), order="any", messages=Messages(), syntax=None, refused=(),
-                 rest=None, most=None):
+                 rest=None, most=None, sequential=False):
         self.name = name
+        # sequential: the positional words are read one by one, a missing one reported when its
+        # turn comes (as fix mesh/surface reads 'file' before it counts); else counted first
+        self.sequential = sequential
         self.most = most
         self.args = tuple(args)
         self.rest = rest  # an Arg: every word after the positional ones, each of its type (no keywords)
@@ -265,21 +283,28 @@ class Signature:
         self.order = order
         self.messages = messages
         self.syntax = syntax
-        self.refused = tuple(refused)  # LIGGGHTS keywords this style does not take
+        self.refused = tuple(refused)  # LIGGGHTS' keywords of this style that pyliggghts lacks
 
-    def parse(self, words, cmd=None, error=None):
+    def parse(self, words, cmd=None, error=None, counted=None):
         """The Params of ``words`` (the words after the style name), or a DeckError located at
-        ``cmd``'s line; ``error(text)`` makes the style's error (its prefix) from a message."""
+        ``cmd``'s line; ``error(text)`` makes the style's error (its prefix) from a message.
+        ``counted()``, when given, runs once the count of words passed, before any is read: the
+        checks of the state that LIGGGHTS makes there (``create_box`` after a box)."""
         try:
-            return self._parse(tuple(words), error or DeckError)
+            return self._parse(tuple(words), error or DeckError, counted)
         except DeckError as err:
             raise err.located(cmd.file, cmd.line) if cmd is not None else err from None
 
-    def _parse(self, words, error):
+    def _parse(self, words, error, counted=None):
+        if self.sequential:
+            for k, arg in enumerate(self.args[:len(words)]):
+                self._value(arg.name, arg.type, words[k], error)
         if len(words) < len(self.args):
             raise _raise(error, self.args[len(words)].missing or self.messages.too_few)
         if self.most is not None and len(words) > self.most:
             raise _raise(error, self.messages.too_many)
+        if counted is not None:
+            counted()
         out = Params(given=[], sequence=[])
         for arg, word in zip(self.args, words, strict=False):
             setattr(out, arg.key, self._value(arg.name, arg.type, word, error))
@@ -295,6 +320,9 @@ class Signature:
         while i < len(words):
             word = words[i]
             index = self.by_name.get(word)
+            if index is None and word in self.refused:
+                raise self.unknown(word, error, f"{word} is a LIGGGHTS keyword of {self.name} that pyliggghts "
+                                                "does not support yet")
             if index is None or (self.order == "fixed" and index <= last):
                 raise self.unknown(word, error)
             last = index
@@ -306,7 +334,10 @@ class Signature:
         if i + len(types) > len(words):
             raise _raise(error, self.messages.missing.format(keyword=k.name))
         got = tuple(self._value(k.name, t, w, error) for t, w in zip(types, words[i:i + len(types)], strict=True))
-        value = True if not types else got[0] if len(types) == 1 else got
+        if k.rest:
+            got += (words[i + len(types):],)
+            types = words[i:]  # the line ends with this keyword
+        value = True if not got else got[0] if len(got) == 1 else got
         if k.repeat == "list":
             getattr(out, k.key).append(value)
         else:
@@ -328,8 +359,8 @@ class Signature:
             raise _raise(error, kind.range_message(name))
         return value
 
-    def unknown(self, word, error):
-        err = _raise(error, self.messages.unknown.format(word=word))
+    def unknown(self, word, error, text=None):
+        err = _raise(error, text or self.messages.unknown.format(word=word))
         if self.keywords:
             err.note = f"{self.name} takes: " + ", ".join(k.name for k in self.keywords)
         return err
@@ -338,7 +369,10 @@ class Signature:
     def usage(self):
         if self.syntax:
             return self.syntax
-        parts = [self.name] + [a.name for a in self.args] + ([f"{self.rest.name} ..."] if self.rest else [])
+        head = self.name.split(" ", 1)
+        if head[0] in ("fix", "compute", "dump") and len(head) == 2:  # LIGGGHTS' manual's form
+            head = [head[0], "ID group-ID", head[1]]
+        parts = head + [_literal(a) for a in self.args] + ([f"{self.rest.name} ..."] if self.rest else [])
         for k in self.keywords:
             parts.append("[" + " ".join((k.name,) + k.metas()) + "]")
         return " ".join(parts)
@@ -352,7 +386,7 @@ class Signature:
         if self.keywords:
             lines.append("keywords (" + ("in this order" if self.order == "fixed" else "in any order") + "):")
         for k in self.keywords:
-            values = "; ".join(t.describe() for t in k.types) or "alone"
+            values = k.describe() or "alone"
             if k.repeat == "list":
                 values += "; may repeat"
             elif k.types:
@@ -361,6 +395,13 @@ class Signature:
         if self.refused:
             lines.append("LIGGGHTS keywords refused: " + ", ".join(self.refused))
         return lines
+
+
+def _literal(arg):
+    """An argument as the syntax line shows it: a word it must be, or its name."""
+    if isinstance(arg.type, Choice) and len(arg.type.words) == 1:
+        return arg.type.words[0]
+    return arg.name
 
 
 def _entry(name, what, doc):
@@ -372,13 +413,16 @@ def _fmt_default(value):
         return "none"
     if isinstance(value, bool):
         return "yes" if value else "no"
+    if isinstance(value, tuple):
+        return " ".join(_fmt(v) for v in value)
     return _fmt(value)
 
 
 class Variants:
     """Signatures chosen by one word of the line (``at``: its index among the words after the
     style's name), as ``fix property/global``'s data style or ``fix external``'s mode choose
-    what follows.  ``unknown`` is the message for a word that chooses none (``{word}``)."""
+    what follows.  ``unknown`` is the message for a word that chooses none (``{word}``), or a
+    function of that word."""
 
     def __init__(self, name, at, table, unknown=None, missing=None, syntax=None, least=None, default=None):
         self.name, self.at, self.table, self.least = name, at, dict(table), least
@@ -397,7 +441,7 @@ class Variants:
     def refused(self):
         return tuple(dict.fromkeys(r for sig in self.signatures() for r in sig.refused))
 
-    def parse(self, words, cmd=None, error=None):
+    def parse(self, words, cmd=None, error=None, counted=None):
         error = error or DeckError
         try:
             words = tuple(words)
@@ -405,21 +449,22 @@ class Variants:
                 raise _raise(error, self.missing or Messages.too_few)
             sig = self.table.get(words[self.at], self.default)
             if sig is None:
-                raise _raise(error, self.unknown_message.format(word=words[self.at]))
+                unknown, word = self.unknown_message, words[self.at]
+                raise _raise(error, unknown(word) if callable(unknown) else unknown.format(word=word))
         except DeckError as err:
             raise err.located(cmd.file, cmd.line) if cmd is not None else err from None
-        params = sig.parse(words, cmd, error)
+        params = sig.parse(words, cmd, error, counted)
         params.variant = words[self.at]
         return params
 
     def usage(self):
-        return self.syntax or "\n".join(sig.usage() for sig in self.table.values())
+        return self.syntax or "\n".join(sig.usage() for sig in self.signatures())
 
     def signatures(self):
         return tuple(dict.fromkeys(tuple(self.table.values()) + ((self.default,) if self.default else ())))
 
     def help_lines(self):
         lines = []
-        for sig in dict.fromkeys(tuple(self.table.values()) + ((self.default,) if self.default else ())):
+        for sig in self.signatures():
             lines += sig.help_lines() + [""]
         return lines[:-1]

@@ -43,10 +43,10 @@ KEYWORDS = (
 MESSAGES = Messages(too_few=TOO_FEW, missing="not enough arguments for '{keyword}'")
 SIGNATURE = Variants("fix check/timestep/gran", at=0, least=3, missing=TOO_FEW,
                      table={"check_every_time": Signature(
-                         "fix ID group-ID check/timestep/gran check_every_time",
+                         "fix check/timestep/gran",
                          args=(Arg("check_every_time", Choice("check_every_time")),) + LIMITS,
                          keywords=KEYWORDS, messages=MESSAGES)},
-                     default=Signature("fix ID group-ID check/timestep/gran", args=LIMITS, keywords=KEYWORDS,
+                     default=Signature("fix check/timestep/gran", args=LIMITS, keywords=KEYWORDS,
                                        messages=MESSAGES))
 
 BIG = 1.0e20

@@ -17,32 +17,31 @@ The compiled time loop knows no such fix: a deck with one runs its steps from Py
 
 import numpy as np
 
+from ..deck.signature import Arg, Choice, Int, Messages, Plain, Signature, Variants
 from ..registry import style
 from .base import Fix
+
+ILLEGAL = Plain("Illegal fix external command")
+_EVERY = Int(gt=0, message=ILLEGAL)
+_MESSAGES = Messages(too_few=ILLEGAL, too_many=ILLEGAL)
+SIGNATURE = Variants("fix external", at=0, missing=ILLEGAL, unknown=ILLEGAL, table={
+    "pf/callback": Signature("fix external", most=3, messages=_MESSAGES, args=(
+        Arg("mode", Choice("pf/callback")), Arg("Ncall", _EVERY, doc="steps between two calls of the callback"),
+        Arg("Napply", _EVERY, doc="steps between two additions of the forces"))),
+    "pf/array": Signature("fix external", most=2, messages=_MESSAGES, args=(
+        Arg("mode", Choice("pf/array")), Arg("Napply", _EVERY, doc="steps between two additions of the forces"))),
+})
 
 
 @style("fix", "external")
 class FixExternal(Fix):
+    signature = SIGNATURE
+
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        w = self.args
-        if not w:
-            raise cmd.error("Illegal fix external command")
-        self.mode = w[0]
-        if self.mode == "pf/callback":
-            if len(w) != 3:
-                raise cmd.error("Illegal fix external command")
-            self.ncall, self.napply = self.integer(w[1]), self.integer(w[2])
-            if self.ncall <= 0 or self.napply <= 0:
-                raise cmd.error("Illegal fix external command")
-        elif self.mode == "pf/array":
-            if len(w) != 2:
-                raise cmd.error("Illegal fix external command")
-            self.ncall, self.napply = 0, self.integer(w[1])
-            if self.napply <= 0:
-                raise cmd.error("Illegal fix external command")
-        else:
-            raise cmd.error("Illegal fix external command")
+        self.mode = self.params.mode
+        self.ncall = getattr(self.params, "Ncall", 0)
+        self.napply = self.params.Napply
         self.callback = None  # (function, caller), set by the Python interface
         self.fexternal = np.zeros((sim.atoms.n, 3))
 

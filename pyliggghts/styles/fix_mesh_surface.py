@@ -10,6 +10,7 @@ import warnings
 
 import numpy as np
 
+from ..deck.signature import Arg, Choice, File, Float, Int, Keyword, Messages, Signature, Word
 from ..engine.trimesh import TriMesh
 from ..registry import style
 from .base import Fix
@@ -49,89 +50,68 @@ def rotation_matrix(axis, angle_deg):
     ])
 
 
+def _float3(what):
+    return tuple(Float() for _ in range(3)), (f"{what}x", f"{what}y", f"{what}z")
+
+
+_MOVE, _MOVE_META = _float3("d")
+_ON_OFF = Choice("on", "off", message="expecting 'on' or 'off' after keyword 'stress'")
+# move, rotate and scale act on the nodes in the order the line gives them
+KEYWORDS = (
+    Keyword("type", Int(gt=0, message="'type' > 0 required"), default=1, doc="the atom type of the wall"),
+    Keyword("verbose", Word(), doc="accepted; pyliggghts reports as LIGGGHTS' default does"),
+    Keyword("heal", Word(), doc="accepted; pyliggghts does not heal meshes"),
+    Keyword("curvature_tolerant", Word(), doc="accepted"),
+    Keyword("precision", Float(ge=0.0, le=0.001, message="0 < precision < 0.001 required"),
+            doc="accepted: the nodes are compared exactly"),
+    Keyword("curvature", Float(), doc="kept; not used by the contact"),
+    Keyword("move", _MOVE, repeat="list", meta=_MOVE_META, doc="translate the nodes"),
+    Keyword("rotate", (Choice("axis", message="expecting keyword 'axis' after keyword 'rotate'"),
+                       Float(), Float(), Float(),
+                       Choice("angle", message="expecting keyword 'angle' after axis definition"), Float()),
+            repeat="list", meta=("axis", "ax", "ay", "az", "angle", "degrees"),
+            doc="turn the nodes about an axis through the origin"),
+    Keyword("scale", Float(), repeat="list", doc="scale the nodes"),
+    Keyword("temperature", Float(), doc="kept; no heat transfer"),
+)
+_STRESS = (
+    Keyword("stress", _ON_OFF, default="on", doc="accepted; the force sums are always kept"),
+    Keyword("reference_point", _float3("")[0], default=(0.0, 0.0, 0.0), meta=("x", "y", "z"),
+            doc="the point f_ID[4..6]'s torque is about"),
+)
+_MESH_ARGS = (Arg("file", Choice("file", message="expecting keyword 'file' or 'fix'"),
+                  missing="expecting keyword 'file' or 'fix'"),
+              Arg("path", File(), doc="an STL file"))
+_MESSAGES = Messages(missing="not enough arguments", unknown="unknown keyword {word}")
+_REFUSED = ("element_exclusion_list", "mass_temperature", "min_feature_length", "region", "surface_vel",
+            "surface_ang_vel")
+
+
 @style("fix", "mesh/surface")
 class FixMeshSurface(Fix):
     track_stress = False
+    signature = Signature("fix mesh/surface", args=_MESH_ARGS, keywords=KEYWORDS,
+                          messages=_MESSAGES, refused=_REFUSED, sequential=True)
 
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        w = self.args
-        if not w or w[0] not in ("file",):
-            raise self.fix_error("expecting keyword 'file' or 'fix'")
-        if len(w) < 2:
-            raise self.fix_error("not enough arguments")
-        path = w[1]
-        self.atom_type_wall = 1
-        self.curvature = None
-        self.temperature = None
-        self.reference_point = np.zeros(3)
-        i = 2
-        nodes = None
-        while i < len(w):
-            key = w[i]
-            if key == "type":
-                self.atom_type_wall = self.arg_integer(w, i + 1)
-                if self.atom_type_wall < 1:
-                    raise self.fix_error("'type' > 0 required")
-                i += 2
-            elif key in ("verbose", "heal", "curvature_tolerant"):
-                self._need(w, i, 1)
-                i += 2
-            elif key == "precision":
-                self._need(w, i, 1)
-                p = self.arg_number(w, i + 1)
-                if p < 0.0 or p > 0.001:
-                    raise self.fix_error("0 < precision < 0.001 required")
-                i += 2
-            elif key == "curvature":
-                self._need(w, i, 1)
-                self.curvature = self.arg_number(w, i + 1)
-                i += 2
-            elif key in ("move", "rotate", "scale"):
-                if nodes is None:
-                    nodes = read_stl(path, cmd)
-                if key == "move":
-                    self._need(w, i, 3)
-                    nodes = nodes + np.array([self.arg_number(w, i + k) for k in (1, 2, 3)])
-                    i += 4
-                elif key == "rotate":
-                    self._need(w, i, 6)
-                    if w[i + 1] != "axis":
-                        raise self.fix_error("expecting keyword 'axis' after keyword 'rotate'")
-                    if w[i + 5] != "angle":
-                        raise self.fix_error("expecting keyword 'angle' after axis definition")
-                    rot = rotation_matrix([self.arg_number(w, i + k) for k in (2, 3, 4)], self.arg_number(w, i + 6))
-                    nodes = nodes @ rot.T
-                    i += 7
-                else:
-                    self._need(w, i, 1)
-                    nodes = nodes * self.arg_number(w, i + 1)
-                    i += 2
-            elif key == "temperature":
-                self._need(w, i, 1)
-                self.temperature = self.arg_number(w, i + 1)
-                i += 2
-            elif self.track_stress and key == "stress":
-                self._need(w, i, 1)
-                if w[i + 1] not in ("on", "off"):
-                    raise self.fix_error("expecting 'on' or 'off' after keyword 'stress'")
-                i += 2
-            elif self.track_stress and key == "reference_point":
-                self._need(w, i, 3)
-                self.reference_point = np.array([self.arg_number(w, i + k) for k in (1, 2, 3)])
-                i += 4
-            else:
-                raise self.fix_error(f"unknown keyword {key}")
-        if nodes is None:
-            nodes = read_stl(path, cmd)
+        params = self.params
+        path = params.path
+        self.atom_type_wall = params.type
+        self.curvature = params.curvature
+        self.temperature = params.temperature
+        self.reference_point = np.array(getattr(params, "reference_point", (0.0, 0.0, 0.0)))
+        nodes = read_stl(path, cmd)
+        for key, value in params.sequence:
+            if key == "move":
+                nodes = nodes + np.array(value)
+            elif key == "rotate":
+                nodes = nodes @ rotation_matrix(value[1:4], value[5]).T
+            elif key == "scale":
+                nodes = nodes * value
         self.mesh = TriMesh(self.id, nodes)
         sim.meshes[self.id] = self.mesh
         sim.message(f"\nReading STL file '{path}' (mesh processing step 1/3) ")
-
-    # --- argument helpers ---------------------------------------------------------------------
-    def _need(self, w, i, k):
-        if len(w) < i + 1 + k:
-            raise self.fix_error("not enough arguments")
 
     # --- run --------------------------------------------------------------------------------------
     def init(self):
@@ -158,6 +138,8 @@ class FixMeshSurface(Fix):
 @style("fix", "mesh/surface/stress")
 class FixMeshSurfaceStress(FixMeshSurface):
     track_stress = True
+    signature = Signature("fix mesh/surface/stress", args=_MESH_ARGS, keywords=KEYWORDS + _STRESS,
+                          messages=_MESSAGES, refused=_REFUSED, sequential=True)
     size_vector = 9  # force, torque, reference point
 
     def __init__(self, sim, cmd):

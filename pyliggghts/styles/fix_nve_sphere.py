@@ -9,7 +9,7 @@ ILLEGAL = "Illegal fix nve/sphere command"
 
 SIGNATURE = Signature("fix nve/sphere", keywords=(
     Keyword("update", Choice("dipole", message=ILLEGAL), doc="LIGGGHTS' dipole update: refused"),
-), messages=Messages(too_few=ILLEGAL, missing=ILLEGAL, unknown=ILLEGAL), refused=("update dipole",))
+), messages=Messages(too_few=ILLEGAL, missing=ILLEGAL, unknown=ILLEGAL))
 
 
 @style("fix", "nve/sphere")

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from ..deck.signature import Arg, Float, Int, Plain, Signature, Variants
+from ..deck.signature import Arg, Choice, Float, Int, Plain, Signature, Variants
 from ..registry import style
 from .base import Fix
 
@@ -20,11 +20,13 @@ VALUES = Arg("values", Float(), missing="not enough arguments")
 
 
 def data_signature(kind):
-    """The words after ``variablename style``: the values, a matrix's column count first."""
-    args = (NAME, Arg("style", doc=kind))
-    if STYLES[kind] == "matrix":
+    """The words after ``variablename style``: the values, a matrix's column count first.  The style
+    word was checked by the Variants that chose this signature."""
+    matrix = STYLES[kind] == "matrix"
+    args = (NAME, Arg("style", Choice(*(k for k in STYLES if (STYLES[k] == "matrix") == matrix))))
+    if matrix:
         args += (Arg("nCols", Int(gt=0, message="the number of columns must be a positive integer")),)
-    return Signature(f"fix property/global ... {kind}", args=args, rest=VALUES)
+    return Signature("fix property/global", args=args, rest=VALUES)
 
 
 _VECTOR = data_signature("peratomtype")

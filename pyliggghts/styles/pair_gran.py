@@ -2,11 +2,14 @@
 
 import numpy as np
 
+from ..deck import numbers
+from ..deck.signature import Arg, Messages, Signature, Value
 from ..engine import materials
 from ..engine.models.granular_args import parse_models, parse_settings
 from ..engine.neighbor import PairList
 from ..engine.pair_contact import MC_SHEAR, pair_gran_compute
 from ..engine.threads import thread_chunks
+from ..errors import DeckError
 from ..registry import command, style
 
 _EMPTY_ADD = np.zeros((0, 2))
@@ -64,23 +67,41 @@ class PairGran:
                           lst.span, lst.cut, lst.cut_age, lst.gap, np.inf, thread_chunks())
 
 
-@command("pair_coeff")
-def pair_coeff(ctx, cmd):
-    sim = ctx.sim
-    if sim.box is None:
+INCORRECT = "Incorrect args for pair coefficients"
+
+
+class AtomType(Value):
+    """An atom type of ``pair_coeff``: ``*`` (every type) or a number; its range is checked against
+    the box's types by the command."""
+
+    meta = "*|type"
+
+    def read(self, word):
+        if word == "*":
+            return word
+        try:
+            return numbers.inumeric(word)
+        except DeckError:
+            raise DeckError(INCORRECT) from None
+
+
+PAIR_COEFF = Signature("pair_coeff", most=2, messages=Messages(too_few=INCORRECT, too_many=INCORRECT),
+                       args=(Arg("I", AtomType()), Arg("J", AtomType())))
+
+
+def pair_coeff_order(ctx, cmd):
+    if ctx.sim.box is None:
         raise cmd.error("Pair_coeff command before simulation box is defined")
-    if sim.pair is None:
+    if ctx.sim.pair is None:
         raise cmd.error("Pair_coeff command before pair_style is defined")
-    if len(cmd.args) != 2:
-        raise cmd.error("Incorrect args for pair coefficients")
-    for word in cmd.args:
-        if word != "*":
-            try:
-                t = int(word)
-            except ValueError:
-                raise cmd.error("Incorrect args for pair coefficients") from None
-            if not 1 <= t <= sim.ntypes:
-                raise cmd.error("Incorrect args for pair coefficients")
+
+
+@command("pair_coeff", PAIR_COEFF, before=pair_coeff_order)
+def pair_coeff(ctx, cmd, params):
+    sim = ctx.sim
+    for t in (params.I, params.J):
+        if t != "*" and not 1 <= t <= sim.ntypes:
+            raise cmd.error(INCORRECT)
     sim.pair.coeff_set = True
 
 
