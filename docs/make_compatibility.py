@@ -50,7 +50,7 @@ def signature_section(title, sig):
         lines += ["", "| keyword | values | default |", "|---|---|---|"]
         for k in keywords:
             values = k.describe() or "(alone)"
-            default = "may repeat" if k.repeat == "list" else _fmt_default(k) if k.types else "off"
+            default = "may repeat" if k.repeat == "list" else _fmt_default(k) if k.types or k.dependent else "off"
             lines.append(f"| `{k.name}` | {_cell(values)} | {_cell(default)} |")
     if sig.refused:
         lines += ["", "LIGGGHTS keywords refused (not supported yet): " + ", ".join(f"`{r}`" for r in sig.refused)]

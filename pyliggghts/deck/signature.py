@@ -39,9 +39,15 @@ def _fmt(value):
 # ---- value types ---------------------------------------------------------------------------------
 
 class Value:
-    """One word of a deck line read into a Python value."""
+    """One word of a deck line read into a Python value.  ``missing``: the message when the line
+    ends before this value (default: the keyword's); ``when_missing(text)`` sets it."""
 
     meta = "word"
+    missing = None
+
+    def when_missing(self, text):
+        self.missing = text
+        return self
 
     def read(self, word):
         return word
@@ -203,7 +209,11 @@ class Keyword:
 
     ``values``: one Value, a tuple of them (``scale type ratio``), or ``()`` for a keyword alone
     (then the attribute is True when it is there); with ``rest``, the words after them, which no
-    other keyword may follow, come as one more value, a tuple of words.  ``repeat``: ``"last"`` keeps the last
+    other keyword may follow, come as one more value, a tuple of words.  ``values`` may also be a
+    function ``values(params, tail)`` of what the line read so far and of the words after the
+    keyword: it returns the tuple of Values (a count that depends on them: ``meshes id1 id2``
+    after ``n_meshes 2``), or a message when the keyword may not come here; its values are then
+    read one by one, a missing one reported with its own message.  ``repeat``: ``"last"`` keeps the last
     occurrence, ``"list"`` keeps all of them, in deck order (the attribute is then a list).
     """
 
@@ -215,6 +225,7 @@ class Keyword:
     repeat: str = "last"
     meta: tuple = ()
     rest: bool = False  # the keyword takes every word after its values too (``run every N cmd ...``)
+    requires: tuple = ()  # (keyword, message): the keyword must have come before this one
 
     @property
     def key(self):
@@ -222,15 +233,23 @@ class Keyword:
 
     @property
     def types(self):
+        if callable(self.values) and not isinstance(self.values, Value):
+            return ()
         return self.values if isinstance(self.values, tuple) else (self.values,)
+
+    @property
+    def dependent(self):
+        return callable(self.values) and not isinstance(self.values, Value)
 
     def initial(self):
         if self.repeat == "list":
             return []
-        return False if not self.types else self.default
+        return False if not self.types and not self.dependent else self.default
 
     def describe(self):
         """The values' types; several values are named by their metas (``dx: float; ...``)."""
+        if self.dependent:
+            return " ".join(self.meta)
         types = [t.describe() for t in self.types]
         if len(types) > 1 and len(self.meta) == len(types):
             return "; ".join(f"{m}: {t}" if m != t else m for m, t in zip(self.meta, types, strict=True))
@@ -253,6 +272,7 @@ class Messages:
     ``too_few``: fewer words than the positional arguments; ``missing``: a keyword without all
     its values; ``unknown``: a word where a keyword should be, or a keyword out of order;
     ``too_many``: more words than ``Signature(most=…)`` allows, counted before any is read.
+    ``unknown`` may be a function of the word (a message with hints).
     """
 
     too_few: str = "not enough arguments"
@@ -270,8 +290,11 @@ class Signature:
     """
 
     def __init__(self, name, args=(), keywords=(), order="any", messages=Messages(), syntax=None, refused=(),
-                 rest=None, most=None, sequential=False):
+                 rest=None, most=None, sequential=False, stop_short=False):
         self.name = name
+        # stop_short: read as the first part of a Chain, a keyword whose values the line lacks
+        # ends this part (the next part reports it) instead of being an error
+        self.stop_short = stop_short
         # sequential: the positional words are read one by one, a missing one reported when its
         # turn comes (as fix mesh/surface reads 'file' before it counts); else counted first
         self.sequential = sequential
@@ -285,17 +308,26 @@ class Signature:
         self.syntax = syntax
         self.refused = tuple(refused)  # LIGGGHTS' keywords of this style that pyliggghts lacks
 
+    def parse_partial(self, words, cmd=None, error=None):
+        """Params of the words up to the first that is none of the keywords (or, ``stop_short``,
+        a keyword whose values the line lacks), and the number of words read: the rest is another
+        part's."""
+        try:
+            return self._parse(tuple(words), error or DeckError, partial=True)
+        except DeckError as err:
+            raise err.located(cmd.file, cmd.line) if cmd is not None else err from None
+
     def parse(self, words, cmd=None, error=None, counted=None):
         """The Params of ``words`` (the words after the style name), or a DeckError located at
         ``cmd``'s line; ``error(text)`` makes the style's error (its prefix) from a message.
         ``counted()``, when given, runs once the count of words passed, before any is read: the
         checks of the state that LIGGGHTS makes there (``create_box`` after a box)."""
         try:
-            return self._parse(tuple(words), error or DeckError, counted)
+            return self._parse(tuple(words), error or DeckError, counted)[0]
         except DeckError as err:
             raise err.located(cmd.file, cmd.line) if cmd is not None else err from None
 
-    def _parse(self, words, error, counted=None):
+    def _parse(self, words, error, counted=None, partial=False):
         if self.sequential:
             for k, arg in enumerate(self.args[:len(words)]):
                 self._value(arg.name, arg.type, words[k], error)
@@ -313,7 +345,7 @@ class Signature:
             if not tail and self.rest.missing:
                 raise _raise(error, self.rest.missing)
             setattr(out, self.rest.key, [self._value(self.rest.name, self.rest.type, w, error) for w in tail])
-            return out
+            return out, len(words)
         for k in self.keywords:
             setattr(out, k.key, k.initial())
         i, last = len(self.args), -1
@@ -324,20 +356,36 @@ class Signature:
                 raise self.unknown(word, error, f"{word} is a LIGGGHTS keyword of {self.name} that pyliggghts "
                                                 "does not support yet")
             if index is None or (self.order == "fixed" and index <= last):
+                if partial:
+                    break
                 raise self.unknown(word, error)
+            k = self.keywords[index]
+            if partial and self.stop_short and not k.dependent and i + 1 + len(k.types) > len(words):
+                break
+            if k.requires and k.requires[0] not in out.given:
+                raise _raise(error, k.requires[1])
             last = index
-            i = self._keyword(self.keywords[index], words, i + 1, out, error)
-        return out
+            i = self._keyword(k, words, i + 1, out, error)
+        return out, i
 
     def _keyword(self, k, words, i, out, error):
-        types = k.types
+        if k.dependent:
+            types = k.values(out, words[i:])
+            if isinstance(types, str):
+                raise _raise(error, types)
+            for n, t in enumerate(types):  # one by one, each with its own message when it lacks
+                if i + n >= len(words):
+                    raise _raise(error, (t.missing or self.messages.missing).format(keyword=k.name))
+                self._value(k.name, t, words[i + n], error)
+        else:
+            types = k.types
         if i + len(types) > len(words):
             raise _raise(error, self.messages.missing.format(keyword=k.name))
         got = tuple(self._value(k.name, t, w, error) for t, w in zip(types, words[i:i + len(types)], strict=True))
         if k.rest:
             got += (words[i + len(types):],)
             types = words[i:]  # the line ends with this keyword
-        value = True if not got else got[0] if len(got) == 1 else got
+        value = True if not got and not k.dependent else got[0] if len(got) == 1 and not k.dependent else got
         if k.repeat == "list":
             getattr(out, k.key).append(value)
         else:
@@ -360,7 +408,8 @@ class Signature:
         return value
 
     def unknown(self, word, error, text=None):
-        err = _raise(error, text or self.messages.unknown.format(word=word))
+        unknown = self.messages.unknown
+        err = _raise(error, text or (unknown(word) if callable(unknown) else unknown.format(word=word)))
         if self.keywords:
             err.note = f"{self.name} takes: " + ", ".join(k.name for k in self.keywords)
         return err
@@ -389,7 +438,7 @@ class Signature:
             values = k.describe() or "alone"
             if k.repeat == "list":
                 values += "; may repeat"
-            elif k.types:
+            elif k.types or k.dependent:
                 values += f"; default {_fmt_default(k.default)}"
             lines += _entry(k.name, values, k.doc)
         if self.refused:
@@ -441,6 +490,15 @@ class Variants:
     def refused(self):
         return tuple(dict.fromkeys(r for sig in self.signatures() for r in sig.refused))
 
+    def parse_partial(self, words, cmd=None, error=None):
+        """Params of the words up to the first that is none of the keywords (or, ``stop_short``,
+        a keyword whose values the line lacks), and the number of words read: the rest is another
+        part's."""
+        try:
+            return self._parse(tuple(words), error or DeckError, partial=True)
+        except DeckError as err:
+            raise err.located(cmd.file, cmd.line) if cmd is not None else err from None
+
     def parse(self, words, cmd=None, error=None, counted=None):
         error = error or DeckError
         try:
@@ -468,3 +526,53 @@ class Variants:
         for sig in self.signatures():
             lines += sig.help_lines() + [""]
         return lines[:-1]
+
+
+class Chain:
+    """Signatures read one after the other, each up to the first word it does not take, the last
+    one to the end of the line: ``model … tangential …`` of a granular style, then its own
+    keywords, then the settings of the sub-models chosen.  A part may be a function
+    ``part(params, error)`` of what the parts before it read, returning the next Signature (and
+    making the checks that come between them); ``later`` says in words what such a part reads,
+    for the help."""
+
+    def __init__(self, name, parts, syntax, later=(), shown=None):
+        self.name, self.parts, self.syntax, self.later = name, tuple(parts), syntax, tuple(later)
+        # the signatures the help and the docs show: the parts', unless a function chooses one
+        self.shown = tuple(shown) if shown is not None else tuple(p for p in self.parts if isinstance(p, Signature))
+        self.refused = tuple(dict.fromkeys(r for p in self._static() for r in p.refused))
+
+    def _static(self):
+        return self.shown
+
+    @property
+    def keywords(self):
+        return tuple(k for p in self._static() for k in p.keywords)
+
+    def parse(self, words, cmd=None, error=None, counted=None):
+        error = error or DeckError
+        words = tuple(words)
+        out, i = Params(given=[], sequence=[]), 0
+        try:
+            for n, part in enumerate(self.parts):
+                sig = part(out, error) if not isinstance(part, Signature) else part
+                last = n == len(self.parts) - 1
+                got, used = sig._parse(words[i:], error, partial=not last)
+                for key, value in vars(got).items():
+                    if key in ("given", "sequence"):
+                        getattr(out, key).extend(value)
+                    else:
+                        setattr(out, key, value)
+                i += used
+        except DeckError as err:
+            raise err.located(cmd.file, cmd.line) if cmd is not None else err from None
+        return out
+
+    def usage(self):
+        return self.syntax
+
+    def help_lines(self):
+        lines = [self.syntax, ""]
+        for part in self._static():
+            lines += [f"{part.name}:"] + part.help_lines()[2:]
+        return lines + list(self.later)

@@ -3,8 +3,9 @@ with the same contact models as ``pair_style gran``."""
 
 import numpy as np
 
+from ..deck.signature import ID, Chain, Choice, Float, Int, Keyword, Messages, Signature
 from ..engine import materials
-from ..engine.models.granular_args import parse_models, parse_settings
+from ..engine.models.granular_args import MODELS, SETTINGS_HELP, apply_settings, chosen_model, settings_of
 from ..engine.threads import chunks_for_atoms, thread_chunks
 from ..engine.wall_mesh import mesh_candidates, sweep_atoms, wall_mesh_compute
 from ..engine.wall_primitive import CYLINDER, MC_SHEAR, PLANE, near_atoms, wall_primitive_compute
@@ -81,69 +82,73 @@ class MeshContacts:
         self.radius_add = np.zeros((n, s)) if multicontact else _EMPTY2
 
 
+def _primitive(params, tail):
+    """``primitive type T style a [b c]``: as many parameters as the style has."""
+    if params.mesh:
+        return "'mesh' and 'primitive' are incompatible, choose either of them"
+    nparam = PRIMITIVES[tail[2]][2] if len(tail) > 2 and tail[2] in PRIMITIVES else 0
+    return ((Choice("type", message="expecting keyword 'type'").when_missing("expecting keyword 'type'"),
+             Int().when_missing("not enough arguments"),
+             Choice(*PRIMITIVES, message="unknown primitive wall style").when_missing(_FEW_PRIMITIVE))
+            + tuple(Float().when_missing(_FEW_PRIMITIVE) for _ in range(nparam)))
+
+
+def _meshes(params, tail):
+    if not params.n_meshes:
+        return "have to define 'n_meshes' before 'meshes'"
+    if len(tail) < params.n_meshes:
+        return "not enough arguments"
+    return tuple(ID() for _ in range(params.n_meshes))
+
+
+_FEW_PRIMITIVE = "not enough arguments for primitive wall"
+# the wall's own keywords, read after the sub-models; the first other word starts the settings
+WALL = Signature("fix wall/gran", messages=Messages(missing="not enough arguments"), keywords=(
+    Keyword("primitive", _primitive, meta=("type", "T", "style", "args"),
+            doc="an analytic wall: " + ", ".join(f"{name} ({n} value{'s' if n > 1 else ''})"
+                                                for name, (_, _, n) in PRIMITIVES.items())),
+    Keyword("mesh", (), doc="the wall is the meshes of 'meshes'"),
+    Keyword("n_meshes", Int(gt=0, message="'n_meshes' > 0 required"), default=0, meta=("N",),
+            requires=("mesh", "have to use keyword 'mesh' before using 'n_meshes'"),
+            doc="how many meshes follow 'meshes'"),
+    Keyword("meshes", _meshes, repeat="list", meta=("ID1", "..."), doc="the fix mesh/surface IDs",
+            requires=("mesh", "have to use keyword 'mesh' before using 'meshes'")),
+), refused=("shear", "store_force", "store_force_contact", "store_force_contact_every",
+            "store_force_contact_stress", "contact_area", "temperature", "track_energy",
+            "allow_special_domain_periodic"))
+
+
+def _wall_after_models(params, error):
+    chosen_model(params, error)
+    return WALL
+
+
+SIGNATURE = Chain("fix wall/gran", (MODELS, _wall_after_models, lambda params, error: settings_of(params.model)),
+                  syntax="fix ID group-ID wall/gran model M [tangential T] [cohesion C] [rolling_friction R] "
+                         "[surface S] primitive type T style args | mesh n_meshes N meshes ID1 ... "
+                         "[setting on|off ...]", later=SETTINGS_HELP, shown=(MODELS, WALL))
+
+
 @style("fix", "wall/gran")
 class FixWallGran(Fix):
+    signature = SIGNATURE
+
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        w = self.args
-        self.model, i = parse_models(w, 0, self.fix_error)
+        params = self.params
+        self.model = params.model
         self.primitive = None
-        self.meshes = []
-        meshwall = None
-        n_meshes = 0
-        while i < len(w):
-            key = w[i]
-            if key == "primitive":
-                if meshwall is True:
-                    raise self.fix_error("'mesh' and 'primitive' are incompatible, choose either of them")
-                meshwall = False
-                if i + 1 >= len(w) or w[i + 1] != "type":
-                    raise self.fix_error("expecting keyword 'type'")
-                self.wall_type = self.arg_integer(w, i + 2)
-                if self.wall_type < 1 or self.wall_type > sim.ntypes:
-                    raise self.fix_error("1 <= type <= max type as defined in create_box'")
-                if i + 3 >= len(w):
-                    raise self.fix_error("not enough arguments for primitive wall")
-                name = w[i + 3]
-                if name not in PRIMITIVES:
-                    raise self.fix_error("unknown primitive wall style")
-                kind, axis, nparam = PRIMITIVES[name]
-                if len(w) - (i + 4) < nparam:
-                    raise self.fix_error("not enough arguments for primitive wall")
-                params = np.array([self.arg_number(w, i + 4 + k) for k in range(nparam)])
-                self.primitive = (kind, axis, params, name)
-                i += 4 + nparam
-            elif key == "mesh":
-                meshwall = True
-                i += 1
-            elif key == "n_meshes":
-                if meshwall is not True:
-                    raise self.fix_error("have to use keyword 'mesh' before using 'n_meshes'")
-                n_meshes = self.arg_integer(w, i + 1)
-                if n_meshes < 1:
-                    raise self.fix_error("'n_meshes' > 0 required")
-                i += 2
-            elif key == "meshes":
-                if meshwall is not True:
-                    raise self.fix_error("have to use keyword 'mesh' before using 'meshes'")
-                if n_meshes == 0:
-                    raise self.fix_error("have to define 'n_meshes' before 'meshes'")
-                if len(w) < i + 1 + n_meshes:
-                    raise self.fix_error("not enough arguments")
-                for k in range(1, n_meshes + 1):
-                    fm = sim.find_fix(w[i + k])
-                    if fm is None:
-                        raise self.fix_error("could not find fix mesh id you provided")
-                    if not fm.style_name.startswith("mesh/surface"):
-                        raise self.fix_error("the fix belonging to the id you provided is not of type mesh")
-                    self.meshes.append(fm)
-                i += 1 + n_meshes
-            else:
-                break  # LIGGGHTS reads the contact model's settings after the wall's own keywords
-        parse_settings(w, i, self.model, self.fix_error)
-        if meshwall is None:
+        if params.primitive is not None:
+            _, self.wall_type, name, *values = params.primitive
+            if self.wall_type < 1 or self.wall_type > sim.ntypes:
+                raise self.fix_error("1 <= type <= max type as defined in create_box'")
+            kind, axis, _ = PRIMITIVES[name]
+            self.primitive = (kind, axis, np.array(values, dtype=float), name)
+        self.meshes = [self._mesh_fix(ident) for group in params.meshes for ident in group]
+        apply_settings(params, self.model, self.fix_error)
+        if params.primitive is None and not params.mesh:
             raise self.fix_error("Need to use define style 'mesh' or 'primitive'")
-        if meshwall and not self.meshes:
+        if params.mesh and not self.meshes:
             raise self.fix_error("have to define 'n_meshes' and 'meshes'")
         self.contacts = [MeshContacts(fm, self.model.history_values, sim.atoms.n) for fm in self.meshes]
         self.hist = np.zeros((sim.atoms.n, max(self.model.history_values, 1)))
@@ -151,6 +156,14 @@ class FixWallGran(Fix):
         self.radius_add = _EMPTY1
         self.close = np.zeros(2)
         self.near = np.zeros(0, dtype=np.int64)  # atoms within reach, refreshed at each rebuild
+
+    def _mesh_fix(self, ident):
+        fm = self.sim.find_fix(ident)
+        if fm is None:
+            raise self.fix_error("could not find fix mesh id you provided")
+        if not fm.style_name.startswith("mesh/surface"):
+            raise self.fix_error("the fix belonging to the id you provided is not of type mesh")
+        return fm
 
     # --- run --------------------------------------------------------------------------------------
     def init(self):

@@ -3,9 +3,9 @@
 import numpy as np
 
 from ..deck import numbers
-from ..deck.signature import Arg, Messages, Signature, Value
+from ..deck.signature import Arg, Chain, Messages, Signature, Value
 from ..engine import materials
-from ..engine.models.granular_args import parse_models, parse_settings
+from ..engine.models.granular_args import MODELS, SETTINGS_HELP, apply_settings, chosen_model, settings_of
 from ..engine.neighbor import PairList
 from ..engine.pair_contact import MC_SHEAR, pair_gran_compute
 from ..engine.threads import thread_chunks
@@ -15,14 +15,21 @@ from ..registry import command, style
 _EMPTY_ADD = np.zeros((0, 2))
 
 
+SIGNATURE = Chain("pair_style gran", (MODELS, lambda params, error: settings_of(chosen_model(params, error))),
+                  syntax="pair_style gran model M [tangential T] [cohesion C] [rolling_friction R] [surface S] "
+                         "[setting on|off ...]", later=SETTINGS_HELP)
+
+
 @style("pair", "gran")
 class PairGran:
+    signature = SIGNATURE
+
     def __init__(self, sim, cmd):
         self.sim = sim
         self.cmd = cmd
-        words = list(cmd.args[1:])
-        self.model, end = parse_models(words, 0, cmd.error)
-        parse_settings(words, end, self.model, cmd.error)
+        params = SIGNATURE.parse(cmd.args[1:], cmd, cmd.error)
+        self.model = params.model
+        apply_settings(params, self.model, cmd.error)
         self.coeff_set = False
         self.list = PairList(self.model.history_values)
         self.mat = None

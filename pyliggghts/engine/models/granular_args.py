@@ -12,9 +12,11 @@ gets LIGGGHTS' own message.
 """
 
 import difflib
+from functools import cache
 
 import numpy as np
 
+from ...deck.signature import Choice, Keyword, Messages, Signature, Word
 from ...registry import liggghts_names
 from .entry import KEYWORD, SLOTS
 from .table import BY_SLOT, DEFAULT, N_FLAGS, SETTING_FLAG, SETTINGS, SLOT_FLAG, entry, setting_owners
@@ -69,18 +71,23 @@ def _unknown(keyword, name, slot):
     return text + (f" (did you mean {near[0]}?)" if near else "")
 
 
-def parse_models(words, start, error):
-    """Read the sub-model words from ``words[start]``; return (GranularModel, next index).
+class SubModelName(Word):
+    """A sub-model's name: any word here, checked by ``model_from`` once every slot is read, with
+    LIGGGHTS' message (or as a LIGGGHTS sub-model pyliggghts lacks)."""
 
-    ``error(text)`` makes the style's DeckError.  Stops at the first word that is not the next
-    slot keyword, so that the style goes on with its own keywords and the settings.
-    """
-    i = start
-    named = {}
-    for slot in SLOTS:
-        if i + 1 < len(words) and words[i] == KEYWORD[slot]:
-            named[slot] = words[i + 1]
-            i += 2
+    def __init__(self, slot):
+        self.meta = "|".join(sorted(BY_SLOT[slot]))
+
+
+# the slot keywords, in LIGGGHTS' order, each at most once; the first other word ends them
+MODELS = Signature("contact model", order="fixed", stop_short=True, keywords=tuple(
+    Keyword(KEYWORD[slot], SubModelName(slot), attr=slot, meta=(slot,), default=DEFAULT[slot]) for slot in SLOTS))
+
+
+def model_from(params, error):
+    """The GranularModel of the slot words ``MODELS`` read, with LIGGGHTS' messages: every slot's
+    name checked first, then whether pyliggghts has each one."""
+    named = {slot: getattr(params, slot) for slot in SLOTS if KEYWORD[slot] in params.given}
     if not named:
         raise error(INVALID)
     names = {slot: named.get(slot, DEFAULT[slot]) for slot in SLOTS}
@@ -94,35 +101,64 @@ def parse_models(words, start, error):
             implicit = "" if slot in named else f" (no '{keyword}' keyword)"
             raise error(f"{keyword} {name}{implicit} is a LIGGGHTS contact sub-model that pyliggghts does not "
                         f"support yet")
-    return GranularModel(**names), i
+    return GranularModel(**names)
 
 
-def parse_settings(words, start, model, error):
-    """Read ``keyword on|off`` pairs from ``words[start]`` to the end into ``model.settings``:
-    the settings of the sub-models chosen, with LIGGGHTS' messages."""
+def _unknown_setting(key):
+    text = f"Unknown argument or wrong keyword order: '{key}'"
+    others = [e.caller for e in setting_owners(key)]
+    if others:
+        text += f" ({key} is a setting of {', '.join(others)})"
+    elif key in KEYWORD.values():
+        text += f" (LIGGGHTS reads {', '.join(KEYWORD[s] for s in SLOTS)} in this order, before the settings)"
+    return text
+
+
+_WHILE = "while parsing '{keyword}' argument: unknown option or wrong keyword order: "
+
+
+@cache
+def settings_signature(names):
+    """``keyword on|off`` in any order: the settings of the sub-models ``names`` (slot -> name),
+    built once for each choice of sub-models."""
+    keywords = {}
+    for slot, name in names:
+        for s in BY_SLOT[slot][name].settings:
+            keywords.setdefault(s.name, Keyword(s.name, Choice(*ON_OFF, message=_WHILE + "'{word}'"),
+                                                default="on" if s.default else "off"))
+    chosen = " ".join(f"{KEYWORD[slot]} {name}" for slot, name in names if name not in ("off", "default"))
+    return Signature(chosen,
+                     keywords=tuple(keywords.values()),
+                     messages=Messages(unknown=_unknown_setting, missing=_WHILE + "''"))
+
+
+def settings_of(model):
+    return settings_signature(tuple((slot, model.entries[slot].name) for slot in SLOTS))
+
+
+def apply_settings(params, model, error):
+    """The settings ``settings_of(model)`` read, into ``model.settings``; a LIGGGHTS setting
+    that pyliggghts does not act on is accepted at its default only."""
     owners = {}
     for slot in SLOTS:
         e = model.entries[slot]
         for s in e.settings:
             owners.setdefault(s.name, []).append((e, s))
-    i = start
-    while i < len(words):
-        key = words[i]
+    for key, value in params.sequence:
         if key not in owners:
-            text = f"Unknown argument or wrong keyword order: '{key}'"
-            others = [e.caller for e in setting_owners(key)]
-            if others:
-                text += f" ({key} is a setting of {', '.join(others)})"
-            elif key in KEYWORD.values():
-                text += f" (LIGGGHTS reads {', '.join(KEYWORD[s] for s in SLOTS)} in this order, before the settings)"
-            raise error(text)
-        value = words[i + 1] if i + 1 < len(words) else ""
-        if value not in ON_OFF:
-            raise error(f"while parsing '{key}' argument: unknown option or wrong keyword order: '{value}'")
+            continue
         on = value == "on"
         for e, s in owners[key]:
             if not s.supported and on != s.default:
                 raise error(f"{key} {value} ({e.caller}) is a LIGGGHTS setting that pyliggghts does not support yet")
         model.settings[key] = on
-        i += 2
-    return i
+
+
+def chosen_model(params, error):
+    """For a Chain: the model of the slot words read so far (kept in ``params.model``)."""
+    params.model = model_from(params, error)
+    return params.model
+
+
+SETTINGS_HELP = ("then, in any order, the settings of the sub-models chosen: keyword on|off "
+                 "(docs/compatibility.md lists them with their defaults)",)
