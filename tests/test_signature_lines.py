@@ -252,6 +252,26 @@ CASES = [
      "ERROR: Fix wall/gran (id w): Unknown argument or wrong keyword order: 'model' (LIGGGHTS reads model, tangential, cohesion, rolling_friction, surface in this order, before the settings) (in.t:5)"),  # noqa: E501
     ('fix w all wall/gran primitive type 1 zplane 0',
      'ERROR: Fix wall/gran (id w): Invalid model specified (check for typos and enable at least one model) (in.t:5)'),
+    ('group', 'ERROR: Illegal group command (in.t:5)'),
+    ('group a', 'ERROR: Illegal group command (in.t:5)'),
+    ('group a foo', 'ERROR: Illegal group command (in.t:5)'),
+    ('group a type', 'OK'),
+    ('group a type 1', 'OK'),
+    ('group a type 1:2 2', 'OK'),
+    ('group a type x', 'ERROR: Illegal group command (in.t:5)'),
+    ('group a type 1_0', 'ERROR: Illegal group command (in.t:5)'),
+    ('group a id 1:x', 'ERROR: Illegal group command (in.t:5)'),
+    ('group a region', 'ERROR: Group region ID does not exist (in.t:5)'),
+    ('group a region b', 'OK'),
+    ('group a region c', 'ERROR: Group region ID does not exist (in.t:5)'),
+    ('group a region b extra', 'ERROR: Group region ID does not exist (in.t:5)'),
+    ('group a union', 'ERROR: Illegal group command (in.t:5)'),
+    ('group a union all', 'OK'),
+    ('group a union nosuch', 'ERROR: Group ID does not exist (in.t:5)'),
+    ('group a empty', 'OK'),
+    ('group a empty extra', 'OK'),
+    ('group a delete', 'ERROR: Could not find group delete group ID (in.t:5)'),
+    ('group all delete', 'ERROR: Cannot delete group all (in.t:5)'),
 ]
 
 

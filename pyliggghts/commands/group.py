@@ -2,31 +2,61 @@
 
 import numpy as np
 
+from ..deck import numbers
+from ..deck.signature import ID, Arg, Choice, GroupID, Messages, Signature, Value, Variants, Word
+from ..errors import DeckError
 from ..registry import command
 
+ILLEGAL = "Illegal group command"
 
-def _ids(cmd, words, values):
-    """Atoms whose ``values`` (types or ids) are listed, as numbers or LIGGGHTS ranges a:b."""
+
+class IdRange(Value):
+    """An atom type or id, or a range ``lo:hi`` of them: LIGGGHTS reads each with ``atoi``; a
+    word with other characters than digits and signs is refused rather than read as 0."""
+
+    meta = "n|lo:hi"
+
+    def read(self, word):
+        parts = word.split(":")[:2]
+        if not all(numbers.INT_WORD.fullmatch(p) for p in parts):
+            raise DeckError(ILLEGAL)
+        lo, hi = (numbers.atoi(p) for p in parts) if len(parts) == 2 else (numbers.atoi(parts[0]),) * 2
+        return lo, hi
+
+
+def _ids(values, ranges):
     sel = np.zeros(values.shape[0], dtype=bool)
-    for word in words:
-        try:
-            if ":" in word:
-                lo, hi = (int(p) for p in word.split(":")[:2])
-                sel |= (values >= lo) & (values <= hi)
-            else:
-                sel |= values == int(word)
-        except ValueError:
-            raise cmd.error("Illegal group command") from None
+    for lo, hi in ranges:
+        sel |= (values >= lo) & (values <= hi)
     return sel
 
 
-@command("group")
-def group(ctx, cmd):
+_NAME = Arg("ID", GroupID())
+_MESSAGES = Messages(too_few=ILLEGAL, unknown=ILLEGAL, too_many=ILLEGAL)
+
+
+def _listing(style, value, missing=None):
+    return Signature("group", args=(_NAME, Arg("style", Choice(style))), messages=_MESSAGES,
+                     rest=Arg("values", value, missing=missing))
+
+
+_REGION = "Group region ID does not exist"
+SIGNATURE = Variants("group", at=1, least=2, missing=ILLEGAL, unknown=ILLEGAL, table={
+    # LIGGGHTS reads no word after delete
+    **{style: Signature("group", args=(_NAME, Arg("style", Choice(style))), messages=_MESSAGES,
+                        rest=Arg("ignored", Word(), doc="not read")) for style in ("delete", "empty")},
+    "type": _listing("type", IdRange()),
+    "id": _listing("id", IdRange()),
+    "region": Signature("group", args=(_NAME, Arg("style", Choice("region")), Arg("region-ID", ID(), attr="region")),
+                        most=3, messages=Messages(too_few=_REGION, too_many=_REGION)),
+    **{style: _listing(style, GroupID(), ILLEGAL) for style in ("union", "intersect", "subtract")},
+})
+
+
+@command("group", SIGNATURE)
+def group(ctx, cmd, params):
     sim = ctx.sim
-    w = cmd.args
-    if len(w) < 2:
-        raise cmd.error("Illegal group command")
-    name, style = w[0], w[1]
+    name, style = params.ID, params.variant
     if style == "delete":
         if name == "all":
             raise cmd.error("Cannot delete group all")
@@ -37,22 +67,20 @@ def group(ctx, cmd):
         return
     a = sim.atoms
     if style == "type":
-        sel = _ids(cmd, w[2:], a.type)
+        sel = _ids(a.type, params.values)
     elif style == "id":
-        sel = _ids(cmd, w[2:], a.tag)
+        sel = _ids(a.tag, params.values)
     elif style == "region":
-        if len(w) != 3 or w[2] not in sim.regions:
-            raise cmd.error("Group region ID does not exist")
-        reg = sim.regions[w[2]]
+        if params.region not in sim.regions:
+            raise cmd.error(_REGION)
+        reg = sim.regions[params.region]
         sel = np.all((a.x >= reg[:, 0]) & (a.x <= reg[:, 1]), axis=1)
     elif style in ("union", "intersect", "subtract"):
         bits = []
-        for other in w[2:]:
+        for other in params.values:
             if other not in sim.groups:
                 raise cmd.error("Group ID does not exist")
             bits.append(sim.groups[other])
-        if not bits:
-            raise cmd.error("Illegal group command")
         masks = [(a.mask & b) != 0 for b in bits]
         if style == "union":
             sel = np.logical_or.reduce(masks)
@@ -60,10 +88,8 @@ def group(ctx, cmd):
             sel = np.logical_and.reduce(masks)
         else:
             sel = masks[0] & ~np.logical_or.reduce(masks[1:]) if len(masks) > 1 else masks[0]
-    elif style == "empty":
+    else:  # empty
         sel = np.zeros(a.n, dtype=bool)
-    else:
-        raise cmd.error("Illegal group command")
     bit = sim.add_group(name)
     a.mask[sel] |= bit
     ctx.message(f"{int(np.count_nonzero((a.mask & bit) != 0))} atoms in group {name}")

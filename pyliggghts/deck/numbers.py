@@ -20,6 +20,7 @@ INT_MESSAGE = "Expected integer parameter in input script or data file"
 
 _FLOAT_CHARS = re.compile(r"[0-9eE.+\-]*\r?")
 _INT_CHARS = re.compile(r"[0-9+\-]*\r?")
+INT_WORD = _INT_CHARS  # the characters Force::inumeric lets through
 _ATOF = re.compile(r"\s*([+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?)")
 _ATOI = re.compile(r"\s*([+-]?\d+)")
 
