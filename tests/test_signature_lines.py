@@ -272,6 +272,21 @@ CASES = [
     ('group a empty extra', 'OK'),
     ('group a delete', 'ERROR: Could not find group delete group ID (in.t:5)'),
     ('group all delete', 'ERROR: Cannot delete group all (in.t:5)'),
+    ('thermo', 'ERROR: Illegal thermo command (in.t:5)'),
+    ('thermo 10', 'OK'),
+    ('thermo -1', 'ERROR: Illegal thermo command (in.t:5)'),
+    ('thermo 1.5', 'ERROR: Expected integer parameter in input script or data file (in.t:5)'),
+    ('thermo v_x', 'OK'),
+    ('thermo 1 2', 'ERROR: Illegal thermo command (in.t:5)'),
+    ('undump', 'ERROR: Illegal undump command (in.t:5)'),
+    ('undump d', 'ERROR: Could not find undump ID (in.t:5)'),
+    ('undump d e', 'ERROR: Illegal undump command (in.t:5)'),
+    ('uncompute', 'ERROR: Illegal uncompute command (in.t:5)'),
+    ('uncompute c', 'ERROR: Could not find compute ID to delete (in.t:5)'),
+    ('uncompute c d', 'ERROR: Illegal uncompute command (in.t:5)'),
+    ('unfix', 'ERROR: Illegal unfix command (in.t:5)'),
+    ('unfix nosuch', 'ERROR: Could not find fix ID nosuch to delete (in.t:5)'),
+    ('unfix a b', 'ERROR: Illegal unfix command (in.t:5)'),
 ]
 
 

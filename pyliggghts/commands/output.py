@@ -5,6 +5,9 @@ The thermo period lives on the Thermo object (``sim.thermo.every``) and survives
 ``thermo_style``, as LIGGGHTS' Output keeps it apart from the style.
 """
 
+from ..deck import numbers
+from ..deck.signature import ID, Arg, Messages, Signature, Value
+from ..errors import DeckError
 from ..io.cformat import inumeric
 from ..io.thermo import Thermo, get_thermo
 from ..registry import command, lookup_style
@@ -15,19 +18,37 @@ from ..styles.dump_base import check_dump_args
 DEFAULT_COMPUTES = ("thermo_temp", "thermo_kin_eng")
 
 
-@command("thermo")
-def thermo(ctx, cmd):
-    if len(cmd.args) != 1:
-        raise cmd.error("Illegal thermo command")
+class ThermoEvery(Value):
+    """thermo's N: steps between two thermo lines (0: the first and last only), or ``v_name``,
+    an equal-style variable that gives the next step."""
+
+    meta = "N|v_name"
+
+    def read(self, word):
+        if word.startswith("v_"):
+            return word[2:]
+        every = numbers.inumeric(word)
+        if every < 0:
+            raise DeckError(_ILLEGAL_THERMO)
+        return every
+
+
+_ILLEGAL_THERMO = "Illegal thermo command"
+THERMO = Signature("thermo", most=1, messages=Messages(too_few=_ILLEGAL_THERMO, too_many=_ILLEGAL_THERMO),
+                   args=(Arg("N", ThermoEvery()),))
+
+
+def _thermo_made(ctx, cmd):
+    get_thermo(ctx.sim, cmd)  # LIGGGHTS' default thermo exists before the word is read
+
+
+@command("thermo", THERMO, counted=_thermo_made)
+def thermo(ctx, cmd, params):
     th = get_thermo(ctx.sim, cmd)
-    word = cmd.args[0]
-    if word.startswith("v_"):
-        th.every_variable = word[2:]
+    if isinstance(params.N, str):
+        th.every_variable = params.N
         return
-    every = inumeric(cmd, word)
-    if every < 0:
-        raise cmd.error("Illegal thermo command")
-    th.every = every
+    th.every = params.N
     th.every_variable = None
 
 
@@ -80,12 +101,15 @@ def dump_modify(ctx, cmd):
     d.modify(cmd, cmd.args[1:])
 
 
-@command("undump")
-def undump(ctx, cmd):
-    if len(cmd.args) != 1:
-        raise cmd.error("Illegal undump command")
+def _one_id(name):
+    text = f"Illegal {name} command"
+    return Signature(name, most=1, messages=Messages(too_few=text, too_many=text), args=(Arg("ID", ID()),))
+
+
+@command("undump", _one_id("undump"))
+def undump(ctx, cmd, params):
     sim = ctx.sim
-    d = find_dump(sim, cmd.args[0])
+    d = find_dump(sim, params.ID)
     if d is None:
         raise cmd.error("Could not find undump ID")
     d.close()
@@ -105,12 +129,10 @@ def compute(ctx, cmd):
     sim.computes[cmd.args[0]] = cls(sim, cmd)
 
 
-@command("uncompute")
-def uncompute(ctx, cmd):
-    if len(cmd.args) != 1:
-        raise cmd.error("Illegal uncompute command")
+@command("uncompute", _one_id("uncompute"))
+def uncompute(ctx, cmd, params):
     sim = ctx.sim
-    comp = sim.computes.pop(cmd.args[0], None)
+    comp = sim.computes.pop(params.ID, None)
     if comp is None:
         raise cmd.error("Could not find compute ID to delete")
     close = getattr(comp, "close", None)

@@ -5,7 +5,7 @@ import numpy as np
 
 from .. import compile_progress
 from ..deck import numbers
-from ..deck.signature import Arg, Choice, Float, Int, Keyword, Messages, Signature, Steps, Word
+from ..deck.signature import ID, Arg, Choice, Float, Int, Keyword, Messages, Signature, Steps, Word
 from ..engine.domain import check_boundaries
 from ..engine.verlet import run as verlet_run
 from ..errors import DeckError
@@ -186,8 +186,10 @@ def mesh_in_box(sim, mesh):
                         "Please use 'boundary m m m' or scale/translate/rotate the mesh or change its dynamics")
 
 
-@command("unfix")
-def unfix(ctx, cmd):
-    if len(cmd.args) != 1:
-        raise cmd.error("Illegal unfix command")
-    ctx.sim.remove_fix(cmd.args[0], cmd)
+UNFIX = Signature("unfix", most=1, messages=Messages(too_few="Illegal unfix command", too_many="Illegal unfix command"),
+                  args=(Arg("ID", ID()),))
+
+
+@command("unfix", UNFIX)
+def unfix(ctx, cmd, params):
+    ctx.sim.remove_fix(params.ID, cmd)
