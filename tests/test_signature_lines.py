@@ -11,7 +11,11 @@ from pyliggghts.errors import DeckError
 HEAD = "atom_style sphere\nboundary f f f\nregion b block 0 1 0 1 0 1\ncreate_box 2 b\n"
 PAIR = "pair_style gran model hertz tangential history\n"
 
-# a line, and what reading it ends with; "!" starts the deck with that line, "P " after a pair style
+STL = ("solid t\nfacet normal 0 0 1\nouter loop\nvertex 0.1 0.1 0.5\nvertex 0.9 0.1 0.5\nvertex 0.1 0.9 0.5\n"
+       "endloop\nendfacet\nendsolid t\n")
+
+# a line, and what reading it ends with; "!" starts the deck with that line, "P " puts it after a
+# pair style, "M " after a mesh (fix m)
 CASES = [
     ('timestep', 'ERROR: Illegal timestep command (in.t:5)'),
     ('timestep 0', 'ERROR: Timestep must be > 0 (in.t:5)'),
@@ -287,15 +291,67 @@ CASES = [
     ('unfix', 'ERROR: Illegal unfix command (in.t:5)'),
     ('unfix nosuch', 'ERROR: Could not find fix ID nosuch to delete (in.t:5)'),
     ('unfix a b', 'ERROR: Illegal unfix command (in.t:5)'),
+    ('fix g all gravity', 'ERROR: Illegal fix gravity command (in.t:5)'),
+    ('fix g all gravity 9.81', 'ERROR: Illegal fix gravity command (in.t:5)'),
+    ('fix g all gravity 9.81 vector 0 0', 'ERROR: Illegal fix gravity command (in.t:5)'),
+    ('fix g all gravity 9.81 vector 0 0 -1', 'OK'),
+    ('fix g all gravity 9.81 vector 0 0 -1 4', 'ERROR: Illegal fix gravity command (in.t:5)'),
+    ('fix g all gravity 9.81 vector 0 0 0', 'ERROR: Gravity direction vector = 0 (in.t:5)'),
+    ('fix g all gravity 9.81 vector 0 0 x',
+     'ERROR: Expected floating point parameter in input script or data file (in.t:5)'),
+    ('fix g all gravity v_g vector 0 0 -1',
+     'ERROR: Fix gravity with variables is not supported by pyliggghts (in.t:5)'),
+    ('fix g all gravity 9.81 vector 0 0 v_z',
+     'ERROR: Fix gravity with variables is not supported by pyliggghts (in.t:5)'),
+    ('fix g all gravity 9.81 chute 20', 'OK'),
+    ('fix g all gravity 9.81 chute', 'ERROR: Illegal fix gravity command (in.t:5)'),
+    ('fix g all gravity 9.81 spherical 0 90', 'OK'),
+    ('fix g all gravity 9.81 spherical 0', 'ERROR: Illegal fix gravity command (in.t:5)'),
+    ('fix g all gravity 9.81 sideways 0', 'ERROR: Illegal fix gravity command (in.t:5)'),
+    ('fix v all viscous', 'ERROR: Illegal fix viscous command (in.t:5)'),
+    ('fix v all viscous 0.1', 'OK'),
+    ('fix v all viscous x', 'ERROR: Expected floating point parameter in input script or data file (in.t:5)'),
+    ('fix v all viscous 0.1 scale 1 2', 'OK'),
+    ('fix v all viscous 0.1 scale 1', 'ERROR: Illegal fix viscous command (in.t:5)'),
+    ('fix v all viscous 0.1 scale 3 2', 'ERROR: Illegal fix viscous command (in.t:5)'),
+    ('fix v all viscous 0.1 scale 1 2 scale 2 0.5', 'OK'),
+    ('fix v all viscous 0.1 foo 1 2', 'ERROR: Illegal fix viscous command (in.t:5)'),
+    ('M fix mm all move/mesh', "ERROR: Fix move/mesh (id mm): expecting keyword 'mesh' (in.t:6)"),
+    ('M fix mm all move/mesh mesh', "ERROR: Fix move/mesh (id mm): expecting keyword 'mesh' (in.t:6)"),
+    ('M fix mm all move/mesh foo m', "ERROR: Fix move/mesh (id mm): expecting keyword 'mesh' (in.t:6)"),
+    ('M fix mm all move/mesh mesh nosuch linear 0 0 1',
+     'ERROR: Fix move/mesh (id mm): Fix move/mesh: could not find fix mesh/surface ID nosuch (in.t:6)'),
+    ('M fix mm all move/mesh mesh m', 'ERROR: Fix move/mesh (id mm): not enough arguments (in.t:6)'),
+    ('M fix mm all move/mesh mesh m linear 0 0 1', 'OK'),
+    ('M fix mm all move/mesh mesh m linear 0 0', 'ERROR: Fix move/mesh (id mm): not enough arguments (in.t:6)'),
+    ('M fix mm all move/mesh mesh m linear 0 0 1 2', 'ERROR: Fix move/mesh (id mm): too many arguments (in.t:6)'),
+    ('M fix mm all move/mesh mesh m linear 0 0 x',
+     'ERROR: Expected floating point parameter in input script or data file (in.t:6)'),
+    ('M fix mm all move/mesh mesh m wiggle 0 0 1',
+     "ERROR: Fix move/mesh (id mm): unknown move style 'wiggle' (pyliggghts supports linear and rotate) (in.t:6)"),
+    ('M fix mm all move/mesh mesh m rotate origin 0 0 0 axis 0 0 1 period 1', 'OK'),
+    ('M fix mm all move/mesh mesh m rotate origin 0 0 0 axis 0 0 1 period 0',
+     'ERROR: Fix move/mesh (id mm): period must not be zero (in.t:6)'),
+    ('M fix mm all move/mesh mesh m rotate origin 0 0 0 axis 0 0 0 period 1',
+     'ERROR: Fix move/mesh (id mm): axis must not be a zero vector (in.t:6)'),
+    ('M fix mm all move/mesh mesh m rotate origin 0 0 0 axis 0 0 1 periods 1',
+     "ERROR: Fix move/mesh (id mm): expecting 'rotate origin ox oy oz axis ax ay az period T' (in.t:6)"),
+    ('M fix mm all move/mesh mesh m rotate origin 0 0 0 axis 0 0 1 period',
+     "ERROR: Fix move/mesh (id mm): expecting 'rotate origin ox oy oz axis ax ay az period T' (in.t:6)"),
+    ('M fix mm all move/mesh mesh m rotate 0 0 0 axis 0 0 1 period 1 2',
+     "ERROR: Fix move/mesh (id mm): expecting 'rotate origin ox oy oz axis ax ay az period T' (in.t:6)"),
 ]
 
 
-def outcome(line):
+def outcome(line, folder):
     head = HEAD
     if line.startswith("!"):
         head, line = "", line[1:]
     elif line.startswith("P "):
         head, line = HEAD + PAIR, line[2:]
+    elif line.startswith("M "):
+        (folder / "tri.stl").write_text(STL)
+        head, line = HEAD + f"fix m all mesh/surface file {folder / 'tri.stl'}\n", line[2:]
     interp = Interpreter(screen=io.StringIO(), log=None)
     try:
         interp.run_text(head + line + "\n", "in.t")
@@ -305,5 +361,5 @@ def outcome(line):
 
 
 @pytest.mark.parametrize("line, expected", CASES)
-def test_line(line, expected):
-    assert outcome(line) == expected
+def test_line(line, expected, tmp_path):
+    assert outcome(line, tmp_path) == expected

@@ -473,8 +473,9 @@ class Variants:
     what follows.  ``unknown`` is the message for a word that chooses none (``{word}``), or a
     function of that word."""
 
-    def __init__(self, name, at, table, unknown=None, missing=None, syntax=None, least=None, default=None):
+    def __init__(self, name, at, table, unknown=None, missing=None, syntax=None, least=None, default=None, head=()):
         self.name, self.at, self.table, self.least = name, at, dict(table), least
+        self.head = tuple(head)  # Args read in turn before the choice (fix move/mesh's 'mesh ID')
         self.default = default  # the signature when the word chooses none (else: ``unknown``)
         self.unknown_message, self.missing, self.syntax = unknown, missing, syntax
 
@@ -503,6 +504,10 @@ class Variants:
         error = error or DeckError
         try:
             words = tuple(words)
+            for k, arg in enumerate(self.head):
+                if k >= len(words):
+                    raise _raise(error, arg.missing or Messages.too_few)
+                Signature._value(arg.name, arg.type, words[k], error)
             if len(words) <= self.at or (self.least is not None and len(words) < self.least):
                 raise _raise(error, self.missing or Messages.too_few)
             sig = self.table.get(words[self.at], self.default)

@@ -2,8 +2,10 @@
 
 import math
 
+from ..deck.signature import Arg, Choice, Float, Messages, Signature, Variants
 from ..engine.integrate import gravity_rows
 from ..engine.stage_kernels import POST_FORCE, atom_kernel, run_atom_kernel
+from ..errors import DeckError
 from ..registry import style
 from .base import Fix
 
@@ -14,38 +16,53 @@ def gravity_post_force(lo, hi, x, v, omega, f, torque, radius, rmass, atype, mas
     gravity_rows(lo, hi, f, rmass, mask, ip[0], fp[0], fp[1], fp[2])
 
 
+ILLEGAL = "Illegal fix gravity command"
+
+
+class Constant(Float):
+    """A number of fix gravity: LIGGGHTS also takes a variable (v_name), pyliggghts does not yet."""
+
+    def read(self, word):
+        if word.startswith("v_"):
+            raise DeckError("Fix gravity with variables is not supported by pyliggghts")
+        return super().read(word)
+
+
+def _style(name, *values):
+    return Signature("fix gravity", most=2 + len(values), messages=Messages(too_few=ILLEGAL, too_many=ILLEGAL),
+                     args=(Arg("magnitude", Constant(), doc="the acceleration"), Arg("style", Choice(name)))
+                     + tuple(Arg(v, Constant()) for v in values))
+
+
+SIGNATURE = Variants("fix gravity", at=1, least=2, missing=ILLEGAL, unknown=ILLEGAL, table={
+    "chute": _style("chute", "angle"),
+    "spherical": _style("spherical", "phi", "theta"),
+    "vector": _style("vector", "x", "y", "z"),
+})
+
+
 @style("fix", "gravity")
 class FixGravity(Fix):
     compiled_kernel = staticmethod(gravity_post_force)
+    signature = SIGNATURE
+
+    def style_error(self, text):
+        return self.cmd.error(text)  # LIGGGHTS' fix gravity words its messages without the fix's name
+
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        w = self.args
-        if len(w) < 2:
-            raise cmd.error("Illegal fix gravity command")
-        if w[0].startswith("v_") or any(a.startswith("v_") for a in w[2:]):
-            raise cmd.error("Fix gravity with variables is not supported by pyliggghts")
-        magnitude = self.number(w[0])
-        style_name = w[1]
-        if style_name == "vector":
-            if len(w) != 5:
-                raise cmd.error("Illegal fix gravity command")
-            xdir, ydir, zdir = (self.number(s) for s in w[2:5])
+        params = self.params
+        if params.variant == "vector":
+            xdir, ydir, zdir = params.x, params.y, params.z
             length = math.sqrt(xdir * xdir + ydir * ydir + zdir * zdir)
             if length == 0.0:
                 raise cmd.error("Gravity direction vector = 0")
             g = (xdir / length, ydir / length, zdir / length)
-        elif style_name == "chute":
-            if len(w) != 3:
-                raise cmd.error("Illegal fix gravity command")
-            phi, theta = 0.0, 180.0 - self.number(w[2])
-            g = self._spherical(phi, theta)
-        elif style_name == "spherical":
-            if len(w) != 4:
-                raise cmd.error("Illegal fix gravity command")
-            g = self._spherical(self.number(w[2]), self.number(w[3]))
+        elif params.variant == "chute":
+            g = self._spherical(0.0, 180.0 - params.angle)
         else:
-            raise cmd.error("Illegal fix gravity command")
-        self.acc = tuple(magnitude * c for c in g)
+            g = self._spherical(params.phi, params.theta)
+        self.acc = tuple(params.magnitude * c for c in g)
 
     @staticmethod
     def _spherical(phi, theta):

@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from ..deck.signature import ID, Arg, Choice, Float, Messages, Signature, Variants
 from ..engine.stage_kernels import mesh_motion_kernel
 from ..registry import style
 from .base import Fix
@@ -59,40 +60,54 @@ def rotate_motion(nodes, node_vel, reference_point, dt, fp):
             node_vel[t, k, 2] += wx * ry - wy * rx
 
 
+_MESH = (Arg("mesh", Choice("mesh", message="expecting keyword 'mesh'"), missing="expecting keyword 'mesh'"),
+         Arg("mesh-ID", ID(), attr="mesh_id", missing="expecting keyword 'mesh'"))
+_ROTATE = "expecting 'rotate origin ox oy oz axis ax ay az period T'"
+
+
+def _word(word):
+    return Arg(word, Choice(word, message=_ROTATE))
+
+
+def _floats(*names):
+    return tuple(Arg(name, Float()) for name in names)
+
+
+SIGNATURE = Variants("fix move/mesh", at=2, head=_MESH, missing="not enough arguments", table={
+    "linear": Signature("fix move/mesh", args=_MESH + (Arg("style", Choice("linear")),) + _floats("vx", "vy", "vz"),
+                        most=6, messages=Messages(too_many="too many arguments")),
+    "rotate": Signature("fix move/mesh", most=13, messages=Messages(too_few=_ROTATE, too_many=_ROTATE),
+                        args=_MESH + (Arg("style", Choice("rotate")), _word("origin")) + _floats("ox", "oy", "oz")
+                        + (_word("axis"),) + _floats("ax", "ay", "az") + (_word("period"), Arg("T", Float()))),
+}, unknown="unknown move style '{word}' (pyliggghts supports linear and rotate)")
+
+
 @style("fix", "move/mesh")
 class FixMoveMesh(Fix):
+    signature = SIGNATURE
+
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        w = self.args
-        if len(w) < 2 or w[0] != "mesh":
-            raise self.fix_error("expecting keyword 'mesh'")
-        self.fix_mesh = sim.find_fix(w[1])
+        p = self.params
+        self.fix_mesh = sim.find_fix(p.mesh_id)
         if self.fix_mesh is None or not getattr(self.fix_mesh, "style_name", "").startswith("mesh/surface"):
-            raise self.fix_error("Fix move/mesh: could not find fix mesh/surface ID " + w[1])
+            raise self.fix_error("Fix move/mesh: could not find fix mesh/surface ID " + p.mesh_id)
         self.mesh = self.fix_mesh.mesh
-        if len(w) < 3:
-            raise self.fix_error("not enough arguments")
-        self.kind = w[2]
+        self.kind = p.variant
         if self.kind == "linear":
-            if len(w) != 6:
-                raise self.fix_error("not enough arguments" if len(w) < 6 else "too many arguments")
-            self.vel = np.array([self.number(s) for s in w[3:6]])
+            self.vel = np.array([p.vx, p.vy, p.vz])
             self.motion, self.settings = linear_motion, self.vel
-        elif self.kind == "rotate":
-            if len(w) != 13 or w[3] != "origin" or w[7] != "axis" or w[11] != "period":
-                raise self.fix_error("expecting 'rotate origin ox oy oz axis ax ay az period T'")
-            self.origin = np.array([self.number(s) for s in w[4:7]])
-            axis = np.array([self.number(s) for s in w[8:11]])
+        else:
+            self.origin = np.array([p.ox, p.oy, p.oz])
+            axis = np.array([p.ax, p.ay, p.az])
             if not np.any(axis):
                 raise self.fix_error("axis must not be a zero vector")
             self.axis = axis / np.linalg.norm(axis)
-            self.period = self.number(w[12])
+            self.period = p.T
             if self.period == 0.0:
                 raise self.fix_error("period must not be zero")
             self.motion = rotate_motion
             self.settings = np.concatenate([self.origin, self.axis, [2.0 * math.pi / self.period]])
-        else:
-            raise self.fix_error(f"unknown move style '{self.kind}' (pyliggghts supports linear and rotate)")
         self.mesh.moving = True
         self.mesh.turning = self.mesh.turning or self.kind == "rotate"
 

@@ -3,6 +3,7 @@
 
 import numpy as np
 
+from ..deck.signature import Arg, Float, Int, Keyword, Messages, Signature
 from ..engine.stage_kernels import POST_FORCE, atom_kernel, run_atom_kernel
 from ..registry import style
 from .base import Fix
@@ -20,27 +21,30 @@ def viscous_post_force(lo, hi, x, v, omega, f, torque, radius, rmass, atype, mas
             f[i, 2] -= drag * v[i, 2]
 
 
+ILLEGAL = "Illegal fix viscous command"
+SIGNATURE = Signature("fix viscous", messages=Messages(too_few=ILLEGAL, missing=ILLEGAL, unknown=ILLEGAL),
+                      args=(Arg("gamma", Float(), doc="the drag per velocity"),),
+                      keywords=(Keyword("scale", (Int(), Float()), repeat="list", meta=("type", "ratio"),
+                                        doc="gamma of that atom type times ratio"),))
+
+
 @style("fix", "viscous")
 class FixViscous(Fix):
     compiled_kernel = staticmethod(viscous_post_force)
 
+    signature = SIGNATURE
+
+    def style_error(self, text):
+        return self.cmd.error(text)
+
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        w = self.args
-        if not w:
-            raise cmd.error("Illegal fix viscous command")
-        gamma_one = self.number(w[0])
+        gamma_one = self.params.gamma
         self.gamma = np.full(sim.ntypes + 1, gamma_one)
-        i = 1
-        while i < len(w):
-            if w[i] != "scale" or i + 3 > len(w):
-                raise cmd.error("Illegal fix viscous command")
-            itype = self.integer(w[i + 1])
-            scale = self.number(w[i + 2])
+        for itype, scale in self.params.scale:
             if itype <= 0 or itype > sim.ntypes:
-                raise cmd.error("Illegal fix viscous command")
+                raise cmd.error(ILLEGAL)
             self.gamma[itype] = gamma_one * scale
-            i += 3
 
     def compiled_part(self, plan):
         return plan.add_atom_kernel(POST_FORCE, self.compiled_kernel, (self.groupbit,), self.gamma)
