@@ -80,14 +80,11 @@ CASES = [
     ('!region b block 0 1 0 1 0 1 side foo', 'ERROR: Illegal region command (in.t:1)'),
     ('!region b block 0 1 0 1 0 1 foo bar', 'ERROR: Illegal region command (in.t:1)'),
     ('!create_box 1 b', 'ERROR: Create_box region ID does not exist (in.t:1)'),
-    ('!region b block 0 1 0 1 0 1\\ncreate_box 0 b',
-     'ERROR: Expected floating point parameter in input script or data file (in.t:1)'),
-    ('!region b block 0 1 0 1 0 1\\ncreate_box 1',
-     'ERROR: Expected floating point parameter in input script or data file (in.t:1)'),
-    ('!region b block 0 1 0 1 0 1\\ncreate_box 1 c',
-     'ERROR: Expected floating point parameter in input script or data file (in.t:1)'),
+    ('!region b block 0 1 0 1 0 1\\ncreate_box 0 b', 'ERROR: Illegal create_box command (in.t:2)'),
+    ('!region b block 0 1 0 1 0 1\\ncreate_box 1', 'ERROR: Illegal create_box command (in.t:2)'),
+    ('!region b block 0 1 0 1 0 1\\ncreate_box 1 c', 'ERROR: Create_box region ID does not exist (in.t:2)'),
     ('!region b block 0 1 0 1 0 1\\ncreate_box x b',
-     'ERROR: Expected floating point parameter in input script or data file (in.t:1)'),
+     'ERROR: Expected integer parameter in input script or data file (in.t:2)'),
     ('create_box 1 b', 'ERROR: Cannot create_box after simulation box is defined (in.t:5)'),
     ('pair_coeff * *', 'ERROR: Pair_coeff command before pair_style is defined (in.t:5)'),
     ('P pair_coeff * *', 'OK'),
@@ -340,6 +337,30 @@ CASES = [
      "ERROR: Fix move/mesh (id mm): expecting 'rotate origin ox oy oz axis ax ay az period T' (in.t:6)"),
     ('M fix mm all move/mesh mesh m rotate 0 0 0 axis 0 0 1 period 1 2',
      "ERROR: Fix move/mesh (id mm): expecting 'rotate origin ox oy oz axis ax ay az period T' (in.t:6)"),
+    ('fix a all ave/time 1 1 1', 'ERROR: Illegal fix ave/time command (in.t:5)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k', 'OK'),
+    ('compute k all ke\\nfix a all ave/time x 1 1 c_k',
+     'ERROR: Expected integer parameter in input script or data file (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k foo', 'ERROR: Illegal fix ave/time command (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k ave', 'ERROR: Illegal fix ave/time command (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k ave window', 'ERROR: Illegal fix ave/time command (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k ave window 0', 'ERROR: Illegal fix ave/time command (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k ave window 3', 'OK'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k ave sometimes', 'ERROR: Illegal fix ave/time command (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k ave one overwrite',
+     'ERROR: Illegal fix ave/time command (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k ave running overwrite', 'OK'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k mode matrix', 'ERROR: Illegal fix ave/time command (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k off 2', 'ERROR: Invalid fix ave/time off column (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k off', 'ERROR: Illegal fix ave/time command (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k title1', 'ERROR: Illegal fix ave/spatial command (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k start x',
+     'ERROR: Expected integer parameter in input script or data file (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_k start 5 mode scalar', 'OK'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 foo c_k', 'ERROR: Illegal fix ave/time command (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 2 2 3 c_k', 'ERROR: Illegal fix ave/time command (in.t:6)'),
+    ('compute k all ke\\nfix a all ave/time 1 1 1 c_nosuch',
+     'ERROR: Compute ID for fix ave/time does not exist (in.t:6)'),
 ]
 
 
@@ -354,7 +375,7 @@ def outcome(line, folder):
         head, line = HEAD + f"fix m all mesh/surface file {folder / 'tri.stl'}\n", line[2:]
     interp = Interpreter(screen=io.StringIO(), log=None)
     try:
-        interp.run_text(head + line + "\n", "in.t")
+        interp.run_text(head + line.replace("\\n", "\n") + "\n", "in.t")  # "\\n" starts a new line
     except DeckError as err:
         return str(err)
     return "OK"

@@ -226,6 +226,7 @@ class Keyword:
     meta: tuple = ()
     rest: bool = False  # the keyword takes every word after its values too (``run every N cmd ...``)
     requires: tuple = ()  # (keyword, message): the keyword must have come before this one
+    missing: str = None  # the message when the line lacks its values (default: Messages.missing)
 
     @property
     def key(self):
@@ -290,8 +291,11 @@ class Signature:
     """
 
     def __init__(self, name, args=(), keywords=(), order="any", messages=Messages(), syntax=None, refused=(),
-                 rest=None, most=None, sequential=False, stop_short=False):
+                 rest=None, most=None, sequential=False, stop_short=False, series=None):
         self.name = name
+        # series: an Arg read again and again after the positional ones, while its type accepts
+        # the word (fix ave/time's values c_ID, f_ID[2], v_name before its keywords)
+        self.series = series
         # stop_short: read as the first part of a Chain, a keyword whose values the line lacks
         # ends this part (the next part reports it) instead of being an error
         self.stop_short = stop_short
@@ -349,6 +353,12 @@ class Signature:
         for k in self.keywords:
             setattr(out, k.key, k.initial())
         i, last = len(self.args), -1
+        if self.series is not None:
+            start = i
+            while i < len(words) and self.series.type.accepts(words[i]):
+                i += 1
+            setattr(out, self.series.key, [self._value(self.series.name, self.series.type, w, error)
+                                           for w in words[start:i]])
         while i < len(words):
             word = words[i]
             index = self.by_name.get(word)
@@ -380,7 +390,7 @@ class Signature:
         else:
             types = k.types
         if i + len(types) > len(words):
-            raise _raise(error, self.messages.missing.format(keyword=k.name))
+            raise _raise(error, (k.missing or self.messages.missing).format(keyword=k.name))
         got = tuple(self._value(k.name, t, w, error) for t, w in zip(types, words[i:i + len(types)], strict=True))
         if k.rest:
             got += (words[i + len(types):],)
@@ -422,6 +432,8 @@ class Signature:
         if head[0] in ("fix", "compute", "dump") and len(head) == 2:  # LIGGGHTS' manual's form
             head = [head[0], "ID group-ID", head[1]]
         parts = head + [_literal(a) for a in self.args] + ([f"{self.rest.name} ..."] if self.rest else [])
+        if self.series:
+            parts.append(f"{self.series.name}1 {self.series.name}2 ...")
         for k in self.keywords:
             parts.append("[" + " ".join((k.name,) + k.metas()) + "]")
         return " ".join(parts)
@@ -430,7 +442,7 @@ class Signature:
         lines = [self.usage(), ""]
         if self.args:
             lines.append("arguments:")
-        for a in self.args + ((self.rest,) if self.rest else ()):
+        for a in self.args + tuple(x for x in (self.rest, self.series) if x):
             lines += _entry(a.name, a.type.describe(), a.doc)
         if self.keywords:
             lines.append("keywords (" + ("in this order" if self.order == "fixed" else "in any order") + "):")

@@ -22,7 +22,7 @@ divided by the number of averaged Nfreq blocks, as in LIGGGHTS).
 
 import numpy as np
 
-from ..io.cformat import inumeric
+from ..deck.signature import Arg, Choice, File, Int, Keyword, Messages, Signature, Value, Word
 from ..registry import style
 from .base import Fix
 
@@ -30,26 +30,60 @@ ONE, RUNNING, WINDOW = "one", "running", "window"
 COMPUTE, FIX, VARIABLE = "c", "f", "v"
 
 
+ILLEGAL = "Illegal fix ave/time command"
+
+
+class Reference(Value):
+    """A value to average: ``c_ID``, ``c_ID[I]``, ``f_ID``, ``f_ID[I]`` or ``v_name``."""
+
+    meta = "c_ID|c_ID[I]|f_ID|f_ID[I]|v_name"
+
+    @staticmethod
+    def accepts(word):
+        return word[:2] in ("c_", "f_", "v_")
+
+
+def _ave(params, tail):
+    """``ave one|running`` or ``ave window M``."""
+    kind = Choice(ONE, RUNNING, WINDOW, message=ILLEGAL)
+    return (kind, Int(gt=0, message=ILLEGAL)) if tail and tail[0] == WINDOW else (kind,)
+
+
+SIGNATURE = Signature("fix ave/time", messages=Messages(missing=ILLEGAL, unknown=ILLEGAL), args=(
+    Arg("Nevery", Int(), doc="steps between two samples"),
+    Arg("Nrepeat", Int(), doc="samples in one average"),
+    Arg("Nfreq", Int(), doc="steps between two averages")),
+    series=Arg("value", Reference()), keywords=(
+    Keyword("file", File(), doc="where the averages are written"),
+    Keyword("ave", _ave, default=(ONE,), meta=("one|running|window", "[M]"), doc="how averages combine"),
+    Keyword("start", Int(), default=0, doc="the first step that counts"),
+    Keyword("mode", Choice("scalar", "vector", message=ILLEGAL), default="scalar"),
+    Keyword("off", Int(), repeat="list", doc="a column not averaged"),
+    Keyword("overwrite", (), doc="with ave running: keep only the last average in the file"),
+    *(Keyword(f"title{k}", Word(), missing="Illegal fix ave/spatial command",  # LIGGGHTS' wording
+              doc="a comment line of the file") for k in (1, 2, 3)),
+))
+
+
 @style("fix", "ave/time")
 class FixAveTime(Fix):
-    def __init__(self, sim, cmd):
-        args = list(cmd.args)
-        if len(args) < 7:
-            raise cmd.error("Illegal fix ave/time command")
-        super().__init__(sim, cmd)
-        self.nevery = inumeric(cmd, args[3])
-        self.nrepeat = inumeric(cmd, args[4])
-        self.nfreq = inumeric(cmd, args[5])
-        self.global_freq = self.nfreq
+    signature = SIGNATURE
 
-        nvalues = 0
-        while 6 + nvalues < len(args) and args[6 + nvalues][:2] in ("c_", "f_", "v_"):
-            nvalues += 1
-        self.options(args, 6 + nvalues)
+    def style_error(self, text):
+        return self.cmd.error(text)
+
+    def __init__(self, sim, cmd):
+        if len(cmd.args) < 7:  # LIGGGHTS counts the words before it looks at the group
+            raise cmd.error(ILLEGAL)
+        super().__init__(sim, cmd)
+        params = self.params
+        self.nevery, self.nrepeat, self.nfreq = params.Nevery, params.Nrepeat, params.Nfreq
+        self.global_freq = self.nfreq
+        self.options(params)
 
         # values; in vector mode a global array without index stands for all its columns
         self.which, self.ids, self.argindex = [], [], []
-        for word in args[6:6 + nvalues]:
+        for word in params.value:
             which, ident, index = word[0], word[2:], 0
             if "[" in ident:
                 if not ident.endswith("]"):
@@ -113,7 +147,7 @@ class FixAveTime(Fix):
                 self.fp = open(self.file, "w", encoding="utf-8", newline="\n")
             except OSError:
                 raise cmd.error(f"Cannot open fix ave/time file {self.file}") from None
-            self._write_comments(args[6:6 + nvalues])
+            self._write_comments(params.value)
 
         shape = (self.nvalues,) if self.mode == "scalar" else (self.nrows, self.nvalues)
         self.values = np.zeros(shape)  # LIGGGHTS' vector / array: the current Nfreq block
@@ -126,61 +160,15 @@ class FixAveTime(Fix):
         self.nvalid = self.nextvalid()
 
     # ---- construction helpers ------------------------------------------------------------------
-    def options(self, args, iarg):
-        cmd = self.cmd
-        self.file = None
-        self.ave = ONE
-        self.nwindow = 0
-        self.startstep = 0
-        self.mode = "scalar"
-        self.offlist = []
-        self.overwrite = False
-        self.title1 = self.title2 = self.title3 = None
-        n = len(args)
-        while iarg < n:
-            key = args[iarg]
-            if key == "file":
-                if iarg + 2 > n:
-                    raise cmd.error("Illegal fix ave/time command")
-                self.file = args[iarg + 1]
-                iarg += 2
-            elif key == "ave":
-                if iarg + 2 > n or args[iarg + 1] not in (ONE, RUNNING, WINDOW):
-                    raise cmd.error("Illegal fix ave/time command")
-                self.ave = args[iarg + 1]
-                iarg += 2
-                if self.ave == WINDOW:
-                    if iarg + 1 > n:
-                        raise cmd.error("Illegal fix ave/time command")
-                    self.nwindow = inumeric(cmd, args[iarg])
-                    if self.nwindow <= 0:
-                        raise cmd.error("Illegal fix ave/time command")
-                    iarg += 1
-            elif key == "start":
-                if iarg + 2 > n:
-                    raise cmd.error("Illegal fix ave/time command")
-                self.startstep = inumeric(cmd, args[iarg + 1])
-                iarg += 2
-            elif key == "mode":
-                if iarg + 2 > n or args[iarg + 1] not in ("scalar", "vector"):
-                    raise cmd.error("Illegal fix ave/time command")
-                self.mode = args[iarg + 1]
-                iarg += 2
-            elif key == "off":
-                if iarg + 2 > n:
-                    raise cmd.error("Illegal fix ave/time command")
-                self.offlist.append(inumeric(cmd, args[iarg + 1]))
-                iarg += 2
-            elif key == "overwrite":
-                self.overwrite = True
-                iarg += 1
-            elif key in ("title1", "title2", "title3"):
-                if iarg + 2 > n:
-                    raise cmd.error("Illegal fix ave/spatial command")  # LIGGGHTS' wording
-                setattr(self, key, args[iarg + 1])
-                iarg += 2
-            else:
-                raise cmd.error("Illegal fix ave/time command")
+    def options(self, params):
+        self.file = params.file
+        self.ave = params.ave[0]
+        self.nwindow = params.ave[1] if self.ave == WINDOW else 0
+        self.startstep = params.start
+        self.mode = params.mode
+        self.offlist = list(params.off)
+        self.overwrite = params.overwrite
+        self.title1, self.title2, self.title3 = params.title1, params.title2, params.title3
 
     def _source(self, which, ident):
         if which == COMPUTE:
