@@ -8,28 +8,35 @@ import subprocess
 
 from ..deck.interpreter import Quit
 from ..deck.lines import Source
+from ..deck.signature import Arg, Choice, File, Keyword, Messages, Signature, Word
 from ..errors import DeckError
 from ..registry import command
 
 
-@command("clear")
-def clear(ctx, cmd):
-    if cmd.args:
-        raise cmd.illegal()
+def _illegal(name):
+    return f"Illegal {name} command"
+
+
+def _words(name, *args, most=None, rest=None):
+    """A command of a few words, each wrong count LIGGGHTS' 'Illegal <name> command'."""
+    text = _illegal(name)
+    most = len(args) + (1 if rest else 0) if most is None else most
+    return Signature(name, args=args, rest=rest, most=most, messages=Messages(too_few=text, too_many=text))
+
+
+@command("clear", _words("clear"))
+def clear(ctx, cmd, params):
     reset = getattr(ctx.sim, "clear", None)
     if callable(reset):
         reset()
 
 
-@command("echo")
-def echo(ctx, cmd):
-    if len(cmd.args) != 1:
-        raise cmd.illegal()
-    modes = {"none": (False, False), "screen": (True, False), "log": (False, True), "both": (True, True)}
-    try:
-        ctx.echo_screen, ctx.echo_log = modes[cmd.args[0]]
-    except KeyError:
-        raise cmd.illegal() from None
+ECHO_MODES = {"none": (False, False), "screen": (True, False), "log": (False, True), "both": (True, True)}
+
+
+@command("echo", _words("echo", Arg("style", Choice(*ECHO_MODES, message=_illegal("echo")))))
+def echo(ctx, cmd, params):
+    ctx.echo_screen, ctx.echo_log = ECHO_MODES[params.style]
 
 
 def _run_commands(ctx, commands, cmd):
@@ -86,23 +93,20 @@ def _boolean(ctx, text):
     return ctx.evaluator.evaluate_boolean(text)
 
 
-@command("include")
-def include(ctx, cmd):
-    if len(cmd.args) != 1:
-        raise cmd.illegal()
+@command("include", _words("include", Arg("file", File())))
+def include(ctx, cmd, params):
     if ctx.ifthenelse_depth:
         raise cmd.error("Cannot use include command within an if command")
-    ctx.push_source(Source.open(cmd.args[0]))
+    ctx.push_source(Source.open(params.file))
 
 
-@command("jump")
-def jump(ctx, cmd):
-    if len(cmd.args) not in (1, 2):
-        raise cmd.illegal()
+@command("jump", _words("jump", Arg("file", File(), doc="a deck, or SELF"), most=2,
+                        rest=Arg("label", Word(), doc="where reading goes on")))
+def jump(ctx, cmd, params):
     if ctx.jump_skip:
         ctx.jump_skip = False
         return
-    target = cmd.args[0]
+    target = params.file
     if not ctx.files:
         raise cmd.error("Jump command outside an input file")
     if target == "SELF":
@@ -113,30 +117,22 @@ def jump(ctx, cmd):
         source.rewind()
     else:
         ctx.files[-1] = Source.open(target)
-    if len(cmd.args) == 2:
+    if params.label:
         ctx.label_active = True
-        ctx.labelstr = cmd.args[1]
+        ctx.labelstr = params.label[0]
         ctx.label_from = (cmd.file, cmd.line)
 
 
-@command("label")
-def label(ctx, cmd):
-    if len(cmd.args) != 1:
-        raise cmd.illegal()
-    if ctx.label_active and ctx.labelstr == cmd.args[0]:
+@command("label", _words("label", Arg("ID", Word())))
+def label(ctx, cmd, params):
+    if ctx.label_active and ctx.labelstr == params.ID:
         ctx.label_active = False
 
 
-@command("log")
-def log(ctx, cmd):
-    if len(cmd.args) not in (1, 2):
-        raise cmd.illegal()
-    append = False
-    if len(cmd.args) == 2:
-        if cmd.args[1] != "append":
-            raise cmd.illegal()
-        append = True
-    ctx.set_log(cmd.args[0], append)
+@command("log", _words("log", Arg("file", File(), doc="or none"), most=2,
+                       rest=Arg("append", Choice("append", message=_illegal("log")))))
+def log(ctx, cmd, params):
+    ctx.set_log(params.file, bool(params.append))
 
 
 @command("next")
@@ -170,33 +166,24 @@ def _bounds(text, nmax, cmd):
         raise cmd.illegal() from None
 
 
-@command("print")
-def print_(ctx, cmd):
-    args = cmd.args
-    if not args:
-        raise cmd.illegal()
-    text = ctx.substitute(args[0])
-    files = []
-    screen = True
-    newline = True
-    iarg = 1
-    while iarg < len(args):
-        key = args[iarg]
-        if key in ("file", "append", "screen", "newline") and iarg + 2 > len(args):
-            raise cmd.illegal(f"missing value after '{key}'")
-        if key in ("file", "append"):
-            files.append((args[iarg + 1], "w" if key == "file" else "a"))
-        elif key in ("screen", "newline"):
-            if args[iarg + 1] not in ("yes", "no"):
-                raise cmd.illegal(f"'{key}' must be yes or no, not '{args[iarg + 1]}'")
-            if key == "screen":
-                screen = args[iarg + 1] == "yes"
-            else:
-                newline = args[iarg + 1] == "yes"
-        else:
-            raise cmd.illegal(f"unknown keyword '{key}'")
-        iarg += 2
-    end = "\n" if newline else ""
+_PRINT = "Illegal print command: "
+_PRINT_YES_NO = Choice("yes", "no", message=_PRINT + "'{keyword}' must be yes or no, not '{word}'")
+PRINT = Signature("print", args=(Arg("text", doc="substituted once more when printed"),), messages=Messages(
+    too_few=_illegal("print"), missing=_PRINT + "missing value after '{keyword}'",
+    unknown=_PRINT + "unknown keyword '{word}'"), keywords=(
+    Keyword("file", File(), repeat="list", doc="write the text to a new file"),
+    Keyword("append", File(), repeat="list", doc="append the text to a file"),
+    Keyword("screen", _PRINT_YES_NO, default="yes"),
+    Keyword("newline", _PRINT_YES_NO, default="yes"),
+))
+
+
+@command("print", PRINT)
+def print_(ctx, cmd, params):
+    text = ctx.substitute(params.text)
+    files = [(path, "w" if key == "file" else "a") for key, path in params.sequence if key in ("file", "append")]
+    screen = params.screen == "yes"
+    end = "\n" if params.newline == "yes" else ""
     handles = []
     for path, mode in files:
         try:
@@ -210,10 +197,8 @@ def print_(ctx, cmd):
             fh.write(text + end)
 
 
-@command("quit")
-def quit_(ctx, cmd):
-    if cmd.args:
-        raise cmd.illegal()
+@command("quit", _words("quit"))
+def quit_(ctx, cmd, params):
     raise Quit()
 
 
