@@ -5,7 +5,7 @@ import os
 
 import numpy as np
 
-from ..deck import numbers
+from ..deck.signature import Arg, Choice, File, Float, Int, Keyword, Messages, Signature, Variants, Word
 from ..engine.domain import set_initial_box
 from ..errors import DeckError
 from ..registry import command
@@ -129,18 +129,20 @@ def _outside(x, lo, hi, boundary):
     return ", ".join(parts)
 
 
-@command("read_data")
-def read_data(ctx, cmd):
+READ_DATA = Signature("read_data", messages=Messages(too_few="Illegal read_data command"),
+                      args=(Arg("file", File()),), rest=Arg("keywords", Word(), doc="accepted, not read"))
+
+
+@command("read_data", READ_DATA)
+def read_data(ctx, cmd, params):
     sim = ctx.sim
-    if len(cmd.args) < 1:
-        raise cmd.error("Illegal read_data command")
     if sim.box is not None:
         raise cmd.error("Cannot read_data after simulation box is defined")
     if sim.atom_style is None:
         sim.atom_style = "sphere"
         ctx.warning("atom_style not set before read_data; using atom_style sphere")
     ctx.message("Reading data file ...")
-    header, sections = parse_data_file(cmd.args[0], cmd)
+    header, sections = parse_data_file(params.file, cmd)
     natoms = int(header.get("atoms", [0])[0])
     ntypes = int(header.get("atom types", [0])[0])
     if ntypes <= 0:
@@ -207,25 +209,30 @@ def read_data(ctx, cmd):
     sim.natoms_original = sim.atoms.n
 
 
-@command("create_atoms")
-def create_atoms(ctx, cmd):
-    sim = ctx.sim
-    w = cmd.args
-    if sim.box is None:
+_ILLEGAL_CREATE = "Illegal create_atoms command"
+_TYPE = Arg("type", Int(), doc="the atom type")
+CREATE_ATOMS = Variants("create_atoms", at=1, least=2, missing=_ILLEGAL_CREATE, head=(_TYPE,), table={
+    "single": Signature("create_atoms", args=(_TYPE, Arg("style", Choice("single")), Arg("x", Float()),
+                                              Arg("y", Float()), Arg("z", Float())),
+                        keywords=(Keyword("units", Choice("box", message=_ILLEGAL_CREATE), default="box",
+                                          doc="lattice units are refused"),),
+                        messages=Messages(too_few=_ILLEGAL_CREATE, missing=_ILLEGAL_CREATE,
+                                          unknown=_ILLEGAL_CREATE)),
+}, unknown="create_atoms style {word} is not supported by pyliggghts (single only)")
+
+
+def _box_for_atoms(ctx, cmd):
+    if ctx.sim.box is None:
         raise cmd.error("Create_atoms command before simulation box is defined")
-    if len(w) < 2:
-        raise cmd.error("Illegal create_atoms command")
-    atype = numbers.inumeric(w[0])
+
+
+@command("create_atoms", CREATE_ATOMS, before=_box_for_atoms)
+def create_atoms(ctx, cmd, params):
+    sim = ctx.sim
+    atype = params.type
     if atype <= 0 or atype > sim.ntypes:
         raise cmd.error("Invalid atom type in create_atoms command")
-    if w[1] != "single":
-        raise cmd.error(f"create_atoms style {w[1]} is not supported by pyliggghts (single only)")
-    if len(w) < 5:
-        raise cmd.error("Illegal create_atoms command")
-    pos = np.array([numbers.numeric(v) for v in w[2:5]])
-    rest = w[5:]
-    if rest and not (len(rest) == 2 and rest[0] == "units" and rest[1] == "box"):
-        raise cmd.error("Illegal create_atoms command")
+    pos = np.array([params.x, params.y, params.z])
     tag = int(sim.atoms.tag.max()) + 1 if sim.atoms.n else 1
     # LIGGGHTS' defaults for a new granular atom: diameter 1, density 1
     radius = np.array([0.5])

@@ -12,6 +12,8 @@ speed.
 import os
 
 from ..deck import numbers
+from ..deck.signature import Arg, Choice, Keyword, Messages, Signature, Value, Variants
+from ..errors import DeckError
 from ..numba_support import thread_limit
 from ..registry import command
 
@@ -30,31 +32,47 @@ def every_core():
         return os.cpu_count() or 1
 
 
-@command("package")
-def package(ctx, cmd):
-    sim = ctx.sim
-    if sim.box is not None:
-        raise cmd.error("Package command after simulation box is defined")
-    if not cmd.args:
-        raise cmd.error("Illegal package command")
-    style = cmd.args[0]
+class Threads(Value):
+    """package omp's N: a count of threads, 0 or ``*`` for every core."""
+
+    meta = "N|*"
+
+    def read(self, word):
+        threads = 0 if word == "*" else numbers.inumeric(word)
+        if threads < 0:
+            raise DeckError("Illegal number of OpenMP threads requested")
+        return threads
+
+
+def _other_package(style):
     if style in _OTHER_PACKAGES:
-        raise cmd.error(f"Package {style} is not available in pyliggghts (it has no {style} styles; "
-                        "package omp N sets its threads)")
-    if style != "omp" or len(cmd.args) < 2:
-        raise cmd.error("Illegal package command")
-    word = cmd.args[1]
-    threads = 0 if word == "*" else numbers.inumeric(word)
-    if threads < 0:
-        raise cmd.error("Illegal number of OpenMP threads requested")
-    rest = cmd.args[2:]
-    while rest:
-        if len(rest) < 2 or rest[0] != "neigh" or rest[1] not in ("yes", "no"):
-            raise cmd.error("Illegal package omp command")
+        return (f"Package {style} is not available in pyliggghts (it has no {style} styles; "
+                "package omp N sets its threads)")
+    return "Illegal package command"
+
+
+_ILLEGAL_OMP = "Illegal package omp command"
+PACKAGE = Variants("package", at=0, missing="Illegal package command", unknown=_other_package, table={
+    "omp": Signature("package", args=(Arg("style", Choice("omp")), Arg("N", Threads(), doc="the threads of the runs")),
+                     keywords=(Keyword("neigh", Choice("yes", "no", message=_ILLEGAL_OMP), repeat="list",
+                                       doc="no effect: the neighbour list is built on the same threads"),),
+                     messages=Messages(too_few="Illegal package command", missing=_ILLEGAL_OMP,
+                                       unknown=_ILLEGAL_OMP)),
+})
+
+
+def _before_box(ctx, cmd):
+    if ctx.sim.box is not None:
+        raise cmd.error("Package command after simulation box is defined")
+
+
+@command("package", PACKAGE, before=_before_box)
+def package(ctx, cmd, params):
+    sim = ctx.sim
+    for _ in params.neigh:
         ctx.warning("package omp neigh has no effect in pyliggghts (the neighbour list is built on the "
                     "same threads either way)")
-        rest = rest[2:]
-    threads = threads if threads > 0 else every_core()
+    threads = params.N if params.N > 0 else every_core()
     limit = thread_limit()
     if threads > limit:
         ctx.warning(f"package omp {threads}: numba runs at most {limit} threads in this process "

@@ -6,20 +6,33 @@ written in turn.  ``restart 0`` turns both off.  A run stopped by SIGINT/SIGTERM
 more file at the step it stopped at (docs/restart.md).
 """
 
+from ..deck import numbers
+from ..deck.signature import Arg, File, Messages, Signature, Value
+from ..errors import DeckError
 from ..io import restart_state
-from ..io.cformat import inumeric
 from ..registry import command
 
 
-@command("restart")
-def restart(ctx, cmd):
+class Every(Value):
+    """restart's N: steps between two files (0: none); LIGGGHTS' v_name is not taken yet."""
+
+    meta = "N"
+
+    def read(self, word):
+        if word.startswith("v_"):
+            raise DeckError("restart with a variable (v_name) is not supported by pyliggghts yet: give a step count")
+        return numbers.inumeric(word)
+
+
+RESTART = Signature("restart", messages=Messages(too_few="Illegal restart command"), args=(Arg("N", Every()),),
+                    rest=Arg("file", File(), doc="one name (its * the step) or two written in turn"))
+
+
+@command("restart", RESTART)
+def restart(ctx, cmd, params):
     sim = ctx.sim
-    w = cmd.args
-    if len(w) < 1:
-        raise cmd.error("Illegal restart command")
-    if w[0].startswith("v_"):
-        raise cmd.error("restart with a variable (v_name) is not supported by pyliggghts yet: give a step count")
-    every = inumeric(cmd, w[0])
+    w = (None, *params.file)
+    every = params.N
     out = getattr(sim, "restart_output", None)
     if every == 0:
         if len(w) != 1:

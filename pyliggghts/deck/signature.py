@@ -518,7 +518,7 @@ class Variants:
             words = tuple(words)
             for k, arg in enumerate(self.head):
                 if k >= len(words):
-                    raise _raise(error, arg.missing or Messages.too_few)
+                    raise _raise(error, arg.missing or self.missing or Messages.too_few)
                 Signature._value(arg.name, arg.type, words[k], error)
             if len(words) <= self.at or (self.least is not None and len(words) < self.least):
                 raise _raise(error, self.missing or Messages.too_few)
