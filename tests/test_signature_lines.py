@@ -440,6 +440,21 @@ CASES = [
     ('restart x a', 'ERROR: Expected integer parameter in input script or data file (in.t:5)'),
     ('restart 10 a%b',
      "ERROR: pyliggghts writes one restart file for all atoms: '%' in its name is not supported (in.t:5)"),
+    ('run', 'ERROR: Illegal run command (in.t:5)'),
+    ('run x', 'ERROR: Expected integer parameter in input script or data file (in.t:5)'),
+    ('run 1.5.5 foo', 'ERROR: Illegal run command (in.t:5)'),
+    ('run 10 foo', 'ERROR: Illegal run command (in.t:5)'),
+    ('run 10 start', 'ERROR: Illegal run command (in.t:5)'),
+    ('run 10 start x', 'ERROR: Expected integer parameter in input script or data file (in.t:5)'),
+    ('run 10 pre maybe', 'ERROR: Illegal run command (in.t:5)'),
+    ('run 10 pre no', 'ERROR: run pre no is not supported by pyliggghts (every run is set up in full) (in.t:5)'),
+    ('run 10 every', 'ERROR: Illegal run command (in.t:5)'),
+    ('run 10 every 0 print hi', 'ERROR: Illegal run command (in.t:5)'),
+    ('run 10 every x', 'ERROR: Expected integer parameter in input script or data file (in.t:5)'),
+    ('run -1', 'ERROR: Invalid run command N value (in.t:5)'),
+    ('run 10 start 5', 'ERROR: Run command start value is after start of run (in.t:5)'),
+    ('run 10 stop 5', 'ERROR: Run command stop value is before end of run (in.t:5)'),
+    ('run 99999999999999999999', 'ERROR: Integer parameter 99999999999999999999 is out of range (in.t:5)'),
 ]
 
 

@@ -82,50 +82,33 @@ def reset_timestep(ctx, cmd, params):
     ctx.sim.ntimestep = params.N
 
 
-@command("run")
-def run(ctx, cmd):
-    w = cmd.args
-    if not w:
-        raise cmd.error("Illegal run command")
-    nsteps = numbers.steps(w[0])
-    upto, pre, post, every, commands = False, True, True, None, ()
-    start = stop = None
-    i = 1
-    while i < len(w):
-        key = w[i]
-        if key == "upto":
-            upto = True
-            i += 1
-        elif key in ("start", "stop"):
-            if i + 1 >= len(w):
-                raise cmd.error("Illegal run command")
-            value = numbers.steps(w[i + 1])
-            if key == "start":
-                start = value
-            else:
-                stop = value
-            i += 2
-        elif key in ("pre", "post"):
-            if i + 1 >= len(w) or w[i + 1] not in ("yes", "no"):
-                raise cmd.error("Illegal run command")
-            if key == "pre" and w[i + 1] == "no":
-                # skipping the set-up keeps last step's forces, which can change the next steps
-                raise cmd.error("run pre no is not supported by pyliggghts (every run is set up in full)")
-            if key == "post" and w[i + 1] == "no":
-                ctx.warning("run post no: pyliggghts prints its short run summary anyway")
-            i += 2
-        elif key == "every":
-            if i + 1 >= len(w):
-                raise cmd.error("Illegal run command")
-            every = numbers.inumeric(w[i + 1])
-            if every <= 0:
-                raise cmd.error("Illegal run command")
-            commands = tuple(w[i + 2:])
-            if commands == ("NULL",):
-                commands = ()
-            break
-        else:
-            raise cmd.error("Illegal run command")
+ILLEGAL_RUN = "Illegal run command"
+_RUN_YES_NO = Choice("yes", "no", message=ILLEGAL_RUN)
+RUN = Signature("run", messages=Messages(too_few=ILLEGAL_RUN, missing=ILLEGAL_RUN, unknown=ILLEGAL_RUN),
+                args=(Arg("N", Steps(), doc="steps to run (with upto: the step to run up to)"),), keywords=(
+    Keyword("upto", (), doc="N is the last step, not a count"),
+    Keyword("start", Steps(), doc="the first step of time-dependent formulas"),
+    Keyword("stop", Steps(), doc="the last step of time-dependent formulas"),
+    Keyword("pre", _RUN_YES_NO, default="yes", doc="no is refused: every run is set up in full"),
+    Keyword("post", _RUN_YES_NO, default="yes", doc="no: the short summary is printed anyway"),
+    Keyword("every", Int(gt=0, message=ILLEGAL_RUN), rest=True, meta=("M", "command ..."),
+            doc="run M steps at a time, then the commands (NULL: none)"),
+))
+
+
+@command("run", RUN)
+def run(ctx, cmd, params):
+    nsteps, upto = params.N, params.upto
+    start, stop, pre, post = params.start, params.stop, True, True
+    if params.pre == "no":
+        # skipping the set-up keeps last step's forces, which can change the next steps
+        raise cmd.error("run pre no is not supported by pyliggghts (every run is set up in full)")
+    if params.post == "no":
+        ctx.warning("run post no: pyliggghts prints its short run summary anyway")
+    every, commands = None, ()
+    if params.every is not None:
+        every, commands = params.every
+        commands = () if commands == ("NULL",) else tuple(commands)
     sim = ctx.sim
     if not upto and not 0 <= nsteps <= numbers.INT_MAX:
         raise cmd.error("Invalid run command N value")
