@@ -31,34 +31,43 @@ def units(ctx, cmd, params):
     sim.dt = UNITS_DT[sim.units]
 
 
-@command("atom_style")
-def atom_style(ctx, cmd):
-    sim = ctx.sim
-    if not cmd.args:
-        raise cmd.error("Illegal atom_style command")
-    if sim.box is not None:
+class AtomStyle(Value):
+    """The atom styles pyliggghts runs: sphere and granular (the same per-atom data)."""
+
+    meta = "sphere|granular"
+
+    def read(self, word):
+        if word not in ("sphere", "granular"):
+            raise DeckError(unknown_style_message("atom", word))
+        return word
+
+
+ATOM_STYLE = Signature("atom_style", messages=Messages(too_few="Illegal atom_style command"),
+                       args=(Arg("style", AtomStyle()),), rest=Arg("args", Word(), doc="not read"))
+
+
+def atom_style_before_box(ctx, cmd):
+    if ctx.sim.box is not None:
         raise cmd.error("Atom_style command after simulation box is defined")
-    name = cmd.args[0]
-    if name not in ("sphere", "granular"):
-        raise cmd.error(unknown_style_message("atom", name))
-    sim.atom_style = name
 
 
-@command("atom_modify")
-def atom_modify(ctx, cmd):
-    w = cmd.args
-    i = 0
-    while i < len(w):
-        if w[i] == "map" and i + 1 < len(w) and w[i + 1] in ("array", "hash"):
-            i += 2
-        elif w[i] == "sort" and i + 2 < len(w):
-            i += 3
-        elif w[i] == "first" and i + 1 < len(w):
-            i += 2
-        else:
-            raise cmd.error("Illegal atom_modify command")
-    # map, sort and first arrange memory; pyliggghts keeps atoms in their input order
-    ctx.warning(f"atom_modify {' '.join(w)} has no effect in pyliggghts (atoms keep their input order)")
+@command("atom_style", ATOM_STYLE, counted=atom_style_before_box)
+def atom_style(ctx, cmd, params):
+    ctx.sim.atom_style = params.style
+
+
+_ILLEGAL_MODIFY = "Illegal atom_modify command"
+# map, sort and first arrange memory; pyliggghts keeps atoms in their input order
+ATOM_MODIFY = Signature("atom_modify", messages=Messages(missing=_ILLEGAL_MODIFY, unknown=_ILLEGAL_MODIFY), keywords=(
+    Keyword("map", Choice("array", "hash", message=_ILLEGAL_MODIFY), doc="no effect"),
+    Keyword("sort", (Word(), Word()), meta=("Nfreq", "binsize"), doc="no effect"),
+    Keyword("first", Word(), meta=("group-ID",), doc="no effect"),
+))
+
+
+@command("atom_modify", ATOM_MODIFY)
+def atom_modify(ctx, cmd, params):
+    ctx.warning(f"atom_modify {' '.join(cmd.args)} has no effect in pyliggghts (atoms keep their input order)")
 
 
 class Sides(Value):

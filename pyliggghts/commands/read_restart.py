@@ -8,6 +8,7 @@ are not portable, and pyliggghts writes and reads its own format.
 import os
 import re
 
+from ..deck.signature import Arg, File, Messages, Signature
 from ..io import restart_state
 from ..registry import command
 
@@ -27,14 +28,17 @@ def latest(cmd, pattern):
     return os.path.join(folder, max(found)[1])
 
 
-@command("read_restart")
-def read_restart(ctx, cmd):
+_ILLEGAL = "Illegal read_restart command"
+READ_RESTART = Signature("read_restart", most=1, messages=Messages(too_few=_ILLEGAL, too_many=_ILLEGAL),
+                         args=(Arg("file", File(), doc="its * stands for the largest step found"),))
+
+
+@command("read_restart", READ_RESTART)
+def read_restart(ctx, cmd, params):
     sim = ctx.sim
-    if len(cmd.args) != 1:
-        raise cmd.error("Illegal read_restart command")
     if sim.box is not None:
         raise cmd.error("Cannot read_restart after simulation box is defined")
-    name = cmd.args[0]
+    name = params.file
     if "%" in name:
         raise cmd.error("pyliggghts writes one restart file for all atoms: '%' in its name is not supported")
     path = latest(cmd, name) if "*" in name else name
