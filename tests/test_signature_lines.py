@@ -477,6 +477,21 @@ CASES = [
     ('read_restart a.restart', 'ERROR: Cannot read_restart after simulation box is defined (in.t:5)'),
     ('!read_restart a%b',
      "ERROR: pyliggghts writes one restart file for all atoms: '%' in its name is not supported (in.t:1)"),
+    ('thermo_modify', 'ERROR: Illegal thermo_modify command (in.t:5)'),
+    ('thermo_modify lost ignore', 'OK'),
+    ('thermo_modify lost maybe', 'ERROR: Illegal thermo_modify command (in.t:5)'),
+    ('thermo_modify lost', 'ERROR: Illegal thermo_modify command (in.t:5)'),
+    ('thermo_modify norm yes flush yes line multi', 'OK'),
+    ('thermo_modify norm perhaps', 'ERROR: Illegal thermo_modify command (in.t:5)'),
+    ('thermo_modify format int %d', 'OK'),
+    ('thermo_modify format int %g', 'ERROR: Thermo_modify int format does not contain d character (in.t:5)'),
+    ('thermo_modify format float %20.15g', 'OK'),
+    ('thermo_modify format 1 %d', 'OK'),
+    ('thermo_modify format 9 %d', 'ERROR: Illegal thermo_modify command (in.t:5)'),
+    ('thermo_modify format x %d', 'ERROR: Expected integer parameter in input script or data file (in.t:5)'),
+    ('thermo_modify format float', 'ERROR: Illegal thermo_modify command (in.t:5)'),
+    ('thermo_modify foo 1', 'ERROR: Illegal thermo_modify command (in.t:5)'),
+    ('!thermo_modify lost ignore', 'OK'),
 ]
 
 

@@ -9,7 +9,7 @@ from ..deck import numbers
 from ..deck.signature import ID, Arg, Messages, Signature, Value
 from ..errors import DeckError
 from ..io.cformat import inumeric
-from ..io.thermo import Thermo, get_thermo
+from ..io.thermo import THERMO_MODIFY, Thermo, get_thermo
 from ..registry import command, lookup_style
 from ..styles.base import Compute
 from ..styles.dump_base import check_dump_args
@@ -69,11 +69,10 @@ def thermo_style(ctx, cmd):
     sim.thermo = new
 
 
-@command("thermo_modify")
-def thermo_modify(ctx, cmd):
-    sim = ctx.sim
-    th = get_thermo(sim, cmd)
-    th.modify(cmd, cmd.args)
+@command("thermo_modify", THERMO_MODIFY, counted=_thermo_made)
+def thermo_modify(ctx, cmd, params):
+    th = get_thermo(ctx.sim, cmd)
+    th.modify(cmd, params)
 
 
 @command("dump")

@@ -22,6 +22,7 @@ import time
 import numpy as np
 
 from ..deck.command import Command
+from ..deck.signature import YES_NO, Choice, Keyword, Messages, Signature, Word
 from ..errors import SimulationError
 from ..styles.compute_erotate_sphere import rotational_energy
 from ..styles.compute_ke import kinetic_energy
@@ -107,6 +108,20 @@ class Field:
         self.index1 = index1
         self.index2 = index2
         self.obj = None
+
+
+ILLEGAL_MODIFY = "Illegal thermo_modify command"
+_YES_NO_MODIFY = Choice(*YES_NO.words, message=ILLEGAL_MODIFY)
+THERMO_MODIFY = Signature("thermo_modify", messages=Messages(missing=ILLEGAL_MODIFY, unknown=ILLEGAL_MODIFY),
+                          keywords=(
+    Keyword("lost", Choice(IGNORE, WARN, ERROR, message=ILLEGAL_MODIFY), default=ERROR,
+            doc="what a lost atom does"),
+    Keyword("norm", _YES_NO_MODIFY, doc="extensive values divided by the atoms (default: yes in lj units)"),
+    Keyword("flush", _YES_NO_MODIFY, default="no", doc="flush the output after each thermo line"),
+    Keyword("line", Choice("one", "multi", message=ILLEGAL_MODIFY), default="one"),
+    Keyword("format", (Word(), Word()), repeat="list", meta=("int|float|N", "format"),
+            doc="a C format for the integers, the floats or column N"),
+))
 
 
 class Thermo:
@@ -201,55 +216,39 @@ class Thermo:
         return field
 
     # ---- thermo_modify -----------------------------------------------------------------------
-    def modify(self, cmd, words):
-        words = list(words)
-        n = len(words)
-        if n == 0:
-            raise cmd.error("Illegal thermo_modify command")
+    def modify(self, cmd, params):
+        """thermo_modify's keywords (``THERMO_MODIFY``), in the order the line gives them."""
+        if not params.given:
+            raise cmd.error(ILLEGAL_MODIFY)
         self.modified = True
-
-        def choice(i, options):
-            if i + 2 > n or words[i + 1] not in options:
-                raise cmd.error("Illegal thermo_modify command")
-            return words[i + 1]
-
-        i = 0
-        while i < n:
-            key = words[i]
+        for key, value in params.sequence:
             if key == "lost":
-                self.lostflag = choice(i, (IGNORE, WARN, ERROR))
+                self.lostflag = value
                 self.lostflag_user = True
-                i += 2
             elif key == "norm":
                 self.normuserflag = True
-                self.normuser = choice(i, ("no", "yes")) == "yes"
-                i += 2
+                self.normuser = value == "yes"
             elif key == "flush":
-                self.flushflag = choice(i, ("no", "yes")) == "yes"
-                i += 2
+                self.flushflag = value == "yes"
             elif key == "line":
-                self.lineflag = choice(i, ("one", "multi"))
-                i += 2
-            elif key == "format":
-                if i + 3 > n:
-                    raise cmd.error("Illegal thermo_modify command")
-                what, fmt = words[i + 1], words[i + 2]
-                check_format(fmt, "thermo_modify format")
-                if what == "int":
-                    if "d" not in fmt:
-                        raise cmd.error("Thermo_modify int format does not contain d character")
-                    self.format_int_user = fmt
-                elif what == "float":
-                    self.format_float_user = fmt
-                else:
-                    col = inumeric(cmd, what) - 1
-                    if col < 0 or col >= self.nfield_initial:
-                        raise cmd.error("Illegal thermo_modify command")
-                    self.format_user[col] = fmt
-                i += 3
+                self.lineflag = value
             else:
-                raise cmd.error("Illegal thermo_modify command")
+                self.set_format(cmd, *value)
         self.formats = None
+
+    def set_format(self, cmd, what, fmt):
+        check_format(fmt, "thermo_modify format")
+        if what == "int":
+            if "d" not in fmt:
+                raise cmd.error("Thermo_modify int format does not contain d character")
+            self.format_int_user = fmt
+        elif what == "float":
+            self.format_float_user = fmt
+        else:
+            col = inumeric(cmd, what) - 1
+            if col < 0 or col >= self.nfield_initial:
+                raise cmd.error(ILLEGAL_MODIFY)
+            self.format_user[col] = fmt
 
     # ---- setup of a run ------------------------------------------------------------------------
     def init(self):
