@@ -33,15 +33,19 @@ UNKNOWN_STYLE = {
 CATEGORY_WORD = {"pair": "pair", "atom": "atom", "region": "region"}
 
 
-def command(name, signature=None, before=None, counted=None):
+def command(name, signature=None, before=None, counted=None, parses=True):
     """Register ``handler(ctx, cmd)``; with a ``signature``, ``handler(ctx, cmd, params)``, params
     being the command's words parsed by it.  ``before(ctx, cmd)`` and ``counted(ctx, cmd)`` are
     the checks of the state that LIGGGHTS makes before it looks at the words (``pair_coeff``
-    before a box) or once it counted them (``create_box`` after a box)."""
+    before a box) or once it counted them (``create_box`` after a box).  ``parses=False``: the
+    handler hands the words to the object that reads them through ``signature`` (thermo_modify's
+    Thermo), which is recorded for the help only."""
 
     def register(handler):
-        if signature is None:
+        if signature is None or not parses:
             COMMANDS[name] = handler
+            if signature is not None:
+                COMMAND_SIGNATURES[name] = signature
         else:
             COMMAND_SIGNATURES[name] = signature
 

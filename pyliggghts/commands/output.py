@@ -69,10 +69,10 @@ def thermo_style(ctx, cmd):
     sim.thermo = new
 
 
-@command("thermo_modify", THERMO_MODIFY, counted=_thermo_made)
-def thermo_modify(ctx, cmd, params):
+@command("thermo_modify", THERMO_MODIFY, parses=False)
+def thermo_modify(ctx, cmd):
     th = get_thermo(ctx.sim, cmd)
-    th.modify(cmd, params)
+    th.modify(cmd, cmd.args)
 
 
 @command("dump")

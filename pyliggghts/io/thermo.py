@@ -216,8 +216,9 @@ class Thermo:
         return field
 
     # ---- thermo_modify -----------------------------------------------------------------------
-    def modify(self, cmd, params):
+    def modify(self, cmd, words):
         """thermo_modify's keywords (``THERMO_MODIFY``), in the order the line gives them."""
+        params = THERMO_MODIFY.parse(words, cmd, cmd.error)
         if not params.given:
             raise cmd.error(ILLEGAL_MODIFY)
         self.modified = True
