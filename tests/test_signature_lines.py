@@ -492,6 +492,11 @@ CASES = [
     ('thermo_modify format float', 'ERROR: Illegal thermo_modify command (in.t:5)'),
     ('thermo_modify foo 1', 'ERROR: Illegal thermo_modify command (in.t:5)'),
     ('!thermo_modify lost ignore', 'OK'),
+    ('!next', 'ERROR: Illegal next command (in.t:1)'),
+    ('!next a', 'ERROR: Invalid variable in next command (in.t:1)'),
+    ('!variable a index 1 2\\nnext a', 'OK'),
+    ('!variable a index 1 2\\nvariable b equal 1\\nnext a b',
+     'ERROR: All variables in next command must be same style (in.t:3)'),
 ]
 
 

@@ -135,9 +135,13 @@ def log(ctx, cmd, params):
     ctx.set_log(params.file, bool(params.append))
 
 
-@command("next")
-def next_(ctx, cmd):
-    if ctx.variables.next(list(cmd.args)):
+NEXT = Signature("next", rest=Arg("variables", Word(), missing=_illegal("next"),
+                                 doc="variables of one style, each moved to its next value"))
+
+
+@command("next", NEXT)
+def next_(ctx, cmd, params):
+    if ctx.variables.next(params.variables):
         ctx.jump_skip = True
 
 
