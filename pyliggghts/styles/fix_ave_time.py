@@ -22,6 +22,7 @@ divided by the number of averaged Nfreq blocks, as in LIGGGHTS).
 
 import numpy as np
 
+from ..deck import numbers
 from ..deck.signature import Arg, Choice, File, Int, Keyword, Messages, Signature, Value, Word
 from ..registry import style
 from .base import Fix
@@ -89,7 +90,7 @@ class FixAveTime(Fix):
                 if not ident.endswith("]"):
                     raise cmd.error("Illegal fix ave/time command")
                 ident, _, rest = ident.partition("[")
-                index = _atoi(rest[:-1])
+                index = numbers.atoi(rest[:-1])  # LIGGGHTS reads the index with atoi
             if self.mode == "vector" and which in (COMPUTE, FIX) and index == 0:
                 obj = self._source(which, ident)
                 cols = getattr(obj, "size_array_cols", 0) if getattr(obj, "size_array_rows", 0) else 0
@@ -414,10 +415,3 @@ class FixAveTime(Fix):
                 self.fp = None
 
 
-def _atoi(text):
-    digits = ""
-    for ch in text:
-        if not ch.isdigit():
-            break
-        digits += ch
-    return int(digits) if digits else 0
