@@ -413,5 +413,3 @@ class FixAveTime(Fix):
                 self.fp.close()
             finally:
                 self.fp = None
-
-
