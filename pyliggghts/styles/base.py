@@ -15,8 +15,6 @@ hook, only the fixes that override it, in the order the fixes were defined (LIGG
 ``scalar()``/``vector(i)`` (i is 1-based) answer ``f_ID`` / ``f_ID[i]`` references.
 """
 
-from ..deck import numbers
-
 HOOKS = (
     "setup_pre_force",
     "setup",
@@ -64,28 +62,12 @@ class Fix:
             return f"fix {self.style_name}"
         return None
 
-    # argument reading with LIGGGHTS' wording (error->fix_error, force->numeric/inumeric)
+    # LIGGGHTS' error->fix_error wording; a signature's messages get it through style_error
     def fix_error(self, text):
         return self.cmd.error(f"Fix {self.style_name} (id {self.id}): {text}")
 
     def style_error(self, text):
         return self.fix_error(text)
-
-    def number(self, word):
-        return numbers.numeric(word)
-
-    def integer(self, word):
-        return numbers.inumeric(word)
-
-    def arg_number(self, words, i):
-        if i >= len(words):
-            raise self.fix_error("not enough arguments")
-        return self.number(words[i])
-
-    def arg_integer(self, words, i):
-        if i >= len(words):
-            raise self.fix_error("not enough arguments")
-        return self.integer(words[i])
 
     # hooks (no-ops unless a style overrides them)
     def init(self):
