@@ -497,6 +497,7 @@ CASES = [
     ('!variable a index 1 2\\nnext a', 'OK'),
     ('!variable a index 1 2\\nvariable b equal 1\\nnext a b',
      'ERROR: All variables in next command must be same style (in.t:3)'),
+    ('!boundary "" f f', 'ERROR: Illegal boundary command (in.t:1)'),
 ]
 
 

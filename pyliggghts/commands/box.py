@@ -78,6 +78,8 @@ class Sides(Value):
     meta = "p|f|s|m|fs|..."
 
     def read(self, word):
+        if not word:  # an empty quoted word
+            raise DeckError("Illegal boundary command")
         lo_side, hi_side = word[0], word[1] if len(word) > 1 else word[0]
         if lo_side not in "pfsm" or hi_side not in "pfsm":
             raise DeckError("Illegal boundary command")
