@@ -498,6 +498,17 @@ CASES = [
     ('!variable a index 1 2\\nvariable b equal 1\\nnext a b',
      'ERROR: All variables in next command must be same style (in.t:3)'),
     ('!boundary "" f f', 'ERROR: Illegal boundary command (in.t:1)'),
+    ('compute_modify', 'ERROR: Illegal compute_modify command (in.t:5)'),
+    ('compute_modify c', 'ERROR: Illegal compute_modify command (in.t:5)'),
+    ('compute_modify nosuch extra 1', 'ERROR: Could not find compute_modify ID (in.t:5)'),
+    ('compute_modify thermo_temp extra 1', 'OK'),
+    ('compute k all ke\\ncompute_modify k extra 2', 'OK'),
+    ('compute k all ke\\ncompute_modify k extra x',
+     'ERROR: Expected integer parameter in input script or data file (in.t:6)'),
+    ('compute k all ke\\ncompute_modify k dynamic maybe', 'ERROR: Illegal compute_modify command (in.t:6)'),
+    ('compute k all ke\\ncompute_modify k dynamic yes thermo no', 'OK'),
+    ('compute k all ke\\ncompute_modify k dynamic', 'ERROR: Illegal compute_modify command (in.t:6)'),
+    ('compute k all ke\\ncompute_modify k foo 1', 'ERROR: Illegal compute_modify command (in.t:6)'),
 ]
 
 

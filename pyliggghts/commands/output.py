@@ -6,9 +6,8 @@ The thermo period lives on the Thermo object (``sim.thermo.every``) and survives
 """
 
 from ..deck import numbers
-from ..deck.signature import ID, Arg, Messages, Signature, Value
+from ..deck.signature import ID, Arg, Choice, Int, Keyword, Messages, Signature, Value
 from ..errors import DeckError
-from ..io.cformat import inumeric
 from ..io.thermo import THERMO_MODIFY, Thermo, get_thermo
 from ..registry import command, lookup_style
 from ..styles.base import Compute
@@ -139,11 +138,23 @@ def uncompute(ctx, cmd, params):
         close()
 
 
-@command("compute_modify")
+_ILLEGAL_MODIFY = "Illegal compute_modify command"
+_MODIFY_YES_NO = Choice("yes", "no", message=_ILLEGAL_MODIFY)
+# Compute::modify_params: the keywords every compute accepts
+COMPUTE_MODIFY = Signature("compute_modify", messages=Messages(too_few=_ILLEGAL_MODIFY, missing=_ILLEGAL_MODIFY,
+                                                               unknown=_ILLEGAL_MODIFY),
+                           args=(Arg("compute-ID", ID(), attr="id"),), keywords=(
+    Keyword("extra", Int(), attr="extra_dof", doc="degrees of freedom taken off"),
+    Keyword("dynamic", _MODIFY_YES_NO, doc="the atom count is taken again at each evaluation"),
+    Keyword("thermo", _MODIFY_YES_NO, attr="thermoflag", doc="the compute is thermo's"),
+))
+
+
+@command("compute_modify", COMPUTE_MODIFY, parses=False)
 def compute_modify(ctx, cmd):
     sim = ctx.sim
     if len(cmd.args) < 2:
-        raise cmd.error("Illegal compute_modify command")
+        raise cmd.error(_ILLEGAL_MODIFY)
     ident = cmd.args[0]
     comp = sim.computes.get(ident)
     if comp is None and ident not in DEFAULT_COMPUTES:
@@ -155,20 +166,8 @@ def compute_modify(ctx, cmd):
     if comp is not None and type(comp).modify is not Compute.modify:
         comp.modify(cmd, words)  # the style parses its own keywords (and LIGGGHTS' common ones)
         return
-    # Compute::modify_params: the keywords every compute accepts
-    attrs = {"extra": "extra_dof", "dynamic": "dynamic", "thermo": "thermoflag"}
-    i = 0
-    while i < len(words):
-        key = words[i]
-        if key not in attrs or i + 2 > len(words):
-            raise cmd.error("Illegal compute_modify command")
-        value = words[i + 1]
-        if key == "extra":
-            setting = inumeric(cmd, value)
-        elif value in ("yes", "no"):
-            setting = value == "yes"
-        else:
-            raise cmd.error("Illegal compute_modify command")
+    params = COMPUTE_MODIFY.parse(cmd.args, cmd, cmd.error)
+    for key, value in params.sequence:
+        setting = value if key == "extra" else value == "yes"
         if comp is not None:
-            setattr(comp, attrs[key], setting)
-        i += 2
+            setattr(comp, COMPUTE_MODIFY.keywords[COMPUTE_MODIFY.by_name[key]].key, setting)
