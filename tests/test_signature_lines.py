@@ -509,6 +509,21 @@ CASES = [
     ('compute k all ke\\ncompute_modify k dynamic yes thermo no', 'OK'),
     ('compute k all ke\\ncompute_modify k dynamic', 'ERROR: Illegal compute_modify command (in.t:6)'),
     ('compute k all ke\\ncompute_modify k foo 1', 'ERROR: Illegal compute_modify command (in.t:6)'),
+    ('thermo_style', 'ERROR: Illegal thermo_style command (in.t:5)'),
+    ('!thermo_style one', 'ERROR: Thermo_style command before simulation box is defined (in.t:1)'),
+    ('thermo_style one', 'OK'),
+    ('thermo_style multi', 'OK'),
+    ('thermo_style foo', 'ERROR: Illegal thermo style command (in.t:5)'),
+    ('thermo_style custom', 'ERROR: Illegal thermo style custom command (in.t:5)'),
+    ('thermo_style custom step atoms ke', 'OK'),
+    ('thermo_style custom step foo', 'ERROR: Invalid keyword in thermo_style custom command (in.t:5)'),
+    ('thermo_style custom step c_nosuch', 'ERROR: Could not find thermo custom compute ID (in.t:5)'),
+    ('thermo_style custom step c_nosuch foo', 'ERROR: Could not find thermo custom compute ID (in.t:5)'),
+    ('thermo_style custom v_nosuch', 'ERROR: Could not find thermo custom variable name (in.t:5)'),
+    ('compute k all ke\\nthermo_style custom step c_k c_k[1]',
+     'ERROR: Thermo compute does not compute vector (in.t:6)'),
+    ('compute k all ke\\nthermo_style custom step c_k', 'OK'),
+    ('thermo_style one extra', 'OK'),
 ]
 
 

@@ -8,7 +8,7 @@ The thermo period lives on the Thermo object (``sim.thermo.every``) and survives
 from ..deck import numbers
 from ..deck.signature import ID, Arg, Choice, Int, Keyword, Messages, Signature, Value
 from ..errors import DeckError
-from ..io.thermo import THERMO_MODIFY, Thermo, get_thermo
+from ..io.thermo import THERMO_MODIFY, THERMO_STYLE, Thermo, get_thermo
 from ..registry import command, lookup_style
 from ..styles.base import Compute
 from ..styles.dump_base import check_dump_args
@@ -51,7 +51,7 @@ def thermo(ctx, cmd, params):
     th.every_variable = None
 
 
-@command("thermo_style")
+@command("thermo_style", THERMO_STYLE, parses=False)
 def thermo_style(ctx, cmd):
     sim = ctx.sim
     if not cmd.args:

@@ -22,7 +22,7 @@ import time
 import numpy as np
 
 from ..deck.command import Command
-from ..deck.signature import YES_NO, Choice, Keyword, Messages, Signature, Word
+from ..deck.signature import YES_NO, Arg, Choice, Keyword, Messages, Signature, Variants, Word
 from ..errors import SimulationError
 from ..styles.compute_erotate_sphere import rotational_energy
 from ..styles.compute_ke import kinetic_energy
@@ -124,27 +124,35 @@ THERMO_MODIFY = Signature("thermo_modify", messages=Messages(missing=ILLEGAL_MOD
 ))
 
 
+class ThermoKeyword(Word):
+    """A column of thermo_style custom: a thermo keyword (step, atoms, ke, …) or c_ID, f_ID, v_name
+    with their [i] or [i][j].  Each is checked when its column is made (``Thermo._parse``), in
+    the line's order, as LIGGGHTS checks them: a missing compute before a later unknown word."""
+
+    meta = "keyword|c_ID|f_ID|v_name"
+
+
+_PRESET = Arg("ignored", Word(), doc="not read")
+THERMO_STYLE = Variants("thermo_style", at=0, missing="Illegal thermo_style command",
+                        unknown="Illegal thermo style command", table={
+    "one": Signature("thermo_style", args=(Arg("style", Choice("one")),), rest=_PRESET),
+    "multi": Signature("thermo_style", args=(Arg("style", Choice("multi")),), rest=_PRESET),
+    "custom": Signature("thermo_style", args=(Arg("style", Choice("custom")),),
+                        rest=Arg("columns", ThermoKeyword(), missing="Illegal thermo style custom command")),
+})
+
+
 class Thermo:
     def __init__(self, sim, args=("one",), cmd=None):
         args = list(args)
         if cmd is None:
             cmd = Command("thermo_style", tuple(args))
-        if not args:
-            raise cmd.error("Illegal thermo_style command")
+        params = THERMO_STYLE.parse(args, cmd, cmd.error)
         self.sim = sim
         self.cmd = cmd
-        self.style = args[0]
-        self.lineflag = "one"
-        if self.style in ("one", "multi"):
-            words = ONE.split()
-            if self.style == "multi":
-                self.lineflag = "multi"
-        elif self.style == "custom":
-            if len(args) == 1:
-                raise cmd.error("Illegal thermo style custom command")
-            words = list(args[1:])
-        else:
-            raise cmd.error("Illegal thermo style command")
+        self.style = params.variant
+        self.lineflag = "multi" if self.style == "multi" else "one"
+        words = list(params.columns) if self.style == "custom" else ONE.split()
 
         self.every = 0  # thermo N; 0 = first and last step of a run only
         self.every_variable = None  # thermo v_name
