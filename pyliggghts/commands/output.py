@@ -5,8 +5,10 @@ The thermo period lives on the Thermo object (``sim.thermo.every``) and survives
 ``thermo_style``, as LIGGGHTS' Output keeps it apart from the style.
 """
 
-from ..io.cformat import inumeric
-from ..io.thermo import Thermo, get_thermo
+from ..deck import numbers
+from ..deck.signature import ID, Arg, Choice, Int, Keyword, Messages, Signature, Value
+from ..errors import DeckError
+from ..io.thermo import THERMO_MODIFY, THERMO_STYLE, Thermo, get_thermo
 from ..registry import command, lookup_style
 from ..styles.base import Compute
 from ..styles.dump_base import check_dump_args
@@ -15,23 +17,41 @@ from ..styles.dump_base import check_dump_args
 DEFAULT_COMPUTES = ("thermo_temp", "thermo_kin_eng")
 
 
-@command("thermo")
-def thermo(ctx, cmd):
-    if len(cmd.args) != 1:
-        raise cmd.error("Illegal thermo command")
+class ThermoEvery(Value):
+    """thermo's N: steps between two thermo lines (0: the first and last only), or ``v_name``,
+    an equal-style variable that gives the next step."""
+
+    meta = "N|v_name"
+
+    def read(self, word):
+        if word.startswith("v_"):
+            return word[2:]
+        every = numbers.inumeric(word)
+        if every < 0:
+            raise DeckError(_ILLEGAL_THERMO)
+        return every
+
+
+_ILLEGAL_THERMO = "Illegal thermo command"
+THERMO = Signature("thermo", most=1, messages=Messages(too_few=_ILLEGAL_THERMO, too_many=_ILLEGAL_THERMO),
+                   args=(Arg("N", ThermoEvery()),))
+
+
+def _thermo_made(ctx, cmd):
+    get_thermo(ctx.sim, cmd)  # LIGGGHTS' default thermo exists before the word is read
+
+
+@command("thermo", THERMO, counted=_thermo_made)
+def thermo(ctx, cmd, params):
     th = get_thermo(ctx.sim, cmd)
-    word = cmd.args[0]
-    if word.startswith("v_"):
-        th.every_variable = word[2:]
+    if isinstance(params.N, str):
+        th.every_variable = params.N
         return
-    every = inumeric(cmd, word)
-    if every < 0:
-        raise cmd.error("Illegal thermo command")
-    th.every = every
+    th.every = params.N
     th.every_variable = None
 
 
-@command("thermo_style")
+@command("thermo_style", THERMO_STYLE, parses=False)
 def thermo_style(ctx, cmd):
     sim = ctx.sim
     if not cmd.args:
@@ -48,10 +68,9 @@ def thermo_style(ctx, cmd):
     sim.thermo = new
 
 
-@command("thermo_modify")
+@command("thermo_modify", THERMO_MODIFY, parses=False)
 def thermo_modify(ctx, cmd):
-    sim = ctx.sim
-    th = get_thermo(sim, cmd)
+    th = get_thermo(ctx.sim, cmd)
     th.modify(cmd, cmd.args)
 
 
@@ -80,12 +99,15 @@ def dump_modify(ctx, cmd):
     d.modify(cmd, cmd.args[1:])
 
 
-@command("undump")
-def undump(ctx, cmd):
-    if len(cmd.args) != 1:
-        raise cmd.error("Illegal undump command")
+def _one_id(name):
+    text = f"Illegal {name} command"
+    return Signature(name, most=1, messages=Messages(too_few=text, too_many=text), args=(Arg("ID", ID()),))
+
+
+@command("undump", _one_id("undump"))
+def undump(ctx, cmd, params):
     sim = ctx.sim
-    d = find_dump(sim, cmd.args[0])
+    d = find_dump(sim, params.ID)
     if d is None:
         raise cmd.error("Could not find undump ID")
     d.close()
@@ -105,12 +127,10 @@ def compute(ctx, cmd):
     sim.computes[cmd.args[0]] = cls(sim, cmd)
 
 
-@command("uncompute")
-def uncompute(ctx, cmd):
-    if len(cmd.args) != 1:
-        raise cmd.error("Illegal uncompute command")
+@command("uncompute", _one_id("uncompute"))
+def uncompute(ctx, cmd, params):
     sim = ctx.sim
-    comp = sim.computes.pop(cmd.args[0], None)
+    comp = sim.computes.pop(params.ID, None)
     if comp is None:
         raise cmd.error("Could not find compute ID to delete")
     close = getattr(comp, "close", None)
@@ -118,11 +138,23 @@ def uncompute(ctx, cmd):
         close()
 
 
-@command("compute_modify")
+_ILLEGAL_MODIFY = "Illegal compute_modify command"
+_MODIFY_YES_NO = Choice("yes", "no", message=_ILLEGAL_MODIFY)
+# Compute::modify_params: the keywords every compute accepts
+COMPUTE_MODIFY = Signature("compute_modify", messages=Messages(too_few=_ILLEGAL_MODIFY, missing=_ILLEGAL_MODIFY,
+                                                               unknown=_ILLEGAL_MODIFY),
+                           args=(Arg("compute-ID", ID(), attr="id"),), keywords=(
+    Keyword("extra", Int(), attr="extra_dof", doc="degrees of freedom taken off"),
+    Keyword("dynamic", _MODIFY_YES_NO, doc="the atom count is taken again at each evaluation"),
+    Keyword("thermo", _MODIFY_YES_NO, attr="thermoflag", doc="the compute is thermo's"),
+))
+
+
+@command("compute_modify", COMPUTE_MODIFY, parses=False)
 def compute_modify(ctx, cmd):
     sim = ctx.sim
     if len(cmd.args) < 2:
-        raise cmd.error("Illegal compute_modify command")
+        raise cmd.error(_ILLEGAL_MODIFY)
     ident = cmd.args[0]
     comp = sim.computes.get(ident)
     if comp is None and ident not in DEFAULT_COMPUTES:
@@ -134,20 +166,8 @@ def compute_modify(ctx, cmd):
     if comp is not None and type(comp).modify is not Compute.modify:
         comp.modify(cmd, words)  # the style parses its own keywords (and LIGGGHTS' common ones)
         return
-    # Compute::modify_params: the keywords every compute accepts
-    attrs = {"extra": "extra_dof", "dynamic": "dynamic", "thermo": "thermoflag"}
-    i = 0
-    while i < len(words):
-        key = words[i]
-        if key not in attrs or i + 2 > len(words):
-            raise cmd.error("Illegal compute_modify command")
-        value = words[i + 1]
-        if key == "extra":
-            setting = inumeric(cmd, value)
-        elif value in ("yes", "no"):
-            setting = value == "yes"
-        else:
-            raise cmd.error("Illegal compute_modify command")
+    params = COMPUTE_MODIFY.parse(cmd.args, cmd, cmd.error)
+    for key, value in params.sequence:
+        setting = value if key == "extra" else value == "yes"
         if comp is not None:
-            setattr(comp, attrs[key], setting)
-        i += 2
+            setattr(comp, COMPUTE_MODIFY.keywords[COMPUTE_MODIFY.by_name[key]].key, setting)

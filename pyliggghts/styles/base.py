@@ -15,8 +15,6 @@ hook, only the fixes that override it, in the order the fixes were defined (LIGG
 ``scalar()``/``vector(i)`` (i is 1-based) answer ``f_ID`` / ``f_ID[i]`` references.
 """
 
-from ..deck import numbers
-
 HOOKS = (
     "setup_pre_force",
     "setup",
@@ -35,6 +33,7 @@ STEP_HOOKS = HOOKS[2:]
 
 class Fix:
     style_name = None
+    signature = None
     # how many values f_ID[i] can take (0 = none), and whether f_ID alone is a scalar
     size_vector = 0
     has_scalar = False
@@ -48,6 +47,9 @@ class Fix:
         self.group = cmd.args[1]
         self.groupbit = sim.group_bit(self.group, cmd)
         self.args = list(cmd.args[3:])
+        # a style with a signature (deck/signature.py) reads its words through it, into params
+        if self.signature is not None:
+            self.params = self.signature.parse(self.args, cmd, self.style_error)
 
     def overrides(self, hook):
         return getattr(type(self), hook) is not getattr(Fix, hook)
@@ -60,25 +62,12 @@ class Fix:
             return f"fix {self.style_name}"
         return None
 
-    # argument reading with LIGGGHTS' wording (error->fix_error, force->numeric/inumeric)
+    # LIGGGHTS' error->fix_error wording; a signature's messages get it through style_error
     def fix_error(self, text):
         return self.cmd.error(f"Fix {self.style_name} (id {self.id}): {text}")
 
-    def number(self, word):
-        return numbers.numeric(word)
-
-    def integer(self, word):
-        return numbers.inumeric(word)
-
-    def arg_number(self, words, i):
-        if i >= len(words):
-            raise self.fix_error("not enough arguments")
-        return self.number(words[i])
-
-    def arg_integer(self, words, i):
-        if i >= len(words):
-            raise self.fix_error("not enough arguments")
-        return self.integer(words[i])
+    def style_error(self, text):
+        return self.fix_error(text)
 
     # hooks (no-ops unless a style overrides them)
     def init(self):
@@ -127,6 +116,7 @@ class Fix:
 
 class Compute:
     style_name = None
+    signature = None
     size_vector = 0
     has_scalar = False
 
@@ -139,6 +129,13 @@ class Compute:
         self.group = cmd.args[1]
         self.groupbit = sim.group_bit(self.group, cmd)
         self.args = list(cmd.args[3:])
+        # a style with a signature (deck/signature.py) reads its words through it, into params
+        if self.signature is not None:
+            self.params = self.signature.parse(self.args, cmd, self.style_error)
+
+    def style_error(self, text):
+        """A signature's message as LIGGGHTS' compute styles word theirs: the message alone."""
+        return self.cmd.error(text)
 
     def modify(self, cmd, words):
         """compute_modify keywords; unknown ones are a user error."""
