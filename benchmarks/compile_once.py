@@ -28,6 +28,7 @@ DECKS = [
     ("collision", ROOT / "examples" / "collision", "in.collision"),
     ("hooke wall + viscous", ROOT / "tests" / "data" / "mixes" / "hooke_wall", "in.mix"),
     ("two moving meshes", ROOT / "tests" / "data" / "mixes" / "moving_meshes", "in.mix"),
+    ("six mesh walls", ROOT / "tests" / "data" / "mixes" / "six_meshes", "in.mix"),
     ("hydrogel_default", ROOT / "examples" / "hydrogel", "in.hydrogel_default"),
     ("hydrogel_multicontact", ROOT / "examples" / "hydrogel", "in.hydrogel_multicontact"),
 ]
