@@ -11,7 +11,10 @@ from ..errors import DeckError
 from ..io.thermo import THERMO_MODIFY, THERMO_STYLE, Thermo, get_thermo
 from ..registry import command, lookup_style
 from ..styles.base import Compute
-from ..styles.dump_base import check_dump_args
+from ..styles.dump_base import DUMP_HEAD, ILLEGAL_MODIFY, check_dump_args
+from ..styles.dump_custom import DumpCustom
+from ..styles.dump_custom_vtk import DumpCustomVTK
+from ..styles.dump_mesh_vtk import DumpMeshVTK
 
 # computes LIGGGHTS creates by itself (Output's constructor): compute_modify may name them
 DEFAULT_COMPUTES = ("thermo_temp", "thermo_kin_eng")
@@ -74,7 +77,7 @@ def thermo_modify(ctx, cmd):
     th.modify(cmd, cmd.args)
 
 
-@command("dump")
+@command("dump", DUMP_HEAD, parses=False)
 def dump(ctx, cmd):
     sim = ctx.sim
     check_dump_args(sim, cmd)
@@ -89,10 +92,22 @@ def find_dump(sim, ident):
     return None
 
 
-@command("dump_modify")
+def _dump_modify_help():
+    """What ``--help-style dump_modify`` shows: the keywords of every dump style (each dump reads
+    the line through its own style's, ``Dump.modify_signature``)."""
+    table = {}
+    for cls in (DumpCustom, DumpCustomVTK, DumpMeshVTK):
+        for k in cls.modify_keywords(None):
+            table[k.name] = k  # a style's own form (custom's format) over the shared one
+    return Signature("dump_modify", args=(Arg("dump-ID", ID(), attr="id"),), keywords=tuple(table.values()),
+                     syntax="dump_modify dump-ID keyword values ... (label: custom, custom/vtk; binary, "
+                            "compressor: the VTK styles; region, element, thresh: custom, custom/vtk)")
+
+
+@command("dump_modify", _dump_modify_help(), parses=False)
 def dump_modify(ctx, cmd):
     if not cmd.args:
-        raise cmd.error("Illegal dump_modify command")
+        raise cmd.error(ILLEGAL_MODIFY)
     d = find_dump(ctx.sim, cmd.args[0])
     if d is None:
         raise cmd.error("Cound not find dump_modify ID")  # sic, LIGGGHTS' wording

@@ -291,8 +291,11 @@ class Signature:
     """
 
     def __init__(self, name, args=(), keywords=(), order="any", messages=Messages(), syntax=None, refused=(),
-                 rest=None, most=None, sequential=False, stop_short=False, series=None):
+                 rest=None, most=None, sequential=False, stop_short=False, series=None, loose=None):
         self.name = name
+        # loose: an Arg that every word which is none of the keywords is read as, wherever it
+        # comes among them (dump mesh/vtk's mesh IDs and properties around 'output')
+        self.loose = loose
         # series: an Arg read again and again after the positional ones, while its type accepts
         # the word (fix ave/time's values c_ID, f_ID[2], v_name before its keywords)
         self.series = series
@@ -352,6 +355,8 @@ class Signature:
             return out, len(words)
         for k in self.keywords:
             setattr(out, k.key, k.initial())
+        if self.loose is not None:
+            setattr(out, self.loose.key, [])
         i, last = len(self.args), -1
         if self.series is not None:
             start = i
@@ -365,6 +370,10 @@ class Signature:
             if index is None and word in self.refused:
                 raise self.unknown(word, error, f"{word} is a LIGGGHTS keyword of {self.name} that pyliggghts "
                                                 "does not support yet")
+            if index is None and self.loose is not None:
+                getattr(out, self.loose.key).append(self._value(self.loose.name, self.loose.type, word, error))
+                i += 1
+                continue
             if index is None or (self.order == "fixed" and index <= last):
                 if partial:
                     break
@@ -434,6 +443,8 @@ class Signature:
         parts = head + [_literal(a) for a in self.args] + ([f"{self.rest.name} ..."] if self.rest else [])
         if self.series:
             parts.append(f"{self.series.name}1 {self.series.name}2 ...")
+        if self.loose:
+            parts.append(f"{self.loose.name} ...")
         for k in self.keywords:
             parts.append("[" + " ".join((k.name,) + k.metas()) + "]")
         return " ".join(parts)
@@ -442,7 +453,7 @@ class Signature:
         lines = [self.usage(), ""]
         if self.args:
             lines.append("arguments:")
-        for a in self.args + tuple(x for x in (self.rest, self.series) if x):
+        for a in self.args + tuple(x for x in (self.rest, self.series, self.loose) if x):
             lines += _entry(a.name, a.type.describe(), a.doc)
         if self.keywords:
             lines.append("keywords (" + ("in this order" if self.order == "fixed" else "in any order") + "):")

@@ -24,7 +24,24 @@ import os
 
 import numpy as np
 
-from ..io.cformat import check_format, inumeric, numeric
+from ..deck import numbers
+from ..deck.signature import (
+    ID,
+    Arg,
+    Choice,
+    File,
+    Float,
+    GroupID,
+    Int,
+    Keyword,
+    Messages,
+    Signature,
+    StyleName,
+    Value,
+    Word,
+)
+from ..errors import DeckError
+from ..io.cformat import check_format
 
 IMGMAX = 512  # LIGGGHTS' image flag offset (32-bit image ints)
 
@@ -40,17 +57,29 @@ THRESH_OPS = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": opera
               "==": operator.eq, "!=": operator.ne}
 
 
+ILLEGAL_MODIFY = "Illegal dump_modify command"
+
+# the words after a dump's style name that every style starts with
+N_FILE = (Arg("N", Int(gt=0, message="Invalid dump frequency"), attr="every", doc="steps between two snapshots"),
+          Arg("file", File(), attr="filename", doc="'*': the step, '%': the processor"))
+# Output::add_dump: the five words every dump line starts with, then the style's own
+DUMP_HEAD = Signature("dump", messages=Messages(too_few="Illegal dump command"), args=(
+    Arg("ID", ID(), attr="id"), Arg("group-ID", GroupID(), attr="group"), Arg("style", StyleName()))
+    + N_FILE, rest=Arg("args", Word()))
+
+
 def check_dump_args(sim, cmd):
-    """Output::add_dump's checks, in its order (before the style is even looked up)."""
-    args = cmd.args
-    if len(args) < 5:
-        raise cmd.error("Illegal dump command")
-    if any(d.id == args[0] for d in sim.dumps):
-        raise cmd.error("Reuse of dump ID")
-    if args[1] not in sim.groups:
-        raise cmd.error("Could not find dump group ID")
-    if inumeric(cmd, args[3]) <= 0:
-        raise cmd.error("Invalid dump frequency")
+    """Output::add_dump's checks, in its order (before the style is even looked up): the count,
+    the ID, the group, then N.  Returns the line's Params (``id``, ``group``, ``style``, ``every``,
+    ``filename``, ``args``)."""
+
+    def names():
+        if any(d.id == cmd.args[0] for d in sim.dumps):
+            raise cmd.error("Reuse of dump ID")
+        if cmd.args[1] not in sim.groups:
+            raise cmd.error("Could not find dump group ID")
+
+    return DUMP_HEAD.parse(cmd.args, cmd, cmd.error, counted=names)
 
 
 def boundary_string(sim):
@@ -86,19 +115,20 @@ class Dump:
     buffer_allow = False  # dump_modify buffer yes
     percent_allowed = True  # '%' in the file name (the VTK styles refuse it)
 
+    signature = None  # the words after the style's name (read by the style: ``read_words``)
+
     def __init__(self, sim, cmd):
-        check_dump_args(sim, cmd)
-        args = cmd.args
+        head = check_dump_args(sim, cmd)
         self.sim = sim
         self.cmd = cmd
-        self.id = args[0]
-        self.group = args[1]
-        self.groupbit = sim.groups[args[1]]
-        self.style = args[2]
-        self.every = inumeric(cmd, args[3])
+        self.id = head.id
+        self.group = head.group
+        self.groupbit = sim.groups[head.group]
+        self.style = head.style
+        self.every = head.every
         self.every_variable = None
-        self.filename = args[4]
-        self.fields = list(args[5:])
+        self.filename = head.filename
+        self.fields = list(head.args)
 
         # LIGGGHTS creates the folders of the dump file name right away
         folder = os.path.dirname(self.filename)
@@ -124,6 +154,14 @@ class Dump:
         self.multifile = "*" in self.filename
         self.binary = self.filename.endswith(".bin") and len(self.filename) > 4
         self.compressed = self.filename.endswith(".gz") and len(self.filename) > 3
+
+    def read_words(self):
+        """The words after the style's name, through the style's signature; each style reads
+        them where LIGGGHTS' constructor does (after the file name's checks)."""
+        return self.signature.parse(self.cmd.args[3:], self.cmd, self.style_error)
+
+    def style_error(self, text):
+        return self.cmd.error(text)
 
     def allowed_suffixes(self):
         return []
@@ -191,106 +229,107 @@ class Dump:
                 self.fp = None
 
     # ---- dump_modify -------------------------------------------------------------------------
+    @staticmethod
+    def modify_keywords(dump):
+        """Dump::modify_params' keywords, then SortBuffer's ``sort``; ``dump`` is the dump the
+        line modifies (None for the help): a keyword whose values depend on it asks it then."""
+
+        def per_file(key):
+            def values(params, tail):
+                if tail and not dump.multiproc:
+                    return f"Cannot use dump_modify {key} without % in dump file name"
+                return (Int(gt=0, message=ILLEGAL_MODIFY),)
+            return Keyword(key, values, meta=("N",), doc="one process writes one file whatever N")
+
+        return (
+            Keyword("append", MODIFY_YES_NO, default="no", doc="append to the file instead of writing it anew"),
+            Keyword("buffer", MODIFY_YES_NO, doc="yes only for the styles that allow it"),
+            Keyword("every", DumpEvery(), doc="steps between snapshots, or an equal-style variable"),
+            Keyword("first", MODIFY_YES_NO, default="no", doc="a snapshot at the first step of the run"),
+            per_file("fileper"),
+            per_file("nfile"),
+            Keyword("flush", MODIFY_YES_NO, default="yes", doc="flush the file after each snapshot"),
+            Keyword("format", Word(), meta=("format|none",), doc="a C format for the whole line"),
+            Keyword("pad", Int(ge=0, message=ILLEGAL_MODIFY), default=0,
+                    doc="digits the step of a '*' file name is padded to"),
+            Keyword("sort", SortKey(), default="off", missing="Illegal sort buffer command",
+                    doc="the order of the atoms: off, id, or column N (-N: descending)"),
+        )
+
+    _modify_signature = None
+
+    @classmethod
+    def modify_signature(cls, dump=None):
+        """The signature of ``dump_modify ID ...`` for this style (the keywords' order: the
+        style's override the shared ones of the same name)."""
+        table = {k.name: k for k in cls.modify_keywords(dump)}
+        return Signature(f"dump_modify ({cls.style_name or 'any style'})", keywords=tuple(table.values()),
+                         messages=Messages(missing=ILLEGAL_MODIFY, unknown=ILLEGAL_MODIFY))
+
     def modify(self, cmd, words):
-        """Dump::modify_params: shared keywords first, then the style's, then ``sort``."""
-        words = list(words)
-        n = len(words)
-        if n == 0:
-            raise cmd.error("Illegal dump_modify command")
+        """Dump::modify_params: the keywords of ``modify_signature``, applied in the line's order."""
+        if self._modify_signature is None:
+            self._modify_signature = self.modify_signature(self)
+        params = self._modify_signature.parse(words, cmd, cmd.error)
+        if not params.given:
+            raise cmd.error(ILLEGAL_MODIFY)
+        for key, value in params.sequence:
+            self.modify_apply(cmd, key, value)
 
-        def yes_no(i):
-            if i + 2 > n or words[i + 1] not in ("yes", "no"):
-                raise cmd.error("Illegal dump_modify command")
-            return words[i + 1] == "yes"
+    def modify_apply(self, cmd, key, value):
+        """One keyword of dump_modify; a style applies its own and hands the others here."""
+        if key in ("append", "first", "flush"):
+            setattr(self, "flush_flag" if key == "flush" else key, value == "yes")
+        elif key == "buffer":
+            self.buffer = value == "yes"
+            if self.buffer and not self.buffer_allow:
+                raise cmd.error("Dump_modify buffer yes not allowed for this style")
+        elif key == "every":
+            self.every, self.every_variable = (0, value) if isinstance(value, str) else (value, None)
+        elif key == "format":
+            self.modify_format(cmd, value)
+        elif key == "pad":
+            self.padflag = value
+        elif key == "sort":
+            self.sort_key = None if value == "off" else value
+        # fileper, nfile: one process writes one file whatever the grouping
 
-        i = 0
-        while i < n:
-            key = words[i]
-            if key == "append":
-                self.append = yes_no(i)
-                i += 2
-            elif key == "buffer":
-                self.buffer = yes_no(i)
-                if self.buffer and not self.buffer_allow:
-                    raise cmd.error("Dump_modify buffer yes not allowed for this style")
-                i += 2
-            elif key == "every":
-                if i + 2 > n:
-                    raise cmd.error("Illegal dump_modify command")
-                if words[i + 1].startswith("v_"):
-                    self.every_variable = words[i + 1][2:]
-                    self.every = 0
-                else:
-                    every = inumeric(cmd, words[i + 1])
-                    if every <= 0:
-                        raise cmd.error("Illegal dump_modify command")
-                    self.every = every
-                    self.every_variable = None
-                i += 2
-            elif key == "first":
-                self.first = yes_no(i)
-                i += 2
-            elif key in ("fileper", "nfile"):
-                if i + 2 > n:
-                    raise cmd.error("Illegal dump_modify command")
-                if not self.multiproc:
-                    raise cmd.error(f"Cannot use dump_modify {key} without % in dump file name")
-                if inumeric(cmd, words[i + 1]) <= 0:
-                    raise cmd.error("Illegal dump_modify command")
-                i += 2  # one process writes one file whatever the grouping
-            elif key == "flush":
-                self.flush_flag = yes_no(i)
-                i += 2
-            elif key == "format":
-                i += self.modify_format(cmd, words, i)
-            elif key == "pad":
-                if i + 2 > n:
-                    raise cmd.error("Illegal dump_modify command")
-                pad = inumeric(cmd, words[i + 1])
-                if pad < 0:
-                    raise cmd.error("Illegal dump_modify command")
-                self.padflag = pad
-                i += 2
-            else:
-                used = self.modify_param(cmd, words, i)
-                if used == 0:
-                    used = self.modify_sort(cmd, words, i)
-                if used == 0:
-                    raise cmd.error("Illegal dump_modify command")
-                i += used
-
-    def modify_format(self, cmd, words, i):
+    def modify_format(self, cmd, value):
         """LIGGGHTS 3.8 takes one string, the format of a whole line (``none`` resets it)."""
-        if i + 2 > len(words):
-            raise cmd.error("Illegal dump_modify command")
-        if words[i + 1] != "none":
-            check_format(words[i + 1], "dump_modify format")
-        self.format_user = None if words[i + 1] == "none" else words[i + 1]
-        return 2
+        if value != "none":
+            check_format(value, "dump_modify format")
+        self.format_user = None if value == "none" else value
 
-    def modify_param(self, cmd, words, i):
-        """Style-specific dump_modify keywords: return how many words were used (0 = unknown)."""
-        return 0
 
-    def modify_sort(self, cmd, words, i):
-        """SortBuffer::modify_param: ``sort off|id|N|-N``."""
-        used = 0
-        while i < len(words) and words[i] == "sort":
-            if i + 2 > len(words):
-                raise cmd.error("Illegal sort buffer command")
-            value = words[i + 1]
-            if value == "off":
-                self.sort_key = None
-            elif value == "id":
-                self.sort_key = "id"
-            else:
-                col = inumeric(cmd, value)
-                if col == 0:
-                    raise cmd.error("Illegal dump_modify command")
-                self.sort_key = col
-            i += 2
-            used += 2
-        return used
+MODIFY_YES_NO = Choice("yes", "no", message=ILLEGAL_MODIFY)
+
+
+class DumpEvery(Value):
+    """dump_modify every: N > 0, or ``v_name``, an equal-style variable that gives the next step."""
+
+    meta = "N|v_name"
+
+    def read(self, word):
+        if word.startswith("v_"):
+            return word[2:]
+        every = numbers.inumeric(word)
+        if every <= 0:
+            raise DeckError(ILLEGAL_MODIFY)
+        return every
+
+
+class SortKey(Value):
+    """SortBuffer's ``sort off|id|N|-N``: off, id, or a signed 1-based column number."""
+
+    meta = "off|id|N"
+
+    def read(self, word):
+        if word in ("off", "id"):
+            return word
+        col = numbers.inumeric(word)
+        if col == 0:
+            raise DeckError(ILLEGAL_MODIFY)
+        return col
 
 
 class AtomDump(Dump):
@@ -456,43 +495,49 @@ class AtomDump(Dump):
         return getter()
 
     # ---- dump_modify keywords of the per-atom styles -------------------------------------------
-    def modify_param(self, cmd, words, i):
-        key = words[i]
-        n = len(words) - i
+    @staticmethod
+    def modify_keywords(dump):
+        def element(params, tail):  # one name per atom type
+            return tuple(Word().when_missing(dump.element_mismatch) for _ in range(dump.ntypes()))
+
+        def thresh(params, tail):  # 'none', or an attribute, an operator and a value
+            return (Word(),) if tail[:1] == ("none",) else (Word(), Word(), Float())
+
+        return Dump.modify_keywords(dump) + (
+            Keyword("region", Word(), meta=("region-ID|none",), doc="only the atoms in the region"),
+            Keyword("element", element, meta=("name1", "name2", "..."), doc="one name per atom type"),
+            Keyword("thresh", thresh, repeat="list", meta=("attribute", "operator", "value|none"),
+                    doc="only the atoms whose attribute compares so with the value"),
+        )
+
+    def modify_apply(self, cmd, key, value):
         if key == "region":
-            if n < 2:
-                raise cmd.error("Illegal dump_modify command")
-            if words[i + 1] == "none":
+            if value == "none":
                 self.region = None
-            else:
-                region = getattr(self.sim, "regions", {}).get(words[i + 1])
-                if region is None:
-                    raise cmd.error("Dump_modify region ID does not exist")
-                self.region = region
-            return 2
-        if key == "element":
-            ntypes = self.ntypes()
-            if n < ntypes + 1:
-                raise cmd.error(self.element_mismatch)
-            self.typenames = list(words[i + 1:i + 1 + ntypes])
-            return ntypes + 1
-        if key == "thresh":
-            if n < 2:
-                raise cmd.error("Illegal dump_modify command")
-            if words[i + 1] == "none":
-                self.thresholds = []
-                return 2
-            if n < 4:
-                raise cmd.error("Illegal dump_modify command")
-            found = self.atom_getter(words[i + 1], cmd, "dump modify")
-            if found is None or found[0] == "string":
-                raise cmd.error("Invalid dump_modify threshhold operator")
-            op = THRESH_OPS.get(words[i + 2])
-            if op is None:
-                raise cmd.error("Invalid dump_modify threshhold operator")
-            self.thresholds.append((found[1], op, numeric(cmd, words[i + 3])))
-            return 4
-        return 0
+                return
+            region = getattr(self.sim, "regions", {}).get(value)
+            if region is None:
+                raise cmd.error("Dump_modify region ID does not exist")
+            self.region = region
+        elif key == "element":
+            self.typenames = list(value)
+        elif key == "thresh":
+            self.modify_thresh(cmd, value)
+        else:
+            super().modify_apply(cmd, key, value)
+
+    def modify_thresh(self, cmd, value):
+        if value == ("none",):
+            self.thresholds = []
+            return
+        attribute, operator_word, number = value
+        found = self.atom_getter(attribute, cmd, "dump modify")
+        if found is None or found[0] == "string":
+            raise cmd.error("Invalid dump_modify threshhold operator")
+        op = THRESH_OPS.get(operator_word)
+        if op is None:
+            raise cmd.error("Invalid dump_modify threshhold operator")
+        self.thresholds.append((found[1], op, number))
 
     element_mismatch = "Dump modify element names do not match atom types"
 
@@ -538,23 +583,29 @@ class VtkDump:
         if suffix != ".vtk":
             raise cmd.error(f"dump {self.style}: pyliggghts writes legacy .vtk files only, not {suffix}")
 
-    def modify_vtk(self, cmd, words, i):
-        """DumpVTK::modify_param: ``binary yes|no``, ``compressor zlib|lz4|none``."""
-        key = words[i]
+    @staticmethod
+    def vtk_keywords():
+        """DumpVTK::modify_param's keywords."""
+        return (
+            Keyword("binary", Choice("yes", "no", message="Illegal dump_modify command [binary]"), default="no",
+                    missing="Illegal dump_modify command [binary]", doc="binary VTK files"),
+            Keyword("compressor", Choice("zlib", "lz4", "none", message="Illegal dump_modify command [compressor]"),
+                    default="none", missing="Illegal dump_modify command [compressor]",
+                    doc="turns binary on; legacy .vtk files are not compressed"),
+        )
+
+    def modify_vtk(self, cmd, key, value):
+        """Apply ``binary`` or ``compressor``; False for another keyword."""
         if key == "binary":
-            if len(words) - i < 2 or words[i + 1] not in ("yes", "no"):
-                raise cmd.error("Illegal dump_modify command [binary]")
-            self.vtk_binary = words[i + 1] == "yes"
-            return 2
-        if key == "compressor":
-            if len(words) - i < 2 or words[i + 1] not in ("zlib", "lz4", "none"):
-                raise cmd.error("Illegal dump_modify command [compressor]")
-            self.vtk_compressor = None if words[i + 1] == "none" else words[i + 1]
+            self.vtk_binary = value == "yes"
+        elif key == "compressor":
+            self.vtk_compressor = None if value == "none" else value
             if self.vtk_compressor and not self.vtk_binary:
                 self.sim.warning("Vtk dump will switch to binary writing as compressor is used")
                 self.vtk_binary = True
-            return 2
-        return 0
+        else:
+            return False
+        return True
 
     def write_file(self, name, data):
         if self.vtk_compressor:

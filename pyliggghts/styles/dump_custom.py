@@ -13,11 +13,12 @@ A file name ending in ``.bin`` gives LIGGGHTS' binary layout, ``.gz`` a gzipped 
 
 import numpy as np
 
+from ..deck.signature import Arg, Keyword, Signature, Word
 from ..errors import DeckError
 from ..io.cformat import check_format, conversions, format_rows, inumeric, to_python, typed_column
 from ..io.cformat_compiled import is_default, write_rows
 from ..registry import style
-from .dump_base import AtomDump, boundary_string, box_bounds
+from .dump_base import N_FILE, AtomDump, boundary_string, box_bounds
 
 DEFAULT_FORMAT = {"int": "%d", "double": "%g", "string": "%s"}
 BOUNDARY_CODE = {"p": 0, "f": 1, "s": 2, "m": 3}
@@ -32,14 +33,43 @@ def one_conversion_each(formats):
             raise DeckError(f"Dump_modify format '{fmt}' must hold exactly one conversion (one per column)")
 
 
+class Attribute(Word):
+    """A per-atom value of a dump (id, type, x, vx, radius, …, c_ID, c_ID[i], f_ID, v_name); each
+    is checked when its column is made (``AtomDump.atom_getter``), in the line's order."""
+
+    meta = "attribute"
+
+
+FORMAT_FORMS = ("line", "float", "int")
+
+
+def label_keyword():
+    return Keyword("label", Word(), missing="Illegal dump_modify command [label]",
+                   doc="the line after ITEM: LABEL (custom), or the VTK title (custom/vtk)")
+
+
 @style("dump", "custom")
 class DumpCustom(AtomDump):
     buffer_allow = True
+    signature = Signature("dump custom", args=N_FILE, rest=Arg(
+        "attribute", Attribute(), attr="fields", missing="No dump custom arguments specified"))
+
+    @staticmethod
+    def modify_keywords(dump):
+        def format_values(params, tail):  # 'format F', or LAMMPS' 'format line|float|int|N F'
+            if tail[:1] and (tail[0] in FORMAT_FORMS or (tail[0].isdigit() and len(tail) >= 2)):
+                return (Word(), Word())
+            return (Word(),)
+
+        return AtomDump.modify_keywords(dump) + (
+            Keyword("format", format_values, meta=("[line|float|int|N]", "format|none"),
+                    doc="a C format for the whole line (LIGGGHTS 3.8), or LAMMPS' forms"),
+            label_keyword(),
+        )
 
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        if not self.fields:
-            raise cmd.error("No dump custom arguments specified")
+        self.fields = self.read_words().fields
         self.columns = []  # (kind, getter)
         for name in self.fields:
             found = self.atom_getter(name, cmd)
@@ -53,37 +83,32 @@ class DumpCustom(AtomDump):
         self.vformat = None
 
     # ---- formats -------------------------------------------------------------------------------
-    def modify_format(self, cmd, words, i):
-        n = len(words) - i
-        if n < 2:
-            raise cmd.error("Illegal dump_modify command")
-        what = words[i + 1]
-        if what == "none":
-            self.format_user = None
-            self.format_float = self.format_int = None
-            self.format_column = {}
-            return 2
-        if what in ("line", "float", "int") or (what.isdigit() and n >= 3):
-            if n < 3:
+    def modify_format(self, cmd, value):
+        what = value[0]
+        if len(value) == 1:
+            if what == "none":
+                self.format_user = None
+                self.format_float = self.format_int = None
+                self.format_column = {}
+                return
+            check_format(what, "dump_modify format")
+            one_conversion_each(what)
+            self.format_user = what
+            return
+        fmt = value[1]
+        check_format(fmt, "dump_modify format")
+        one_conversion_each(fmt if what == "line" else [fmt])
+        if what == "line":
+            self.format_user = fmt
+        elif what == "float":
+            self.format_float = fmt
+        elif what == "int":
+            self.format_int = fmt
+        else:
+            col = inumeric(cmd, what)
+            if col < 1 or col > len(self.fields):
                 raise cmd.error("Illegal dump_modify command")
-            check_format(words[i + 2], "dump_modify format")
-            one_conversion_each(words[i + 2] if what == "line" else [words[i + 2]])
-            if what == "line":
-                self.format_user = words[i + 2]
-            elif what == "float":
-                self.format_float = words[i + 2]
-            elif what == "int":
-                self.format_int = words[i + 2]
-            else:
-                col = inumeric(cmd, what)
-                if col < 1 or col > len(self.fields):
-                    raise cmd.error("Illegal dump_modify command")
-                self.format_column[col - 1] = words[i + 2]
-            return 3
-        check_format(what, "dump_modify format")
-        one_conversion_each(what)
-        self.format_user = what
-        return 2
+            self.format_column[col - 1] = fmt
 
     def init_style(self):
         """DumpCustom::init_style: split the line format into one format per column."""
@@ -107,13 +132,11 @@ class DumpCustom(AtomDump):
         super().modify(cmd, words)
         self.vformat = None  # formats are split again before the next snapshot (init_style)
 
-    def modify_param(self, cmd, words, i):
-        if words[i] == "label":
-            if len(words) - i < 2:
-                raise cmd.error("Illegal dump_modify command [label]")
-            self.label = words[i + 1]
-            return 2
-        return super().modify_param(cmd, words, i)
+    def modify_apply(self, cmd, key, value):
+        if key == "label":
+            self.label = value
+        else:
+            super().modify_apply(cmd, key, value)
 
     # ---- writing -------------------------------------------------------------------------------
     def write_snapshot(self, fp):

@@ -18,9 +18,11 @@ form one 3-component array named by the part before the first 'x' (``i``, ``v``,
 
 import numpy as np
 
+from ..deck.signature import Arg, Signature
 from ..io import vtk_legacy
 from ..registry import style
-from .dump_base import AtomDump, VtkDump, bounding_box_name, box_bounds
+from .dump_base import N_FILE, AtomDump, VtkDump, bounding_box_name, box_bounds
+from .dump_custom import Attribute, label_keyword
 
 # LIGGGHTS' attribute enum order for the keywords pyliggghts can dump (x y z are the points)
 ENUM_ORDER = [
@@ -38,11 +40,17 @@ class DumpCustomVTK(VtkDump, AtomDump):
     wording = "dump particle"
     allowed = ("vtk", "vtu", "pvtu", "vtp", "pvtp")
     element_mismatch = "Dump modify: number of element names do not match atom types"
+    signature = Signature("dump custom/vtk", args=N_FILE, rest=Arg(
+        "attribute", Attribute(), attr="fields", missing="No dump custom/vtk arguments specified",
+        doc="x y z are the points; a first word particle_properties is skipped"))
+
+    @staticmethod
+    def modify_keywords(dump):
+        return AtomDump.modify_keywords(dump) + (label_keyword(),) + VtkDump.vtk_keywords()
 
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
-        if not self.fields:
-            raise cmd.error("No dump custom/vtk arguments specified")
+        self.fields = self.read_words().fields
         self.vtk_init(cmd)
         self.label = None
         words = self.fields[1:] if self.fields[0] == "particle_properties" else self.fields
@@ -97,16 +105,11 @@ class DumpCustomVTK(VtkDump, AtomDump):
             arrays.append((name, "double", [found[pos][1]]))
         return arrays
 
-    def modify_param(self, cmd, words, i):
-        if words[i] == "label":
-            if len(words) - i < 2:
-                raise cmd.error("Illegal dump_modify command [label]")
-            self.label = words[i + 1]
-            return 2
-        used = self.modify_vtk(cmd, words, i)
-        if used:
-            return used
-        return super().modify_param(cmd, words, i)
+    def modify_apply(self, cmd, key, value):
+        if key == "label":
+            self.label = value
+        elif not self.modify_vtk(cmd, key, value):
+            super().modify_apply(cmd, key, value)
 
     def sort_column(self, col):
         """``sort N`` counts LIGGGHTS' packed columns: x, y, z, then the arrays' components."""

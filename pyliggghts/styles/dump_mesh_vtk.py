@@ -25,9 +25,10 @@ the mesh's ``has_velocity`` (or ``moving``: once a mesh has moved, LIGGGHTS keep
 
 import numpy as np
 
+from ..deck.signature import Arg, Choice, Keyword, Signature, Word
 from ..io import vtk_legacy
 from ..registry import style
-from .dump_base import Dump, VtkDump
+from .dump_base import N_FILE, Dump, VtkDump
 
 PROPERTIES = ("stress", "stresscomponents", "id", "vel", "wear", "temp", "owner", "area", "aedges",
               "acorners", "index", "nneighs", "liquid", "distaa")
@@ -57,28 +58,27 @@ class Block:
 class DumpMeshVTK(VtkDump, Dump):
     allowed = ("vtk", "vtp", "pvtp")
 
+    # DumpMeshVTK's constructor: 'output' anywhere; any other word is a mesh (a fix mesh/surface)
+    # or a property
+    signature = Signature("dump mesh/vtk", args=N_FILE, loose=Arg(
+        "mesh-ID|property", Word(), attr="items",
+        doc=f"a mesh (default: all of them) or one of {' '.join(PROPERTIES)}"),
+        keywords=(Keyword("output", Choice("face", "interpolate", "original",
+                                           message="Dump mesh/vtk: wrong argument for 'output'"),
+                          default="face", missing="Dump mesh/vtk: not enough arguments for 'interpolate'",
+                          doc="face: point data as cell data; interpolate: cell data as point data"),))
+
+    @staticmethod
+    def modify_keywords(dump):
+        return Dump.modify_keywords(dump) + VtkDump.vtk_keywords()
+
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
         self.vtk_init(cmd)
-        self.mode = "face"
-        self.mesh_ids = []
-        self.properties = []
-        i = 0
-        words = self.fields
-        while i < len(words):
-            if words[i] == "output":
-                if i + 2 > len(words):
-                    raise cmd.error("Dump mesh/vtk: not enough arguments for 'interpolate'")
-                if words[i + 1] not in ("face", "interpolate", "original"):
-                    raise cmd.error("Dump mesh/vtk: wrong argument for 'output'")
-                self.mode = words[i + 1]
-                i += 2
-            elif words[i] in sim.meshes:
-                self.mesh_ids.append(words[i])
-                i += 1
-            else:
-                self.properties.append(words[i])
-                i += 1
+        params = self.read_words()
+        self.mode = params.output
+        self.mesh_ids = [w for w in params.items if w in sim.meshes]
+        self.properties = [w for w in params.items if w not in sim.meshes]
         if not self.properties:
             raise cmd.error("Dump mesh/vtk: No dump quantity selected")
         self.all_meshes = not self.mesh_ids
@@ -90,8 +90,9 @@ class DumpMeshVTK(VtkDump, Dump):
         self.containers = [p for p in self.properties if p not in PROPERTIES]
         self.moved = set()  # meshes seen moving: LIGGGHTS' "v" property, once added, stays
 
-    def modify_param(self, cmd, words, i):
-        return self.modify_vtk(cmd, words, i)
+    def modify_apply(self, cmd, key, value):
+        if not self.modify_vtk(cmd, key, value):
+            super().modify_apply(cmd, key, value)
 
     def init_style(self):
         for _, mesh in self.meshes():
