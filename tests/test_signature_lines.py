@@ -524,6 +524,47 @@ CASES = [
      'ERROR: Thermo compute does not compute vector (in.t:6)'),
     ('compute k all ke\\nthermo_style custom step c_k', 'OK'),
     ('thermo_style one extra', 'OK'),
+    ('dump d all custom 10', 'ERROR: Illegal dump command (in.t:5)'),
+    ('dump d nogroup custom 10 f.txt id', 'ERROR: Could not find dump group ID (in.t:5)'),
+    ('dump d all custom 0 f.txt id', 'ERROR: Invalid dump frequency (in.t:5)'),
+    ('dump d all custom x f.txt id', 'ERROR: Expected integer parameter in input script or data file (in.t:5)'),
+    ('dump d all nosuch 1 f.txt id', 'ERROR: Invalid dump style: nosuch (in.t:5)'),
+    ('dump d all custom 1 f.txt id\\ndump d all custom 1 g.txt id', 'ERROR: Reuse of dump ID (in.t:6)'),
+    ('dump d all custom 1 f.txt', 'ERROR: No dump custom arguments specified (in.t:5)'),
+    ('dump d all custom 1 f.txt id foo', 'ERROR: Invalid attribute in dump custom command (in.t:5)'),
+    ('dump d all custom/vtk 1 f.vtk', 'ERROR: No dump custom/vtk arguments specified (in.t:5)'),
+    ('dump d all custom/vtk 1 f.vtk id x y z', 'OK'),
+    ('M dump d all mesh/vtk 1 m.vtk m stress output', "ERROR: Dump mesh/vtk: not enough arguments for 'interpolate' (in.t:6)"),
+    ('M dump d all mesh/vtk 1 m.vtk output edge stress', "ERROR: Dump mesh/vtk: wrong argument for 'output' (in.t:6)"),
+    ('M dump d all mesh/vtk 1 m.vtk m', 'ERROR: Dump mesh/vtk: No dump quantity selected (in.t:6)'),
+    ('M dump d all mesh/vtk 1 m.vtk stress output interpolate m id', 'OK'),
+    ('dump_modify', 'ERROR: Illegal dump_modify command (in.t:5)'),
+    ('dump_modify d first yes', 'ERROR: Cound not find dump_modify ID (in.t:5)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d', 'ERROR: Illegal dump_modify command (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d first maybe', 'ERROR: Illegal dump_modify command (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d every 0', 'ERROR: Illegal dump_modify command (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d pad -1', 'ERROR: Illegal dump_modify command (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d nfile 0',
+     'ERROR: Cannot use dump_modify nfile without % in dump file name (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d sort', 'ERROR: Illegal sort buffer command (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d sort 0', 'ERROR: Illegal dump_modify command (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d label', 'ERROR: Illegal dump_modify command [label] (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d element C',
+     'ERROR: Dump modify element names do not match atom types (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d thresh x <', 'ERROR: Illegal dump_modify command (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d thresh x =< 1',
+     'ERROR: Invalid dump_modify threshhold operator (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d binary yes', 'ERROR: Illegal dump_modify command (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d format line', 'ERROR: Illegal dump_modify command (in.t:6)'),
+    ('dump d all custom 1 f.txt id x\\ndump_modify d first yes every v_a sort id thresh none element C Fe '
+     'format line "%d %g" label L region none pad 3 flush no append no', 'OK'),
+    ('dump d all custom/vtk 1 f.vtk id\\ndump_modify d binary maybe',
+     'ERROR: Illegal dump_modify command [binary] (in.t:6)'),
+    ('dump d all custom/vtk 1 f.vtk id\\ndump_modify d compressor zlib label T', 'OK'),
+    ('dump d all custom/vtk 1 f.vtk id\\ndump_modify d buffer yes',
+     'ERROR: Dump_modify buffer yes not allowed for this style (in.t:6)'),
+    ('M dump d all mesh/vtk 1 m.vtk stress\\ndump_modify d binary yes', 'OK'),
+    ('M dump d all mesh/vtk 1 m.vtk stress\\ndump_modify d label L', 'ERROR: Illegal dump_modify command (in.t:7)'),
 ]
 
 
@@ -545,5 +586,6 @@ def outcome(line, folder):
 
 
 @pytest.mark.parametrize("line, expected", CASES)
-def test_line(line, expected, tmp_path):
+def test_line(line, expected, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # the files a line writes (a dump's)
     assert outcome(line, tmp_path) == expected
