@@ -10,7 +10,7 @@ from ..deck.signature import ID, Arg, Choice, Int, Keyword, Messages, Signature,
 from ..errors import DeckError
 from ..io.thermo import THERMO_MODIFY, THERMO_STYLE, Thermo, get_thermo
 from ..registry import command, lookup_style
-from ..styles.base import Compute
+from ..styles.base import COMPUTE_HEAD, Compute
 from ..styles.dump_base import DUMP_HEAD, ILLEGAL_MODIFY, check_dump_args
 from ..styles.dump_custom import DumpCustom
 from ..styles.dump_custom_vtk import DumpCustomVTK
@@ -129,17 +129,19 @@ def undump(ctx, cmd, params):
     sim.dumps.remove(d)
 
 
-@command("compute")
+@command("compute", COMPUTE_HEAD, parses=False)
 def compute(ctx, cmd):
     sim = ctx.sim
-    if len(cmd.args) < 3:
-        raise cmd.error("Illegal compute command")
-    if cmd.args[0] in sim.computes:
-        raise cmd.error("Reuse of compute ID")
-    cls = lookup_style("compute", cmd.args[2], cmd)
-    if cmd.args[1] not in sim.groups:
+
+    def reused():
+        if cmd.args[0] in sim.computes:
+            raise cmd.error("Reuse of compute ID")
+
+    head = COMPUTE_HEAD.parse(cmd.args, cmd, cmd.error, counted=reused)
+    cls = lookup_style("compute", head.style, cmd)
+    if head.group not in sim.groups:
         raise cmd.error("Could not find compute group ID")
-    sim.computes[cmd.args[0]] = cls(sim, cmd)
+    sim.computes[head.id] = cls(sim, cmd)
 
 
 @command("uncompute", _one_id("uncompute"))

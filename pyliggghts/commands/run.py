@@ -10,6 +10,7 @@ from ..engine.domain import check_boundaries
 from ..engine.verlet import run as verlet_run
 from ..errors import DeckError
 from ..registry import command, lookup_style
+from ..styles.base import FIX_HEAD
 
 ILLEGAL_NEIGHBOR = "Illegal neighbor command"
 NEIGHBOR = Signature("neighbor", most=2, messages=Messages(too_few=ILLEGAL_NEIGHBOR, too_many=ILLEGAL_NEIGHBOR), args=(
@@ -138,11 +139,10 @@ def run(ctx, cmd, params):
         compile_progress.after_run(ctx)
 
 
-@command("fix")
+@command("fix", FIX_HEAD, parses=False)
 def fix(ctx, cmd):
-    if len(cmd.args) < 3:
-        raise cmd.error("Illegal fix command")
-    cls = lookup_style("fix", cmd.args[2], cmd)
+    head = FIX_HEAD.parse(cmd.args, cmd, cmd.error)
+    cls = lookup_style("fix", head.style, cmd)
     made = cls(ctx.sim, cmd)
     mesh_in_box(ctx.sim, getattr(made, "mesh", None))
     ctx.sim.add_fix(made)

@@ -15,6 +15,20 @@ hook, only the fixes that override it, in the order the fixes were defined (LIGG
 ``scalar()``/``vector(i)`` (i is 1-based) answer ``f_ID`` / ``f_ID[i]`` references.
 """
 
+from ..deck.signature import ID, Arg, GroupID, Messages, Signature, StyleName, Word
+
+
+def head_signature(category):
+    """Modify::add_fix / add_compute: the three words every fix and compute line starts with;
+    the words after them are the style's own (its ``signature``)."""
+    return Signature(category, messages=Messages(too_few=f"Illegal {category} command"), args=(
+        Arg("ID", ID(), attr="id"), Arg("group-ID", GroupID(), attr="group"), Arg("style", StyleName())),
+        rest=Arg("args", Word()), syntax=f"{category} ID group-ID style args ...")
+
+
+FIX_HEAD = head_signature("fix")
+COMPUTE_HEAD = head_signature("compute")
+
 HOOKS = (
     "setup_pre_force",
     "setup",
@@ -39,14 +53,13 @@ class Fix:
     has_scalar = False
 
     def __init__(self, sim, cmd):
-        if len(cmd.args) < 3:
-            raise cmd.illegal()
+        head = FIX_HEAD.parse(cmd.args, cmd, cmd.error)
         self.sim = sim
         self.cmd = cmd
-        self.id = cmd.args[0]
-        self.group = cmd.args[1]
+        self.id = head.id
+        self.group = head.group
         self.groupbit = sim.group_bit(self.group, cmd)
-        self.args = list(cmd.args[3:])
+        self.args = list(head.args)
         # a style with a signature (deck/signature.py) reads its words through it, into params
         if self.signature is not None:
             self.params = self.signature.parse(self.args, cmd, self.style_error)
@@ -121,14 +134,13 @@ class Compute:
     has_scalar = False
 
     def __init__(self, sim, cmd):
-        if len(cmd.args) < 3:
-            raise cmd.illegal()
+        head = COMPUTE_HEAD.parse(cmd.args, cmd, cmd.error)
         self.sim = sim
         self.cmd = cmd
-        self.id = cmd.args[0]
-        self.group = cmd.args[1]
+        self.id = head.id
+        self.group = head.group
         self.groupbit = sim.group_bit(self.group, cmd)
-        self.args = list(cmd.args[3:])
+        self.args = list(head.args)
         # a style with a signature (deck/signature.py) reads its words through it, into params
         if self.signature is not None:
             self.params = self.signature.parse(self.args, cmd, self.style_error)
