@@ -8,7 +8,8 @@ import subprocess
 
 from ..deck.interpreter import Quit
 from ..deck.lines import Source
-from ..deck.signature import Arg, Choice, File, Keyword, Messages, Signature, Word
+from ..deck.signature import Arg, Choice, File, Keyword, Messages, Signature, Value, Variants, Word
+from ..deck.variables import VARIABLE
 from ..errors import DeckError
 from ..registry import command
 
@@ -50,37 +51,50 @@ def _run_commands(ctx, commands, cmd):
         ctx.ifthenelse_depth -= 1
 
 
-@command("if")
-def if_(ctx, cmd):
-    args = cmd.args
-    if len(args) < 3:
-        raise cmd.illegal()
+# Input::ifthenelse: the test, 'then' and its commands, then any elif/else clauses; 'then' is
+# looked at once the test was evaluated (an error in the test comes first, as in LIGGGHTS)
+IF = Signature("if", args=(Arg("boolean", doc="substituted again, then evaluated"), Arg("then", doc="the word then")),
+               rest=Arg("command", Word(), attr="words", missing=_illegal("if"),
+                        doc="commands, then elif boolean f1 f2 ..., else e1 e2 ..."),
+               messages=Messages(too_few=_illegal("if")),
+               syntax="if boolean then t1 t2 ... elif boolean f1 f2 ... elif boolean f1 f2 ... else e1 e2 ...")
+
+
+@command("if", IF)
+def if_(ctx, cmd, params):
     # the test may have been quoted, so it is substituted again here
-    test = ctx.substitute(args[0])
-    btest = _boolean(ctx, test)
-    if args[1] != "then":
+    btest = _boolean(ctx, ctx.substitute(params.boolean))
+    if params.then != "then":
         raise cmd.illegal()
-    first = iarg = 2
-    while iarg < len(args) and args[iarg] not in ("elif", "else"):
-        iarg += 1
-    if btest != 0.0:
-        _run_commands(ctx, list(args[first:iarg]), cmd)
-        return
-    while iarg < len(args):
-        if iarg + 2 > len(args):
-            raise cmd.illegal()
-        if args[iarg] == "elif":
-            btest = _boolean(ctx, ctx.substitute(args[iarg + 1]))
-            first = iarg + 2
-        else:
+    for kind, test, commands in _clauses(params.words, cmd):
+        if kind == "elif":  # each test is evaluated only when its turn comes
+            btest = _boolean(ctx, ctx.substitute(test))
+        elif kind == "else":
             btest = 1.0
-            first = iarg + 1
-        iarg = first
-        while iarg < len(args) and args[iarg] not in ("elif", "else"):
-            iarg += 1
         if btest != 0.0:
-            _run_commands(ctx, list(args[first:iarg]), cmd)
+            _run_commands(ctx, commands, cmd)
             return
+
+
+def _clauses(words, cmd):
+    """The clauses of an if line in turn, each (then|elif|else, the elif's test, its commands);
+    a clause that lacks its words is illegal when its turn comes, as LIGGGHTS finds it."""
+    end = _clause_end(words, 0)
+    yield "then", None, list(words[:end])
+    while end < len(words):
+        if end + 2 > len(words):
+            raise cmd.illegal()
+        kind = words[end]
+        test, first = (words[end + 1], end + 2) if kind == "elif" else (None, end + 1)
+        end = _clause_end(words, first)
+        yield kind, test, list(words[first:end])
+
+
+def _clause_end(words, first):
+    end = first
+    while end < len(words) and words[end] not in ("elif", "else"):
+        end += 1
+    return end
 
 
 def _boolean(ctx, text):
@@ -145,29 +159,36 @@ def next_(ctx, cmd, params):
         ctx.jump_skip = True
 
 
-@command("partition")
-def partition(ctx, cmd):
+class PartitionRange(Value):
+    """Universe::bounds of partition's N: ``N``, ``*``, ``N*``, ``*N`` or ``M*N`` (one partition
+    here: ``*`` ends at 1); the value is (lo, hi)."""
+
+    meta = "N|M*N"
+
+    def read(self, word):
+        try:
+            if "*" not in word:
+                return int(word), int(word)
+            lo, hi = word.split("*", 1)
+            return (int(lo) if lo else 1), (int(hi) if hi else 1)
+        except ValueError:
+            raise DeckError(_illegal("partition")) from None
+
+
+PARTITION = Signature("partition", messages=Messages(too_few=_illegal("partition")), args=(
+    Arg("style", Choice("yes", "no", message=_illegal("partition")), doc="run the command inside N, or outside"),
+    Arg("N", PartitionRange(), attr="bounds", doc="the partitions")),
+    rest=Arg("command", Word(), attr="words", missing=_illegal("partition"), doc="the rest of the line, as read"))
+
+
+@command("partition", PARTITION)
+def partition(ctx, cmd, params):
     # one partition: "partition yes 1 cmd ..." runs the command, "partition no 1 ..." does not
-    args = cmd.args
-    if len(args) < 3 or args[0] not in ("yes", "no"):
-        raise cmd.illegal()
-    lo, hi = _bounds(args[1], 1, cmd)
-    inside = lo <= 1 <= hi
-    if inside == (args[0] == "yes"):
+    lo, hi = params.bounds
+    if (lo <= 1 <= hi) == (params.style == "yes"):
         # LIGGGHTS runs the rest of the line as read (quotes, $ and comment still in it)
         raw = ctx.current_text.split(None, 3)
-        ctx.one(raw[3] if len(raw) == 4 else " ".join(args[2:]))
-
-
-def _bounds(text, nmax, cmd):
-    try:
-        if "*" not in text:
-            v = int(text)
-            return v, v
-        lo, hi = text.split("*", 1)
-        return (int(lo) if lo else 1), (int(hi) if hi else nmax)
-    except ValueError:
-        raise cmd.illegal() from None
+        ctx.one(raw[3] if len(raw) == 4 else " ".join(params.words))
 
 
 _PRINT = "Illegal print command: "
@@ -206,46 +227,48 @@ def quit_(ctx, cmd, params):
     raise Quit()
 
 
-@command("shell")
-def shell(ctx, cmd):
-    args = cmd.args
-    if not args:
-        raise cmd.illegal()
-    sub = args[0]
+def _shell(sub, *args, most=None, rest=None):
+    """One sub-command of shell, each wrong count LIGGGHTS' 'Illegal shell <sub> command'."""
+    text = f"Illegal shell {sub} command"
+    if rest is not None:
+        rest = Arg(rest[0], File(), attr="paths", missing=text, doc=rest[1])
+    return Signature("shell", args=(Arg("sub", Choice(sub)),) + args, rest=rest, most=most,
+                     messages=Messages(too_few=text, too_many=text))
+
+
+# Input::shell: its own sub-commands; any other line goes to the system's shell
+SHELL = Variants("shell", at=0, missing=_illegal("shell"), table={
+    "cd": _shell("cd", Arg("dir", File(), attr="paths"), most=2),
+    "mkdir": _shell("mkdir", rest=("dir", "made with mode 750; one that exists is no error")),
+    "mv": _shell("mv", Arg("old", File()), Arg("new", File()), most=3),
+    "rm": _shell("rm", rest=("file", "removed; one that is not there is no error")),
+    "rmdir": _shell("rmdir", rest=("dir", "removed; one that is not there is no error")),
+    "putenv": _shell("putenv", rest=("var=value", "set in the environment of the run")),
+}, default=Signature("shell", rest=Arg("word", Word(), attr="words", doc="the line, run by the system's shell")))
+
+
+@command("shell", SHELL)
+def shell(ctx, cmd, params):
+    sub = params.variant
     if sub == "cd":
-        if len(args) != 2:
-            raise cmd.error("Illegal shell cd command")
         try:
-            os.chdir(args[1])
+            os.chdir(params.paths)
         except (OSError, ValueError):  # ValueError: a NUL in the name
-            ctx.warning(f"Shell command 'cd {args[1]}' failed")
-    elif sub == "mkdir":
-        if len(args) < 2:
-            raise cmd.error("Illegal shell mkdir command")
-        for d in args[1:]:
-            try:
-                os.mkdir(d, 0o750)
-            except (OSError, ValueError):  # ValueError: a NUL in the name
-                pass  # LIGGGHTS ignores mkdir's result (the directory may exist)
+            ctx.warning(f"Shell command 'cd {params.paths}' failed")
     elif sub == "mv":
-        if len(args) != 3:
-            raise cmd.error("Illegal shell mv command")
         try:
-            os.rename(args[1], args[2])
+            os.rename(params.old, params.new)
         except (OSError, ValueError):  # ValueError: a NUL in the name
             pass
-    elif sub in ("rm", "rmdir"):
-        if len(args) < 2:
-            raise cmd.error(f"Illegal shell {sub} command")
-        for p in args[1:]:
+    elif sub in ("mkdir", "rm", "rmdir"):
+        act = {"mkdir": lambda d: os.mkdir(d, 0o750), "rm": os.unlink, "rmdir": os.rmdir}[sub]
+        for path in params.paths:
             try:
-                (os.unlink if sub == "rm" else os.rmdir)(p)
-            except (OSError, ValueError):  # ValueError: a NUL in the name
+                act(path)
+            except (OSError, ValueError):  # ValueError: a NUL in the name; LIGGGHTS ignores the result
                 pass
     elif sub == "putenv":
-        if len(args) < 2:
-            raise cmd.error("Illegal shell putenv command")
-        for item in args[1:]:
+        for item in params.paths:
             key, _, value = item.partition("=")
             try:
                 os.environ[key] = value
@@ -253,11 +276,12 @@ def shell(ctx, cmd):
                 pass
     else:
         ctx.flush()
-        subprocess.run(" ".join(args), shell=True, check=False)
+        subprocess.run(" ".join(params.words), shell=True, check=False)
 
 
-@command("variable")
+@command("variable", VARIABLE, parses=False)
 def variable(ctx, cmd):
+    """The variable table reads the words through VARIABLE (``-var`` defines its variables so too)."""
     try:
         ctx.variables.set(list(cmd.args))
     except DeckError as err:

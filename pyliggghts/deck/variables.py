@@ -4,6 +4,7 @@ import os
 import re
 
 from ..errors import DeckError
+from .signature import Arg, Choice, Messages, Signature, Variants, Word
 
 ILLEGAL = "Illegal variable command"
 _NAME = re.compile(r"[A-Za-z0-9_]*\Z")
@@ -11,6 +12,43 @@ _NAME = re.compile(r"[A-Za-z0-9_]*\Z")
 KEEP_FIRST = {"index", "loop", "world", "universe", "uloop", "file", "atomfile"}
 # styles that may be redefined, as long as the style stays the same
 REDEFINABLE = {"string", "getenv", "equal", "atom", "format"}
+
+
+def _style(style, *values, rest=None, doc=""):
+    """The words of one variable style, each wrong count LIGGGHTS' 'Illegal variable command'."""
+    args = (Arg("name", Word(), doc="letters, digits and _"), Arg("style", Choice(style), doc=doc)) + values
+    return Signature("variable", args=args, rest=rest, most=None if rest else len(args),
+                     messages=Messages(too_few=ILLEGAL, too_many=ILLEGAL))
+
+
+def _listed(name, doc, missing=ILLEGAL):
+    return Arg(name, Word(), attr="values", missing=missing, doc=doc)
+
+
+# Variable::set: the style chooses the words after the name; the values are read once the
+# table shows whether the variable exists (a second index or loop definition is ignored whole)
+VARIABLE = Variants("variable", at=1, missing=ILLEGAL, unknown=ILLEGAL, head=(Arg("name", Word()),), table={
+    "delete": _style("delete", doc="removes the variable"),
+    "index": _style("index", rest=_listed("value", "one value after another, by next")),
+    "loop": _style("loop", rest=_listed("N", "N, or N1 N2, then pad", missing=None)),
+    "world": _style("world", rest=_listed("value", "one per partition")),
+    "universe": _style("universe", rest=_listed("value", "one value after another, by next")),
+    "uloop": _style("uloop", rest=_listed("N", "N, then pad")),
+    "string": _style("string", Arg("value", Word())),
+    "getenv": _style("getenv", Arg("value", Word(), doc="the name of an environment variable")),
+    "file": _style("file", rest=_listed("file", "one value per non-blank line")),
+    "atomfile": _style("atomfile", rest=_listed("file", "refused: no values can be read")),
+    "format": _style("format", Arg("variable", Word(), doc="an equal-style variable"), Arg("format", Word())),
+    "equal": _style("equal", Arg("formula", Word())),
+    "atom": _style("atom", Arg("formula", Word())),
+})
+
+
+def _values(params):
+    """The words after the style, as a list."""
+    if hasattr(params, "values"):
+        return list(params.values)
+    return [getattr(params, a.key) for a in VARIABLE.table[params.variant].args[2:]]
 
 
 class Variable:
@@ -67,31 +105,20 @@ class Variables:
 
     # ---- the variable command -----------------------------------------------------------
     def set(self, args):
-        if len(args) < 2:
-            raise DeckError(ILLEGAL)
-        name, style = args[0], args[1]
-        rest = list(args[2:])
+        params = VARIABLE.parse(args)
+        name, style = params.name, params.variant
+        rest = _values(params)
         existing = self.table.get(name)
         if style == "delete":
-            if rest:
-                raise DeckError(ILLEGAL)
             self.table.pop(name, None)
             return
         if style in KEEP_FIRST:
-            if style != "loop" and not rest:
-                raise DeckError(ILLEGAL)
             if existing is not None:
                 return
-        elif style in REDEFINABLE:
-            nwant = 2 if style == "format" else 1
-            if len(rest) != nwant:
-                raise DeckError(ILLEGAL)
-            if existing is not None:
-                if existing.style != style:
-                    raise DeckError("Cannot redefine variable as a different style")
-                del self.table[name]
-        else:
-            raise DeckError(ILLEGAL)
+        elif existing is not None:  # REDEFINABLE
+            if existing.style != style:
+                raise DeckError("Cannot redefine variable as a different style")
+            del self.table[name]
         if not _NAME.match(name):
             raise DeckError("Variable name must be alphanumeric or underscore characters")
 
