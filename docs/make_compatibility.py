@@ -81,16 +81,17 @@ def signatures():
                 unconverted.append(title)
             else:
                 lines += signature_section(title, sig)
-    for name in sorted(set(registry.COMMANDS) - set(STYLE_COMMANDS)):
+    for name in sorted(registry.COMMANDS):
         sig = registry.COMMAND_SIGNATURES.get(name)
-        if sig is None:
-            unconverted.append(name)
-        else:
+        if sig is not None:  # fix, compute, dump: the words before the style's own
             lines += signature_section(name, sig)
-    lines += ["", "### Without a signature yet", "",
-              "These read their words in their own code, with LIGGGHTS' messages:",
-              ", ".join(f"`{t}`" for t in unconverted) + "."]
-    return lines
+        elif name not in STYLE_COMMANDS:
+            unconverted.append(name)
+    lines += ["", "### Without a signature yet", ""]
+    if not unconverted:
+        return lines + ["None: every style and command reads its words through its signature."]
+    return lines + ["These read their words in their own code, with LIGGGHTS' messages:",
+                    ", ".join(f"`{t}`" for t in unconverted) + "."]
 
 
 def submodels():
