@@ -4,7 +4,19 @@ import pytest
 
 from pyliggghts.deck.command import Command
 from pyliggghts.deck.numbers import FLOAT_MESSAGE, INT_MESSAGE
-from pyliggghts.deck.signature import YES_NO, Arg, BigInt, Choice, Float, Int, Keyword, Messages, Signature, VarRef
+from pyliggghts.deck.signature import (
+    YES_NO,
+    Arg,
+    BigInt,
+    Choice,
+    Float,
+    Int,
+    Keyword,
+    Messages,
+    Signature,
+    VarRef,
+    Word,
+)
 from pyliggghts.errors import DeckError
 from pyliggghts.styles.fix_multicontact_halfspace import SIGNATURE as MULTICONTACT
 
@@ -116,3 +128,14 @@ def test_help_lines():
     assert "\n  geometric_prefactor      float, x > 0; default 1.125\n" in text
     assert "\n  contact_property_cutOff  float, x > 0; default none\n" in text
     assert "\n  max_penetration_ratio    float, 0 <= x <= 1; default 1\n" in text
+
+
+def test_loose_words_come_around_the_keywords():
+    """dump mesh/vtk's form: any word that is no keyword is one more loose word, in line order."""
+    sig = Signature("thing", args=(Arg("n", Int()),), loose=Arg("item", Word(), attr="items"),
+                    keywords=(Keyword("output", Choice("face", "original"), default="face"),))
+    params = sig.parse(("3", "a", "output", "original", "b", "c"))
+    assert (params.n, params.items, params.output) == (3, ["a", "b", "c"], "original")
+    assert sig.parse(("3",)).items == [] and sig.parse(("3",)).output == "face"
+    assert error_of(sig, "3", "a", "output").message == "not enough arguments for keyword 'output'"
+    assert sig.usage() == "thing n item ... [output face|original]"
