@@ -45,20 +45,35 @@ _KERNELS = {ATOM: {}, MESH_MOTION: {}}
 POST_FORCE = "post_force"
 
 
-def _register(kind, signature, func):
-    kernel = njit(signature, cache=True, error_model="numpy")(func)
+_SIGNATURES = {ATOM: SIGNATURE, MESH_MOTION: MOTION_SIGNATURE}
+
+
+def _register(kind, func):
+    # compiled by compile_registered, at a run's set-up, not at import: importing every style
+    # (registry.load_all) then compiles nothing, which a dry run needs with an empty numba cache
+    kernel = njit(cache=True, error_model="numpy")(func)
     _KERNELS[kind][f"{func.__module__}.{func.__qualname__}"] = kernel
     return kernel
 
 
 def atom_kernel(func):
-    """Compile ``func`` (the atom-kernel signature, cached) and enter it in the table of atom kernels."""
-    return _register(ATOM, SIGNATURE, func)
+    """Enter ``func`` (the atom-kernel signature) in the table of atom kernels."""
+    return _register(ATOM, func)
 
 
 def mesh_motion_kernel(func):
-    """Compile ``func`` (the mesh-motion signature, cached) and enter it in the table of mesh motions."""
-    return _register(MESH_MOTION, MOTION_SIGNATURE, func)
+    """Enter ``func`` (the mesh-motion signature) in the table of mesh motions."""
+    return _register(MESH_MOTION, func)
+
+
+def compile_registered():
+    """Compile every registered kernel for its kind's signature (cached) and for no other, as
+    ``njit(signature)`` would at import: before a run's first step calls any of them."""
+    for kind, table in _KERNELS.items():
+        for kernel in table.values():
+            if not kernel.signatures:
+                kernel.compile(_SIGNATURES[kind])
+                kernel.disable_compile()
 
 
 _held = {}
@@ -71,6 +86,7 @@ def kernel_table(kind=ATOM):
     from ..registry import load_all
 
     load_all()
+    compile_registered()
     table = _KERNELS[kind]
     names = sorted(table)
     kernels = tuple(table[n] for n in names)

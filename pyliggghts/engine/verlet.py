@@ -19,6 +19,7 @@ from .domain import inside_box, lost_message, reset_box
 from .fastloop import FastPlan, FastRunner
 from .neighbor import check_bins, max_displacement_exceeds, outside_fixed_box
 from .run_monitor import RunMonitor
+from .stage_kernels import compile_registered
 from .threads import set_run_threads
 from .timer import Timer
 
@@ -213,6 +214,7 @@ def run_chunk(sim, nsteps):
     from ..io.schedule import OutputSchedule
 
     announce_compilation(sim)
+    compile_registered()
     sim.init_run()
     set_run_threads(sim)
     integrator = Verlet(sim)
