@@ -4,7 +4,6 @@ clear, echo, if, include, jump, label, log, next, partition, print, quit, shell,
 """
 
 import os
-import subprocess
 
 from ..deck.interpreter import Quit
 from ..deck.lines import Source
@@ -200,7 +199,7 @@ def print_(ctx, cmd):
     handles = []
     for path, mode in files:
         try:
-            handles.append(open(path, mode, encoding="utf-8", errors="surrogateescape"))
+            handles.append(ctx.sim.files.open(path, mode, encoding="utf-8", errors="surrogateescape"))
         except (OSError, ValueError):  # ValueError: a NUL in the name
             raise cmd.error(f"Cannot open print file {path}") from None
     if screen:
@@ -235,14 +234,14 @@ def shell(ctx, cmd):
             raise cmd.error("Illegal shell mkdir command")
         for d in args[1:]:
             try:
-                os.mkdir(d, 0o750)
+                ctx.sim.files.mkdir(d, 0o750)
             except (OSError, ValueError):  # ValueError: a NUL in the name
                 pass  # LIGGGHTS ignores mkdir's result (the directory may exist)
     elif sub == "mv":
         if len(args) != 3:
             raise cmd.error("Illegal shell mv command")
         try:
-            os.rename(args[1], args[2])
+            ctx.sim.files.rename(args[1], args[2])
         except (OSError, ValueError):  # ValueError: a NUL in the name
             pass
     elif sub in ("rm", "rmdir"):
@@ -250,7 +249,7 @@ def shell(ctx, cmd):
             raise cmd.error(f"Illegal shell {sub} command")
         for p in args[1:]:
             try:
-                (os.unlink if sub == "rm" else os.rmdir)(p)
+                (ctx.sim.files.remove if sub == "rm" else ctx.sim.files.rmdir)(p)
             except (OSError, ValueError):  # ValueError: a NUL in the name
                 pass
     elif sub == "putenv":
@@ -264,7 +263,7 @@ def shell(ctx, cmd):
                 pass
     else:
         ctx.flush()
-        subprocess.run(" ".join(args), shell=True, check=False)
+        ctx.sim.files.shell(" ".join(args))
 
 
 @command("variable")

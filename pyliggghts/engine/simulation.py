@@ -18,6 +18,7 @@ import time
 import numpy as np
 
 from ..errors import DeckError, SimulationError
+from ..io.output_files import OutputFiles
 from .state import AtomState
 
 MAX_GROUPS = 32
@@ -32,6 +33,10 @@ def close_style(obj):
 class Simulation:
     def __init__(self, ctx=None):
         self.ctx = ctx  # the interpreter, for messages and variable evaluation
+        # a dry run (deck/dry_run.py) builds every style but writes no file and computes no
+        # contact: it swaps ``files`` for one that makes nothing
+        self.dry_run = False
+        self.files = OutputFiles()
         self.clear()
 
     def clear(self):

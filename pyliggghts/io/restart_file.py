@@ -19,6 +19,7 @@ import zlib
 import numpy as np
 
 from ..errors import DeckError
+from .output_files import OutputFiles
 
 MAGIC = b"PYLIGGGHTS-RESTART\n"
 VERSION = 1
@@ -33,9 +34,11 @@ def liggghts_binary(head):
     return len(head) >= 24 and head[:4] == b"\0\0\0\0" and head[8:16] == b"Version "
 
 
-def write(path, meta, arrays):
+def write(path, meta, arrays, files=None):
     """Write ``meta`` (JSON-able) and ``arrays`` (name -> numpy array) to ``path``, atomically:
-    the file appears under its name only once it is complete."""
+    the file appears under its name only once it is complete.  ``files``: the simulation's
+    (io/output_files.py), which a dry run makes write nothing."""
+    files = OutputFiles() if files is None else files
     entries = []
     blobs = []
     offset = 0
@@ -49,14 +52,14 @@ def write(path, meta, arrays):
         offset += len(data)
     header = json.dumps({"meta": meta, "arrays": entries}, sort_keys=True).encode()
     tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "wb") as f:
+    with files.open(tmp, "wb") as f:
         f.write(MAGIC)
         f.write(f"version {VERSION}\n".encode())
         f.write(f"header {len(header)}\n".encode())
         f.write(header)
         for data in blobs:
             f.write(data)
-    os.replace(tmp, path)
+    files.replace(tmp, path)
 
 
 def read(path):

@@ -80,8 +80,8 @@ def write(sim, path, integrator=None):
     folder = os.path.dirname(path)
     try:
         if folder:
-            os.makedirs(folder, exist_ok=True)  # as LIGGGHTS makes the folders of the name
-        restart_file.write(path, meta, arrays)
+            sim.files.make_folders(folder)  # as LIGGGHTS makes the folders of the name
+        restart_file.write(path, meta, arrays, sim.files)
     except OSError:
         raise DeckError(f"Cannot open restart file {path}") from None
 

@@ -18,7 +18,6 @@ File names follow dump.cpp: ``*`` is replaced by the step (zero-padded to ``pad`
 the processor (always 0 here), and the folders of the file name are created when the dump is.
 """
 
-import gzip
 import operator
 import os
 
@@ -103,7 +102,7 @@ class Dump:
         # LIGGGHTS creates the folders of the dump file name right away
         folder = os.path.dirname(self.filename)
         if folder:
-            os.makedirs(folder, exist_ok=True)
+            sim.files.make_folders(folder)
 
         self.first = False
         self.flush_flag = True
@@ -148,11 +147,11 @@ class Dump:
         name = self.current_filename()
         try:
             if self.compressed:
-                self.fp = gzip.open(name, "wb", compresslevel=6)
+                self.fp = self.sim.files.open_gzip(name)
             elif self.binary:
-                self.fp = open(name, "wb")
+                self.fp = self.sim.files.open(name, "wb")
             else:
-                self.fp = open(name, "ab" if self.append else "wb")
+                self.fp = self.sim.files.open(name, "ab" if self.append else "wb")
         except OSError:
             raise self.cmd.error("Cannot open dump file") from None
 
@@ -561,7 +560,7 @@ class VtkDump:
             self.sim.warning("Vtk compressor enabled but data format does not support compression. "
                              "To avoid this message do not use the *.vtk file ending")
         try:
-            with open(name, "wb") as fp:
+            with self.sim.files.open(name, "wb") as fp:
                 fp.write(data)
         except OSError:
             raise self.cmd.error(f"Cannot open dump file {name}") from None

@@ -110,7 +110,7 @@ class FixAveTime(Fix):
         self.filepos = 0
         if self.file is not None:
             try:
-                self.fp = open(self.file, "w", encoding="utf-8", newline="\n")
+                self.fp = sim.files.open(self.file, "w", encoding="utf-8", newline="\n")
             except OSError:
                 raise cmd.error(f"Cannot open fix ave/time file {self.file}") from None
             self._write_comments(args[6:6 + nvalues])
