@@ -38,6 +38,8 @@ FLAGS = [
                                     "every core)"),
     (("-cuda X", "-c X"), "accepted, ignored with a warning"),
     (("-reorder A B", "-ro A B"), "accepted, ignored with a warning"),
+    (("--dry-run",), "read the whole deck, integrate nothing, write no file, report every error "
+                     "(docs/dry-run.md)"),
     (("--list-styles",), "every command and style pyliggghts knows"),
     (("--version",), "the version"),
 ]
@@ -49,6 +51,7 @@ TOOLS = [
     (("pyliggghts vtk DUMP... --dt DT",), "dump custom text files to VTK files and a .vtk.series time index "
                                           "for ParaView"),
     (("pyliggghts compile",), "compile every kernel of every style once (what the first run does)"),
+    (("pyliggghts check DECK ...",), "the dry run of a deck, as -in DECK --dry-run (docs/dry-run.md)"),
 ]
 
 
@@ -102,6 +105,7 @@ class Options:
         self.progress = "auto"
         self.help = False
         self.list_styles = False
+        self.dry_run = False
         self.version = False
         self.warnings = []
         self.commands = []  # deck commands the flags stand for, run before the deck
@@ -125,6 +129,9 @@ def parse_args(argv):
         flag = ALIASES.get(argv[i], argv[i])
         if flag == "--list-styles":
             opts.list_styles = True
+            i += 1
+        elif flag == "--dry-run":
+            opts.dry_run = True
             i += 1
         elif flag == "--version":
             opts.version = True
@@ -194,7 +201,8 @@ def _open_screen(opts):
 
 
 SUBCOMMANDS = {"crosscheck": "pyliggghts.crosscheck.cli", "chart": "pyliggghts.chart.cli",
-               "vtk": "pyliggghts.io.dump_to_vtk", "compile": "pyliggghts.compile_all"}
+               "vtk": "pyliggghts.io.dump_to_vtk", "compile": "pyliggghts.compile_all",
+               "check": "pyliggghts.deck.dry_run"}
 
 
 def main(argv=None):
@@ -230,6 +238,10 @@ def main(argv=None):
         print("\n".join(registry.listing()))
         print("tools (pyliggghts TOOL -h): " + ", ".join(sp[0].split()[1] for sp, _ in TOOLS))
         return 0
+    if opts.dry_run:
+        from .deck.dry_run import dry_run
+
+        return dry_run(opts)
     return run(opts)
 
 

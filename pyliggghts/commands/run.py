@@ -173,13 +173,17 @@ def run(ctx, cmd):
         check_boundaries(sim)
     # while the run lasts (its every-commands included), ramp() and the other time-dependent
     # formulas measure the step against start/stop, or against each part's own first/last step
-    compile_progress.before_run(ctx)
+    # a dry run (deck/dry_run.py) sets the run up and counts its steps; it compiles nothing
+    steps = ctx.dry_steps if sim.dry_run else verlet_run
+    if not sim.dry_run:
+        compile_progress.before_run(ctx)
     sim.running, sim.run_start_step, sim.run_stop_step = True, start, stop
     try:
-        verlet_run(sim, nsteps, upto=upto, pre=pre, post=post, every=every, commands=commands, ctx=ctx)
+        steps(sim, nsteps, upto=upto, pre=pre, post=post, every=every, commands=commands, ctx=ctx)
     finally:
         sim.running, sim.run_start_step, sim.run_stop_step = False, None, None
-        compile_progress.after_run(ctx)
+        if not sim.dry_run:
+            compile_progress.after_run(ctx)
 
 
 @command("fix")

@@ -245,7 +245,9 @@ def check_elements(mesh_id, nodes):
 class TriMesh:
     """A surface mesh: ``nodes`` (ntri, 3, 3) and everything derived from them."""
 
-    def __init__(self, mesh_id, nodes):
+    def __init__(self, mesh_id, nodes, contacts=True):
+        """``contacts``: find which edges and corners can be touched (a kernel; a dry run, which
+        resolves no contact, skips it)."""
         self.id = mesh_id
         self.nodes = np.ascontiguousarray(nodes, dtype=np.float64)
         check_elements(mesh_id, self.nodes)
@@ -260,6 +262,8 @@ class TriMesh:
         self.turning = False  # moved by more than translations (fix move/mesh rotate)
         self.edge_active = self.corner_active = None
         self.refresh()
+        if not contacts:
+            return
         (self.edge_active, self.corner_active,
          self.coplanar_ptr, self.coplanar_idx) = topology(self.nodes, self.normal, self.edge_vec)
         self.face_out = face_only_edge_normals(self.edge_vec, self.normal, self.edge_active, self.corner_active)

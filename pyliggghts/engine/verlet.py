@@ -171,8 +171,10 @@ class Verlet:
         self.call("end_of_step")
 
 
-def run(sim, nsteps, upto=False, pre=True, post=True, every=None, commands=(), ctx=None):
-    """The ``run`` command: ``nsteps`` steps (or up to step ``nsteps`` with ``upto``)."""
+def run(sim, nsteps, upto=False, pre=True, post=True, every=None, commands=(), ctx=None, chunk=None):
+    """The ``run`` command: ``nsteps`` steps (or up to step ``nsteps`` with ``upto``).  ``chunk``:
+    what runs each part of the steps (``run_chunk``; a dry run's only sets it up)."""
+    chunk = run_chunk if chunk is None else chunk
     if sim.box is None:
         raise DeckError("Run command before simulation box is defined")
     if sim.dt is None:
@@ -182,8 +184,8 @@ def run(sim, nsteps, upto=False, pre=True, post=True, every=None, commands=(), c
         if nsteps < 0:
             raise DeckError("Invalid run command upto value")
     chunks = [nsteps] if not every else [every] * (nsteps // every) + ([nsteps % every] if nsteps % every else [])
-    for chunk in chunks:
-        run_chunk(sim, chunk)
+    for part in chunks:
+        chunk(sim, part)
         if signal_handling.requested() is not None:
             break  # no more chunks or commands after a SIGINT/SIGTERM
         if every and ctx is not None:

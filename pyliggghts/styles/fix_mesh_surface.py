@@ -124,7 +124,7 @@ class FixMeshSurface(Fix):
                 raise self.fix_error(f"unknown keyword {key}")
         if nodes is None:
             nodes = read_stl(path, cmd)
-        self.mesh = TriMesh(self.id, nodes)
+        self.mesh = TriMesh(self.id, nodes, contacts=not sim.dry_run)
         sim.meshes[self.id] = self.mesh
         sim.message(f"\nReading STL file '{path}' (mesh processing step 1/3) ")
 
