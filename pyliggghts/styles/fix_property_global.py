@@ -38,13 +38,17 @@ class FixPropertyGlobal(Fix):
                 raise self.fix_error("the number of columns must be a positive integer")
             self.ncols = int(ncols)
         values = [self._number(w) for w in words]
-        if not values:
+        pairs = self.data_style == "matrix" and kind != "matrix"
+        if not values and not pairs:
             raise self.fix_error("not enough arguments")
         if self.data_style == "matrix":
             if len(values) % self.ncols:
                 raise self.fix_error("the number of default values must be a multiple of nCols.")
             arr = np.array(values).reshape(-1, self.ncols)
-            if kind != "matrix" and not np.array_equal(arr, arr.T):
+            if pairs and arr.shape[0] != arr.shape[1]:  # no values at all included, as in LIGGGHTS
+                raise self.fix_error("per-atomtype property matrix must be symmetric, i.e. N atom types require "
+                                     "you to define N columns and N rows with N*N total values")
+            if pairs and not np.array_equal(arr, arr.T):
                 raise self.fix_error("per-atomtype property matrix must be symmetric")
             self.values = arr
         else:
