@@ -101,7 +101,8 @@ def unknown_style_message(category, name):
     if name in liggghts_names(category):
         word = CATEGORY_WORD.get(category, category)
         return f"{word} style {name} is a LIGGGHTS style that pyliggghts does not support yet"
-    text = f"{UNKNOWN_STYLE[category]}: {name}"
+    shown = f'"{name}"' if category == "fix" else name  # LIGGGHTS 3.8 quotes a fix style's name
+    text = f"{UNKNOWN_STYLE[category]}: {shown}"
     near = nearest_name(category, name)
     if near is not None:
         text += f" (did you mean {near}?)"

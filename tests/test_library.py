@@ -113,7 +113,7 @@ def test_errors_raise_with_the_command_count(tmp_path, monkeypatch):
     lmp.command("variable a equal 1")
     with pytest.raises(DeckError) as info:
         lmp.command("fix f all nve/sphre")
-    assert str(info.value) == "ERROR: Invalid fix style: nve/sphre (did you mean nve/sphere?) (<python>:2)"
+    assert str(info.value) == 'ERROR: Invalid fix style: "nve/sphre" (did you mean nve/sphere?) (<python>:2)'
     with pytest.raises(DeckError, match="Cannot open input script"):
         lmp.file("no-such-deck")
     lmp.close()

@@ -17,8 +17,8 @@ BOX = "region b block 0 1 0 1 0 1\ncreate_box 1 b\n"
     [
         ("fix a all particletemplate/sphere 1", "fix style particletemplate/sphere is a LIGGGHTS style "
                                                  "that pyliggghts does not support yet"),
-        ("fix a all nve/sphre", "Invalid fix style: nve/sphre (did you mean nve/sphere?)"),
-        ("fix a all frobnicate", "Invalid fix style: frobnicate"),
+        ("fix a all nve/sphre", 'Invalid fix style: "nve/sphre" (did you mean nve/sphere?)'),
+        ("fix a all frobnicate", 'Invalid fix style: "frobnicate"'),
         ("velocity all set 0 0 0", "velocity is a LIGGGHTS command that pyliggghts does not support yet"),
         ("region r cylinder z 0 0 1 0 1", "region style cylinder is a LIGGGHTS style that pyliggghts does "
                                           "not support yet"),
