@@ -190,6 +190,8 @@ def run(ctx, cmd):
 def fix(ctx, cmd):
     if len(cmd.args) < 3:
         raise cmd.error("Illegal fix command")
+    if cmd.args[1] not in ctx.sim.groups:  # before the style, as LIGGGHTS' Modify::add_fix
+        raise cmd.error(f"Could not find fix group ID: {cmd.args[1]}")
     cls = lookup_style("fix", cmd.args[2], cmd)
     made = cls(ctx.sim, cmd)
     mesh_in_box(ctx.sim, getattr(made, "mesh", None))
