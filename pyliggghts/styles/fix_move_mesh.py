@@ -59,26 +59,35 @@ def rotate_motion(nodes, node_vel, reference_point, dt, fp):
             node_vel[t, k, 2] += wx * ry - wy * rx
 
 
+# LIGGGHTS 3.8's mesh movers (style_mesh_mover.h)
+LIGGGHTS_MOVERS = ("linear", "linear/variable", "wiggle", "viblin", "rotate", "rotate/variable", "riggle",
+                   "vibrot")
+
+
 @style("fix", "move/mesh")
 class FixMoveMesh(Fix):
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
         w = self.args
-        if len(w) < 2 or w[0] != "mesh":
-            raise self.fix_error("expecting keyword 'mesh'")
+        if len(w) < 3:
+            raise cmd.error("Illegal fix move/mesh command, you need to specify a mesh")
+        if w[0] != "mesh":
+            raise cmd.error("Illegal fix move/mesh command, expecting keyword 'mesh'")
         self.fix_mesh = sim.find_fix(w[1])
         if self.fix_mesh is None or not getattr(self.fix_mesh, "style_name", "").startswith("mesh/surface"):
-            raise self.fix_error("Fix move/mesh: could not find fix mesh/surface ID " + w[1])
+            raise cmd.error(f"Illegal fix move/mesh command, illegal mesh ID provided: {w[1]}")
         self.mesh = self.fix_mesh.mesh
-        if len(w) < 3:
-            raise self.fix_error("not enough arguments")
         self.kind = w[2]
         if self.kind == "linear":
-            if len(w) != 6:
-                raise self.fix_error("not enough arguments" if len(w) < 6 else "too many arguments")
+            if len(w) < 6:
+                raise cmd.error("Not enough arguments for movement type linear")
+            if len(w) > 6:
+                raise self.fix_error("too many arguments")
             self.vel = np.array([self.number(s) for s in w[3:6]])
             self.motion, self.settings = linear_motion, self.vel
         elif self.kind == "rotate":
+            if len(w) < 13:
+                raise cmd.error("Not enough arguments for movement type rotate")
             if len(w) != 13 or w[3] != "origin" or w[7] != "axis" or w[11] != "period":
                 raise self.fix_error("expecting 'rotate origin ox oy oz axis ax ay az period T'")
             self.origin = np.array([self.number(s) for s in w[4:7]])
@@ -92,7 +101,9 @@ class FixMoveMesh(Fix):
             self.motion = rotate_motion
             self.settings = np.concatenate([self.origin, self.axis, [2.0 * math.pi / self.period]])
         else:
-            raise self.fix_error(f"unknown move style '{self.kind}' (pyliggghts supports linear and rotate)")
+            raise cmd.error(f"Mesh movement type not available: {self.kind}" + (
+                " (a LIGGGHTS movement type that pyliggghts does not support yet; it has linear and rotate)"
+                if self.kind in LIGGGHTS_MOVERS else ""))
         self.mesh.moving = True
         self.mesh.turning = self.mesh.turning or self.kind == "rotate"
 
