@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from ..deck import numbers
 from ..engine import materials
 from ..engine.models.granular_args import parse_models, parse_settings
 from ..engine.neighbor import PairList
@@ -64,6 +65,18 @@ class PairGran:
                           lst.span, lst.cut, lst.cut_age, lst.gap, np.inf, thread_chunks())
 
 
+def type_bounds(word, ntypes, cmd):
+    """LIGGGHTS' Force::bounds: ``n``, ``*``, ``*n``, ``n*`` or ``m*n`` as (lo, hi), read with atoi."""
+    lo, star, hi = word.partition("*")
+    if not star:
+        bounds = (numbers.atoi(word),) * 2
+    else:
+        bounds = (numbers.atoi(lo) if lo else 1, numbers.atoi(hi) if hi else ntypes)
+    if bounds[0] < 1 or bounds[1] > ntypes:
+        raise cmd.error("Numeric index is out of bounds")
+    return bounds
+
+
 @command("pair_coeff")
 def pair_coeff(ctx, cmd):
     sim = ctx.sim
@@ -71,16 +84,13 @@ def pair_coeff(ctx, cmd):
         raise cmd.error("Pair_coeff command before simulation box is defined")
     if sim.pair is None:
         raise cmd.error("Pair_coeff command before pair_style is defined")
-    if len(cmd.args) != 2:
+    if len(cmd.args) > 2:
         raise cmd.error("Incorrect args for pair coefficients")
-    for word in cmd.args:
-        if word != "*":
-            try:
-                t = int(word)
-            except ValueError:
-                raise cmd.error("Incorrect args for pair coefficients") from None
-            if not 1 <= t <= sim.ntypes:
-                raise cmd.error("Incorrect args for pair coefficients")
+    if len(cmd.args) < 2:  # LIGGGHTS 3.8 reads the missing second type as one out of bounds
+        raise cmd.error("Numeric index is out of bounds")
+    (ilo, ihi), (jlo, jhi) = (type_bounds(word, sim.ntypes, cmd) for word in cmd.args)
+    if not any(max(jlo, i) <= jhi for i in range(ilo, ihi + 1)):
+        raise cmd.error("Incorrect args for pair coefficients")
     sim.pair.coeff_set = True
 
 
