@@ -83,6 +83,8 @@ def parse_models(words, start, error):
             i += 2
     if not named:
         raise error(INVALID)
+    if i < len(words) and words[i] in KEYWORD.values():
+        raise error(wrong_order(words[i]))  # where LIGGGHTS' settings parser meets it
     names = {slot: named.get(slot, DEFAULT[slot]) for slot in SLOTS}
     for slot in SLOTS:
         name, keyword = names[slot], KEYWORD[slot]
@@ -97,6 +99,17 @@ def parse_models(words, start, error):
     return GranularModel(**names), i
 
 
+def wrong_order(key):
+    """LIGGGHTS' message for a word that is no setting of the sub-models chosen, and why."""
+    text = f"Unknown argument or wrong keyword order: '{key}'"
+    others = [e.caller for e in setting_owners(key)]
+    if others:
+        text += f" ({key} is a setting of {', '.join(others)})"
+    elif key in KEYWORD.values():
+        text += f" (LIGGGHTS reads {', '.join(KEYWORD[s] for s in SLOTS)} in this order, before the settings)"
+    return text
+
+
 def parse_settings(words, start, model, error):
     """Read ``keyword on|off`` pairs from ``words[start]`` to the end into ``model.settings``:
     the settings of the sub-models chosen, with LIGGGHTS' messages."""
@@ -109,13 +122,7 @@ def parse_settings(words, start, model, error):
     while i < len(words):
         key = words[i]
         if key not in owners:
-            text = f"Unknown argument or wrong keyword order: '{key}'"
-            others = [e.caller for e in setting_owners(key)]
-            if others:
-                text += f" ({key} is a setting of {', '.join(others)})"
-            elif key in KEYWORD.values():
-                text += f" (LIGGGHTS reads {', '.join(KEYWORD[s] for s in SLOTS)} in this order, before the settings)"
-            raise error(text)
+            raise error(wrong_order(key))
         value = words[i + 1] if i + 1 < len(words) else ""
         if value not in ON_OFF:
             raise error(f"while parsing '{key}' argument: unknown option or wrong keyword order: '{value}'")
