@@ -61,7 +61,7 @@ class FixMeshSurface(Fix):
         if len(w) < 2:
             raise self.fix_error("not enough arguments")
         path = w[1]
-        self.atom_type_wall = 1
+        self.atom_type_wall = None  # LIGGGHTS requires the type
         self.curvature = None
         self.temperature = None
         self.reference_point = np.zeros(3)
@@ -120,8 +120,12 @@ class FixMeshSurface(Fix):
                 self._need(w, i, 3)
                 self.reference_point = np.array([self.arg_number(w, i + k) for k in (1, 2, 3)])
                 i += 4
+            elif self.atom_type_wall is None:  # LIGGGHTS checks the type before its own keywords
+                raise self.fix_error("expecting keyword 'type'")
             else:
                 raise self.fix_error(f"unknown keyword {key}")
+        if self.atom_type_wall is None:
+            raise self.fix_error("expecting keyword 'type'")
         if nodes is None:
             nodes = read_stl(path, cmd)
         self.mesh = TriMesh(self.id, nodes, contacts=not sim.dry_run)
