@@ -76,7 +76,8 @@ def write(sim, path, integrator=None):
         end = getattr(sim, "restart_step_end", None)
         if end is not None and end[0] == sim.ntimestep and end[1] == fingerprint(sim.atoms):
             integrator = end[2]
-    meta, arrays = gather(sim, integrator)
+    # a dry run's meshes have no contact geometry to save: only the file's way is tried
+    meta, arrays = gather(sim, integrator) if not sim.dry_run else ({}, {})
     folder = os.path.dirname(path)
     try:
         if folder:
