@@ -27,7 +27,6 @@ from .interpreter import Interpreter
 # a deck that loops on a value only a run changes (``if "${ke} > 1e-6" then "jump SELF"``)
 # would loop for ever without the steps: the dry run stops after this many lines
 MAX_LINES = 1_000_000
-LINE_LIMIT = f"The dry run stopped after {MAX_LINES} deck lines: the deck may loop on a value that only a run changes"
 
 
 class LineLimit(Exception):
@@ -140,7 +139,8 @@ def check_deck(path, variables=(), report=None, out=None, commands=()):
     except DeckError as err:
         interp.record(err)
     except LineLimit:
-        interp.record(DeckError(LINE_LIMIT))
+        interp.record(DeckError(f"The dry run stopped after {MAX_LINES} deck lines: the deck may loop on a "
+                                "value that only a run changes"))
     finally:
         os.chdir(cwd)
         interp.close()
@@ -152,7 +152,9 @@ def summary(interp, path):
     runs = f"{interp.runs} run" + ("" if interp.runs == 1 else "s")
     errors = len(interp.errors)
     found = "no errors" if not errors else f"{errors} error" + ("" if errors == 1 else "s")
-    return f"{path}: {interp.lines} lines read, {runs} set up (not integrated), {found}"
+    skipped = len(interp.sim.files.skipped)
+    shell = f", {skipped} shell command{'' if skipped == 1 else 's'} not run" if skipped else ""
+    return f"{path}: {interp.lines} lines read, {runs} set up (not integrated){shell}, {found}"
 
 
 def main(argv):
