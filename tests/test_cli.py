@@ -42,7 +42,7 @@ def test_list_styles_comes_from_the_registry(capsys):
     status, out, _ = main(capsys, "--list-styles")
     assert status == 0
     assert out.splitlines()[:-1] == registry.listing()
-    assert out.splitlines()[-1] == "tools (pyliggghts TOOL -h): crosscheck, chart, vtk, compile"
+    assert out.splitlines()[-1] == "tools (pyliggghts TOOL -h): crosscheck, chart, vtk, compile, check"
     assert "  variable" in out.splitlines() and "  jump" in out.splitlines()
 
 
