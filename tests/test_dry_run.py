@@ -158,10 +158,14 @@ def test_no_file_or_folder_is_made(tmp_path):
 
 def test_a_file_in_a_missing_folder_is_an_error(tmp_path):
     base_deck(tmp_path, lambda lines: lines + ["fix ave all ave/time 1 10 10 c_rke file nofolder/ave.txt",
-                                               "print hello file nofolder/printed.txt"])
+                                               "print hello file nofolder/printed.txt",
+                                               "shell mkdir made",
+                                               "print hello file made/printed.txt",
+                                               "print hello file made/sub/printed.txt"])
     interp = dry(tmp_path)
     assert located(interp) == [(30, "Cannot open fix ave/time file nofolder/ave.txt"),
-                               (31, "Cannot open print file nofolder/printed.txt")]
+                               (31, "Cannot open print file nofolder/printed.txt"),
+                               (34, "Cannot open print file made/sub/printed.txt")]
 
 
 def test_the_set_up_of_a_run_is_checked(tmp_path):

@@ -54,9 +54,7 @@ class DryOutputFiles(OutputFiles):
 
     def _folder_ok(self, folder):
         folder = os.path.abspath(folder or ".")
-        if folder in self.folders or any(folder.startswith(f + os.sep) for f in self.folders):
-            return True
-        return os.path.isdir(folder) and os.access(folder, os.W_OK)
+        return folder in self.folders or (os.path.isdir(folder) and os.access(folder, os.W_OK))
 
     def open(self, path, mode, **kwargs):
         # a path is a str here, as for open(); a NUL in it fails as it would there
@@ -73,13 +71,12 @@ class DryOutputFiles(OutputFiles):
         return gzip.open(os.devnull, "wb")
 
     def make_folders(self, folder):
-        target = os.path.abspath(folder)
-        parent = target
-        while not os.path.exists(parent):
-            parent = os.path.dirname(parent)
-        if not os.path.isdir(parent):
+        made = os.path.abspath(folder)
+        while not os.path.exists(made) and made not in self.folders:
+            self.folders.add(made)  # os.makedirs would make each folder of the chain
+            made = os.path.dirname(made)
+        if made not in self.folders and not os.path.isdir(made):
             raise NotADirectoryError(folder)
-        self.folders.add(target)
 
     def mkdir(self, folder, mode=0o777):
         self.folders.add(os.path.abspath(folder))
