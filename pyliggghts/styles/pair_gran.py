@@ -8,6 +8,7 @@ from ..engine.models.granular_args import parse_models, parse_settings
 from ..engine.neighbor import PairList
 from ..engine.pair_contact import MC_SHEAR, pair_gran_compute
 from ..engine.threads import thread_chunks
+from ..errors import DeckError
 from ..registry import command, style
 
 _EMPTY_ADD = np.zeros((0, 2))
@@ -33,7 +34,7 @@ class PairGran:
     def init(self):
         sim = self.sim
         if not self.coeff_set:
-            raise self.cmd.error("All pair coeffs are not set")
+            raise DeckError("All pair coeffs are not set")  # at the run, whose set-up finds it
         self.mat, self.char_vel = materials.mix(sim, self.model)
         self.flags = self.model.flags()
         if self.model.surface == "multicontact" and not sim.fixes_of_style("multicontact/halfspace"):
