@@ -67,7 +67,7 @@ def test_the_hydrogel_decks_pass_and_nothing_is_compiled_or_written(deck, flags,
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr == ""
     lines = 102 if "multicontact" in deck else 100
-    assert proc.stdout.splitlines()[-1] == f"{deck}: {lines} lines read, 5 runs set up (not integrated), no errors"
+    assert proc.stdout.splitlines()[-1] == f"{deck}: {lines} lines executed, 5 runs set up (not integrated), no errors"
     assert snapshot(work) == before
     assert [p.name for p in cache.rglob("*.nb[ic]")] == []
 
@@ -95,7 +95,7 @@ def test_every_error_is_reported_with_its_line_and_the_deck_goes_on(tmp_path):
         'ERROR: Invalid fix style: "nve/sphre" (did you mean nve/sphere?) (in.deck:24)',
     ]
     # the run after them is set up: units si gave it a time step
-    assert out.getvalue().splitlines()[-1] == "in.deck: 29 lines read, 1 run set up (not integrated), 3 errors"
+    assert out.getvalue().splitlines()[-1] == "in.deck: 29 lines executed, 1 run set up (not integrated), 3 errors"
 
 
 def test_a_run_moves_the_step_counter_that_later_lines_read(tmp_path):

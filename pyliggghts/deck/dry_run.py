@@ -154,7 +154,7 @@ def summary(interp, path):
     found = "no errors" if not errors else f"{errors} error" + ("" if errors == 1 else "s")
     skipped = len(interp.sim.files.skipped)
     shell = f", {skipped} shell command{'' if skipped == 1 else 's'} not run" if skipped else ""
-    return f"{path}: {interp.lines} lines read, {runs} set up (not integrated){shell}, {found}"
+    return f"{path}: {interp.lines} lines executed, {runs} set up (not integrated){shell}, {found}"
 
 
 def main(argv):
