@@ -185,3 +185,11 @@ def test_a_loop_on_a_value_only_a_run_changes_is_stopped(tmp_path, monkeypatch):
     interp = dry(tmp_path)
     assert located(interp)[-1][1] == ("The dry run stopped after 500 deck lines: the deck may loop on a value "
                                       "that only a run changes")
+
+
+def test_a_missing_deck_is_an_error_without_a_line(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["check", "in.missing"]) == 1
+    captured = capsys.readouterr()
+    assert captured.err == "ERROR: Cannot open input script in.missing\n"
+    assert captured.out == "in.missing: 0 lines executed, 0 runs set up (not integrated), 1 error\n"

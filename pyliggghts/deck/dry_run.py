@@ -53,7 +53,6 @@ class DryRun(Interpreter):
 
     # ---- reporting --------------------------------------------------------------------------
     def record(self, err):
-        err.located(self.current_file, self.current_line)
         self.errors.append(err)
         self.report.write(f"{err}\n")
         self.report.flush()
@@ -88,12 +87,7 @@ class DryRun(Interpreter):
         try:
             super().execute_line(text, file, line)
         except DeckError as err:
-            saved = (self.current_file, self.current_line)
-            self.current_file, self.current_line = file, line
-            try:
-                self.record(err)
-            finally:
-                self.current_file, self.current_line = saved
+            self.record(err.located(file, line))
 
     # ---- runs -------------------------------------------------------------------------------
     def dry_steps(self, sim, nsteps, upto=False, pre=True, post=True, every=None, commands=(), ctx=None):
