@@ -168,6 +168,12 @@ def test_a_file_in_a_missing_folder_is_an_error(tmp_path):
                                (34, "Cannot open print file made/sub/printed.txt")]
 
 
+def test_what_a_run_refuses_before_its_outputs_is_found(tmp_path):
+    base_deck(tmp_path, lambda lines: lines[:-1] + ["variable n equal 10", "dump_modify d every v_n", "run 10"])
+    interp = dry(tmp_path)
+    assert located(interp) == [(31, "Dump d: dump_modify every with a variable is not supported by pyliggghts")]
+
+
 def test_the_set_up_of_a_run_is_checked(tmp_path):
     # no friction coefficient: the pair style asks for it at the run's set-up, as in LIGGGHTS
     base_deck(tmp_path, lambda lines: [ln for ln in lines if "coefficientFriction" not in ln])

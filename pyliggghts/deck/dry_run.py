@@ -103,10 +103,12 @@ def set_up_only(sim, nsteps):
     """A run's set-up checks (LIGGGHTS' init and setup before the first step), then its last step
     as the current one."""
     from ..engine.verlet import Verlet
-    from ..io.thermo import get_thermo
+    from ..io.schedule import OutputSchedule
 
     sim.init_run()
-    get_thermo(sim).init()
+    schedule = OutputSchedule(sim)
+    schedule.check()
+    schedule.thermo.init()
     Verlet(sim).check_bins()
     sim.firststep = sim.ntimestep
     sim.laststep = sim.ntimestep + nsteps

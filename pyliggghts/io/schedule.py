@@ -63,14 +63,19 @@ class OutputSchedule:
         step = self.sim.ntimestep
         return (step // every) * every + every
 
-    def setup(self):
-        sim = self.sim
-        step = sim.ntimestep
-        for dump in sim.dumps:
+    def check(self):
+        """What the set-up refuses before it writes anything (the dry run asks it too)."""
+        for dump in self.sim.dumps:
             if not dump.every:
                 from ..errors import DeckError
 
                 raise DeckError(f"Dump {dump.id}: dump_modify every with a variable is not supported by pyliggghts")
+
+    def setup(self):
+        sim = self.sim
+        step = sim.ntimestep
+        self.check()
+        for dump in sim.dumps:
             if self._due_at_setup(dump, step):
                 self._write_dump(dump)
             dump.next_step = self._next_multiple(dump.every)
