@@ -8,7 +8,14 @@ import os
 from ..deck.interpreter import Quit
 from ..deck.lines import Source
 from ..errors import DeckError
+from ..io.output_files import OutputFiles
 from ..registry import command
+
+
+def _files(ctx):
+    """Where the deck's files are made: the simulation's (a dry run's makes none); the language
+    also runs on a simulation without one."""
+    return getattr(ctx.sim, "files", None) or OutputFiles()
 
 
 @command("clear")
@@ -199,7 +206,7 @@ def print_(ctx, cmd):
     handles = []
     for path, mode in files:
         try:
-            handles.append(ctx.sim.files.open(path, mode, encoding="utf-8", errors="surrogateescape"))
+            handles.append(_files(ctx).open(path, mode, encoding="utf-8", errors="surrogateescape"))
         except (OSError, ValueError):  # ValueError: a NUL in the name
             raise cmd.error(f"Cannot open print file {path}") from None
     if screen:
@@ -234,14 +241,14 @@ def shell(ctx, cmd):
             raise cmd.error("Illegal shell mkdir command")
         for d in args[1:]:
             try:
-                ctx.sim.files.mkdir(d, 0o750)
+                _files(ctx).mkdir(d, 0o750)
             except (OSError, ValueError):  # ValueError: a NUL in the name
                 pass  # LIGGGHTS ignores mkdir's result (the directory may exist)
     elif sub == "mv":
         if len(args) != 3:
             raise cmd.error("Illegal shell mv command")
         try:
-            ctx.sim.files.rename(args[1], args[2])
+            _files(ctx).rename(args[1], args[2])
         except (OSError, ValueError):  # ValueError: a NUL in the name
             pass
     elif sub in ("rm", "rmdir"):
@@ -249,7 +256,7 @@ def shell(ctx, cmd):
             raise cmd.error(f"Illegal shell {sub} command")
         for p in args[1:]:
             try:
-                (ctx.sim.files.remove if sub == "rm" else ctx.sim.files.rmdir)(p)
+                (_files(ctx).remove if sub == "rm" else _files(ctx).rmdir)(p)
             except (OSError, ValueError):  # ValueError: a NUL in the name
                 pass
     elif sub == "putenv":
@@ -263,7 +270,7 @@ def shell(ctx, cmd):
                 pass
     else:
         ctx.flush()
-        ctx.sim.files.shell(" ".join(args))
+        _files(ctx).shell(" ".join(args))
 
 
 @command("variable")
