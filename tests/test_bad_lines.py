@@ -44,7 +44,8 @@ def test_pyliggghts_stops_with_liggghts_message(name, line, text, tmp_path, monk
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
         status = cli.main(["-in", "in.deck", "-log", "none", "-screen", "none"])
     at, theirs = EXPECTED[name]
-    last = err.getvalue().strip().splitlines()[-1]
+    # the error line (a hint, such as the keywords a style takes, may follow it)
+    last = [ln for ln in err.getvalue().splitlines() if ln.startswith("ERROR: ")][-1]
     assert status == 1
     assert last.startswith("ERROR: ") and last.endswith(f" (in.deck:{at})"), last
     assert same_message(last[len("ERROR: "):-len(f" (in.deck:{at})")], theirs), (last, theirs)
@@ -60,7 +61,7 @@ def test_the_dry_run_reports_it_on_the_same_line(name, line, text, tmp_path, mon
     first = interp.errors[0]
     assert (first.file, first.line) == ("in.deck", at)
     assert same_message(first.message, theirs), (first.message, theirs)
-    assert report.getvalue().splitlines()[0] == str(first)
+    assert report.getvalue().startswith(str(first))
     assert sorted(os.listdir(tmp_path)) == ["data.two", "in.deck", "plane.stl", "post"]
     assert os.listdir(tmp_path / "post") == []
 
