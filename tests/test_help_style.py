@@ -27,7 +27,7 @@ def test_help_style_prints_the_signature(capsys, argv):
 def test_help_style_of_an_unknown_style(capsys):
     status, out, err = main(capsys, "--help-style", "fix multicontact/halfspac")
     assert status == 1 and out == ""
-    assert err == "ERROR: Invalid fix style: multicontact/halfspac (did you mean multicontact/halfspace?)\n"
+    assert err == 'ERROR: Invalid fix style: "multicontact/halfspac" (did you mean multicontact/halfspace?)\n'
     status, _, err = main(capsys, "--help-style", "runn")
     assert status == 1 and err == "ERROR: Unknown command: runn\n"
     assert main(capsys, "--help-style")[0] == 1

@@ -88,11 +88,15 @@ CASES = [
     ('create_box 1 b', 'ERROR: Cannot create_box after simulation box is defined (in.t:5)'),
     ('pair_coeff * *', 'ERROR: Pair_coeff command before pair_style is defined (in.t:5)'),
     ('P pair_coeff * *', 'OK'),
-    ('P pair_coeff 1', 'ERROR: Incorrect args for pair coefficients (in.t:6)'),
-    ('P pair_coeff 1 3', 'ERROR: Incorrect args for pair coefficients (in.t:6)'),
+    ('P pair_coeff 1', 'ERROR: Numeric index is out of bounds (in.t:6)'),
+    ('P pair_coeff 1 3', 'ERROR: Numeric index is out of bounds (in.t:6)'),
+    ('P pair_coeff 2 1', 'ERROR: Incorrect args for pair coefficients (in.t:6)'),
+    ('P pair_coeff 1*2 *', 'OK'),
+    ('P pair_coeff *1 2*', 'OK'),
+    ('P pair_coeff 0* *', 'ERROR: Numeric index is out of bounds (in.t:6)'),
     ('P pair_coeff +1 *', 'OK'),
-    ('P pair_coeff 1_0 *', 'ERROR: Incorrect args for pair coefficients (in.t:6)'),
-    ('P pair_coeff x *', 'ERROR: Incorrect args for pair coefficients (in.t:6)'),
+    ('P pair_coeff 1_0 *', 'OK'),  # read with atoi, as LIGGGHTS' Force::bounds reads it
+    ('P pair_coeff x *', 'ERROR: Numeric index is out of bounds (in.t:6)'),
     ('P pair_coeff 1 2 3', 'ERROR: Incorrect args for pair coefficients (in.t:6)'),
     ('fix 1 all nve/sphere', 'OK'),
     ('fix 1 all nve/sphere update', 'ERROR: Illegal fix nve/sphere command (in.t:5)'),
@@ -117,6 +121,8 @@ CASES = [
     ('fix p all property/global cof peratomtypepair 2.5 1',
      'ERROR: Expected integer parameter in input script or data file (in.t:5)'),
     ('fix p all property/global cof peratomtypepair 2',
+     'ERROR: Fix property/global (id p): per-atomtype property matrix must be symmetric, i.e. N atom types require you to define N columns and N rows with N*N total values (in.t:5)'),  # noqa: E501
+    ('fix p all property/global cof matrix 2',
      'ERROR: Fix property/global (id p): not enough arguments (in.t:5)'),
     ('fix p all property/global cof peratomtypepair 2 1 2 3',
      'ERROR: Fix property/global (id p): the number of default values must be a multiple of nCols. (in.t:5)'),
@@ -147,7 +153,10 @@ CASES = [
     ('fix m all mesh/surface', "ERROR: Fix mesh/surface (id m): expecting keyword 'file' or 'fix' (in.t:5)"),
     ('fix m all mesh/surface foo', "ERROR: Fix mesh/surface (id m): expecting keyword 'file' or 'fix' (in.t:5)"),
     ('fix m all mesh/surface file', 'ERROR: Fix mesh/surface (id m): not enough arguments (in.t:5)'),
-    ('fix m all mesh/surface file nofile.stl', 'ERROR: Cannot open mesh file nofile.stl (in.t:5)'),
+    ('fix m all mesh/surface file nofile.stl', "ERROR: Fix mesh/surface (id m): expecting keyword 'type' (in.t:5)"),
+    ('fix m all mesh/surface file nofile.stl typ 1',
+     "ERROR: Fix mesh/surface (id m): expecting keyword 'type' (in.t:5)"),
+    ('fix m all mesh/surface file nofile.stl type 1', 'ERROR: Cannot open mesh file nofile.stl (in.t:5)'),
     ('fix m all mesh/surface file nofile.stl type 0', "ERROR: Fix mesh/surface (id m): 'type' > 0 required (in.t:5)"),
     ('fix m all mesh/surface file nofile.stl type', 'ERROR: Fix mesh/surface (id m): not enough arguments (in.t:5)'),
     ('fix m all mesh/surface file nofile.stl precision 0.1',
@@ -158,12 +167,13 @@ CASES = [
      "ERROR: Fix mesh/surface (id m): expecting keyword 'angle' after axis definition (in.t:5)"),
     ('fix m all mesh/surface file nofile.stl rotate axis 0 0 1',
      'ERROR: Fix mesh/surface (id m): not enough arguments (in.t:5)'),
-    ('fix m all mesh/surface file nofile.stl foo 1', 'ERROR: Fix mesh/surface (id m): unknown keyword foo (in.t:5)'),
+    ('fix m all mesh/surface file nofile.stl type 1 foo 1',
+     'ERROR: Fix mesh/surface (id m): unknown keyword foo (in.t:5)'),
     ('fix m all mesh/surface file nofile.stl min_feature_length 1',
      'ERROR: Fix mesh/surface (id m): min_feature_length is a LIGGGHTS keyword of fix mesh/surface that pyliggghts does not support yet (in.t:5)'),  # noqa: E501
     ('fix m all mesh/surface/stress file nofile.stl stress maybe',
      "ERROR: Fix mesh/surface/stress (id m): expecting 'on' or 'off' after keyword 'stress' (in.t:5)"),
-    ('fix m all mesh/surface file nofile.stl stress on',
+    ('fix m all mesh/surface file nofile.stl type 1 stress on',
      'ERROR: Fix mesh/surface (id m): unknown keyword stress (in.t:5)'),
     ('fix mc all multicontact/halfspace foo 1',
      'ERROR: Fix multicontact/halfspace (id mc): unknown keyword or wrong keyword order: foo (in.t:5)'),
@@ -186,7 +196,9 @@ CASES = [
     ('pair_style gran model hertz cohesion sjkr',
      'ERROR: cohesion sjkr is a LIGGGHTS contact sub-model that pyliggghts does not support yet (in.t:5)'),
     ('pair_style gran tangential history model hertz',
-     "ERROR: model off (no 'model' keyword) is a LIGGGHTS contact sub-model that pyliggghts does not support yet (in.t:5)"),  # noqa: E501
+     "ERROR: Unknown argument or wrong keyword order: 'model' (LIGGGHTS reads model, tangential, cohesion, rolling_friction, surface in this order, before the settings) (in.t:5)"),  # noqa: E501
+    ('pair_style gran model hertz tangential historyy model hertz',
+     "ERROR: Unknown argument or wrong keyword order: 'model' (LIGGGHTS reads model, tangential, cohesion, rolling_friction, surface in this order, before the settings) (in.t:5)"),  # noqa: E501
     ('pair_style gran model hertz tangential history limitForce on', 'OK'),
     ('pair_style gran model hertz tangential history limitForce',
      "ERROR: while parsing 'limitForce' argument: unknown option or wrong keyword order: '' (in.t:5)"),
@@ -313,19 +325,20 @@ CASES = [
     ('fix v all viscous 0.1 scale 3 2', 'ERROR: Illegal fix viscous command (in.t:5)'),
     ('fix v all viscous 0.1 scale 1 2 scale 2 0.5', 'OK'),
     ('fix v all viscous 0.1 foo 1 2', 'ERROR: Illegal fix viscous command (in.t:5)'),
-    ('M fix mm all move/mesh', "ERROR: Fix move/mesh (id mm): expecting keyword 'mesh' (in.t:6)"),
-    ('M fix mm all move/mesh mesh', "ERROR: Fix move/mesh (id mm): expecting keyword 'mesh' (in.t:6)"),
-    ('M fix mm all move/mesh foo m', "ERROR: Fix move/mesh (id mm): expecting keyword 'mesh' (in.t:6)"),
+    ('M fix mm all move/mesh', 'ERROR: Illegal fix move/mesh command, you need to specify a mesh (in.t:6)'),
+    ('M fix mm all move/mesh mesh', 'ERROR: Illegal fix move/mesh command, you need to specify a mesh (in.t:6)'),
+    ('M fix mm all move/mesh foo m', "ERROR: Illegal fix move/mesh command, expecting keyword 'mesh' (in.t:6)"),
     ('M fix mm all move/mesh mesh nosuch linear 0 0 1',
-     'ERROR: Fix move/mesh (id mm): Fix move/mesh: could not find fix mesh/surface ID nosuch (in.t:6)'),
-    ('M fix mm all move/mesh mesh m', 'ERROR: Fix move/mesh (id mm): not enough arguments (in.t:6)'),
+     'ERROR: Illegal fix move/mesh command, illegal mesh ID provided: nosuch (in.t:6)'),
+    ('M fix mm all move/mesh mesh m', 'ERROR: Illegal fix move/mesh command, you need to specify a mesh (in.t:6)'),
     ('M fix mm all move/mesh mesh m linear 0 0 1', 'OK'),
-    ('M fix mm all move/mesh mesh m linear 0 0', 'ERROR: Fix move/mesh (id mm): not enough arguments (in.t:6)'),
+    ('M fix mm all move/mesh mesh m linear 0 0', 'ERROR: Not enough arguments for movement type linear (in.t:6)'),
     ('M fix mm all move/mesh mesh m linear 0 0 1 2', 'ERROR: Fix move/mesh (id mm): too many arguments (in.t:6)'),
     ('M fix mm all move/mesh mesh m linear 0 0 x',
      'ERROR: Expected floating point parameter in input script or data file (in.t:6)'),
     ('M fix mm all move/mesh mesh m wiggle 0 0 1',
-     "ERROR: Fix move/mesh (id mm): unknown move style 'wiggle' (pyliggghts supports linear and rotate) (in.t:6)"),
+     'ERROR: Mesh movement type not available: wiggle (a LIGGGHTS movement type that pyliggghts does not support yet; it has linear and rotate) (in.t:6)'),  # noqa: E501
+    ('M fix mm all move/mesh mesh m linearr 0 0 1', 'ERROR: Mesh movement type not available: linearr (in.t:6)'),
     ('M fix mm all move/mesh mesh m rotate origin 0 0 0 axis 0 0 1 period 1', 'OK'),
     ('M fix mm all move/mesh mesh m rotate origin 0 0 0 axis 0 0 1 period 0',
      'ERROR: Fix move/mesh (id mm): period must not be zero (in.t:6)'),
@@ -334,7 +347,7 @@ CASES = [
     ('M fix mm all move/mesh mesh m rotate origin 0 0 0 axis 0 0 1 periods 1',
      "ERROR: Fix move/mesh (id mm): expecting 'rotate origin ox oy oz axis ax ay az period T' (in.t:6)"),
     ('M fix mm all move/mesh mesh m rotate origin 0 0 0 axis 0 0 1 period',
-     "ERROR: Fix move/mesh (id mm): expecting 'rotate origin ox oy oz axis ax ay az period T' (in.t:6)"),
+     'ERROR: Not enough arguments for movement type rotate (in.t:6)'),
     ('M fix mm all move/mesh mesh m rotate 0 0 0 axis 0 0 1 period 1 2',
      "ERROR: Fix move/mesh (id mm): expecting 'rotate origin ox oy oz axis ax ay az period T' (in.t:6)"),
     ('fix a all ave/time 1 1 1', 'ERROR: Illegal fix ave/time command (in.t:5)'),
@@ -535,7 +548,7 @@ def outcome(line, folder):
         head, line = HEAD + PAIR, line[2:]
     elif line.startswith("M "):
         (folder / "tri.stl").write_text(STL)
-        head, line = HEAD + f"fix m all mesh/surface file {folder / 'tri.stl'}\n", line[2:]
+        head, line = HEAD + f"fix m all mesh/surface file {folder / 'tri.stl'} type 1\n", line[2:]
     interp = Interpreter(screen=io.StringIO(), log=None)
     try:
         interp.run_text(head + line.replace("\\n", "\n") + "\n", "in.t")  # "\\n" starts a new line

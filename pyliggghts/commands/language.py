@@ -4,13 +4,19 @@ clear, echo, if, include, jump, label, log, next, partition, print, quit, shell,
 """
 
 import os
-import subprocess
 
 from ..deck.interpreter import Quit
 from ..deck.lines import Source
 from ..deck.signature import Arg, Choice, File, Keyword, Messages, Signature, Word
 from ..errors import DeckError
+from ..io.output_files import OutputFiles
 from ..registry import command
+
+
+def _files(ctx):
+    """Where the deck's files are made: the simulation's (a dry run's makes none); the language
+    also runs on a simulation without one."""
+    return getattr(ctx.sim, "files", None) or OutputFiles()
 
 
 def _illegal(name):
@@ -191,7 +197,7 @@ def print_(ctx, cmd, params):
     handles = []
     for path, mode in files:
         try:
-            handles.append(open(path, mode, encoding="utf-8", errors="surrogateescape"))
+            handles.append(_files(ctx).open(path, mode, encoding="utf-8", errors="surrogateescape"))
         except (OSError, ValueError):  # ValueError: a NUL in the name
             raise cmd.error(f"Cannot open print file {path}") from None
     if screen:
@@ -224,14 +230,14 @@ def shell(ctx, cmd):
             raise cmd.error("Illegal shell mkdir command")
         for d in args[1:]:
             try:
-                os.mkdir(d, 0o750)
+                _files(ctx).mkdir(d, 0o750)
             except (OSError, ValueError):  # ValueError: a NUL in the name
                 pass  # LIGGGHTS ignores mkdir's result (the directory may exist)
     elif sub == "mv":
         if len(args) != 3:
             raise cmd.error("Illegal shell mv command")
         try:
-            os.rename(args[1], args[2])
+            _files(ctx).rename(args[1], args[2])
         except (OSError, ValueError):  # ValueError: a NUL in the name
             pass
     elif sub in ("rm", "rmdir"):
@@ -239,7 +245,7 @@ def shell(ctx, cmd):
             raise cmd.error(f"Illegal shell {sub} command")
         for p in args[1:]:
             try:
-                (os.unlink if sub == "rm" else os.rmdir)(p)
+                (_files(ctx).remove if sub == "rm" else _files(ctx).rmdir)(p)
             except (OSError, ValueError):  # ValueError: a NUL in the name
                 pass
     elif sub == "putenv":
@@ -253,7 +259,7 @@ def shell(ctx, cmd):
                 pass
     else:
         ctx.flush()
-        subprocess.run(" ".join(args), shell=True, check=False)
+        _files(ctx).shell(" ".join(args))
 
 
 @command("variable")

@@ -58,7 +58,7 @@ _MOVE, _MOVE_META = _float3("d")
 _ON_OFF = Choice("on", "off", message="expecting 'on' or 'off' after keyword 'stress'")
 # move, rotate and scale act on the nodes in the order the line gives them
 KEYWORDS = (
-    Keyword("type", Int(gt=0, message="'type' > 0 required"), default=1, doc="the atom type of the wall"),
+    Keyword("type", Int(gt=0, message="'type' > 0 required"), doc="the atom type of the wall (required)"),
     Keyword("verbose", Word(), doc="accepted; pyliggghts reports as LIGGGHTS' default does"),
     Keyword("heal", Word(), doc="accepted; pyliggghts does not heal meshes"),
     Keyword("curvature_tolerant", Word(), doc="accepted"),
@@ -87,11 +87,28 @@ _REFUSED = ("element_exclusion_list", "mass_temperature", "min_feature_length", 
             "surface_ang_vel")
 
 
+TYPE_REQUIRED = "expecting keyword 'type'"
+
+
+class MeshSignature(Signature):
+    """The words of fix mesh/surface: LIGGGHTS requires 'type', and checks it where the mesh's
+    keywords end, at the first word they do not take (which it reports only once a type came) or
+    at the end of the line."""
+
+    def _parse(self, words, error, counted=None, partial=False):
+        out, used = super()._parse(words, error, counted, partial=True)
+        if "type" not in out.given:
+            raise error(TYPE_REQUIRED)
+        if used < len(words) and not partial:
+            raise self.unknown(words[used], error)
+        return out, used
+
+
 @style("fix", "mesh/surface")
 class FixMeshSurface(Fix):
     track_stress = False
-    signature = Signature("fix mesh/surface", args=_MESH_ARGS, keywords=KEYWORDS,
-                          messages=_MESSAGES, refused=_REFUSED, sequential=True)
+    signature = MeshSignature("fix mesh/surface", args=_MESH_ARGS, keywords=KEYWORDS,
+                              messages=_MESSAGES, refused=_REFUSED, sequential=True)
 
     def __init__(self, sim, cmd):
         super().__init__(sim, cmd)
@@ -109,7 +126,7 @@ class FixMeshSurface(Fix):
                 nodes = nodes @ rotation_matrix(value[1:4], value[5]).T
             elif key == "scale":
                 nodes = nodes * value
-        self.mesh = TriMesh(self.id, nodes)
+        self.mesh = TriMesh(self.id, nodes, contacts=not sim.dry_run)
         sim.meshes[self.id] = self.mesh
         sim.message(f"\nReading STL file '{path}' (mesh processing step 1/3) ")
 
@@ -138,8 +155,8 @@ class FixMeshSurface(Fix):
 @style("fix", "mesh/surface/stress")
 class FixMeshSurfaceStress(FixMeshSurface):
     track_stress = True
-    signature = Signature("fix mesh/surface/stress", args=_MESH_ARGS, keywords=KEYWORDS + _STRESS,
-                          messages=_MESSAGES, refused=_REFUSED, sequential=True)
+    signature = MeshSignature("fix mesh/surface/stress", args=_MESH_ARGS, keywords=KEYWORDS + _STRESS,
+                              messages=_MESSAGES, refused=_REFUSED, sequential=True)
     size_vector = 9  # force, torque, reference point
 
     def __init__(self, sim, cmd):

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from ..deck.signature import ID, Arg, Choice, Float, Messages, Signature, Variants
+from ..deck.signature import ID, Arg, Choice, Float, Messages, Plain, Signature, Variants
 from ..engine.stage_kernels import mesh_motion_kernel
 from ..registry import style
 from .base import Fix
@@ -60,9 +60,14 @@ def rotate_motion(nodes, node_vel, reference_point, dt, fp):
             node_vel[t, k, 2] += wx * ry - wy * rx
 
 
-_MESH = (Arg("mesh", Choice("mesh", message="expecting keyword 'mesh'"), missing="expecting keyword 'mesh'"),
-         Arg("mesh-ID", ID(), attr="mesh_id", missing="expecting keyword 'mesh'"))
+NEED_MESH = Plain("Illegal fix move/mesh command, you need to specify a mesh")
+_MESH = (Arg("mesh", Choice("mesh", message=Plain("Illegal fix move/mesh command, expecting keyword 'mesh'")),
+             missing=NEED_MESH),
+         Arg("mesh-ID", ID(), attr="mesh_id", missing=NEED_MESH))
 _ROTATE = "expecting 'rotate origin ox oy oz axis ax ay az period T'"
+# LIGGGHTS 3.8's mesh movers (style_mesh_mover.h)
+LIGGGHTS_MOVERS = ("linear", "linear/variable", "wiggle", "viblin", "rotate", "rotate/variable", "riggle",
+                   "vibrot")
 
 
 def _word(word):
@@ -73,13 +78,23 @@ def _floats(*names):
     return tuple(Arg(name, Float()) for name in names)
 
 
-SIGNATURE = Variants("fix move/mesh", at=2, head=_MESH, missing="not enough arguments", table={
+def _too_few(kind):
+    return Plain(f"Not enough arguments for movement type {kind}")
+
+
+def _unknown_mover(word):
+    return Plain(f"Mesh movement type not available: {word}" + (
+        " (a LIGGGHTS movement type that pyliggghts does not support yet; it has linear and rotate)"
+        if word in LIGGGHTS_MOVERS else ""))
+
+
+SIGNATURE = Variants("fix move/mesh", at=2, head=_MESH, missing=NEED_MESH, table={
     "linear": Signature("fix move/mesh", args=_MESH + (Arg("style", Choice("linear")),) + _floats("vx", "vy", "vz"),
-                        most=6, messages=Messages(too_many="too many arguments")),
-    "rotate": Signature("fix move/mesh", most=13, messages=Messages(too_few=_ROTATE, too_many=_ROTATE),
+                        most=6, messages=Messages(too_few=_too_few("linear"), too_many="too many arguments")),
+    "rotate": Signature("fix move/mesh", most=13, messages=Messages(too_few=_too_few("rotate"), too_many=_ROTATE),
                         args=_MESH + (Arg("style", Choice("rotate")), _word("origin")) + _floats("ox", "oy", "oz")
                         + (_word("axis"),) + _floats("ax", "ay", "az") + (_word("period"), Arg("T", Float()))),
-}, unknown="unknown move style '{word}' (pyliggghts supports linear and rotate)")
+}, unknown=_unknown_mover)
 
 
 @style("fix", "move/mesh")
@@ -91,7 +106,7 @@ class FixMoveMesh(Fix):
         p = self.params
         self.fix_mesh = sim.find_fix(p.mesh_id)
         if self.fix_mesh is None or not getattr(self.fix_mesh, "style_name", "").startswith("mesh/surface"):
-            raise self.fix_error("Fix move/mesh: could not find fix mesh/surface ID " + p.mesh_id)
+            raise cmd.error(f"Illegal fix move/mesh command, illegal mesh ID provided: {p.mesh_id}")
         self.mesh = self.fix_mesh.mesh
         self.kind = p.variant
         if self.kind == "linear":

@@ -42,7 +42,7 @@ class PairGran:
     def init(self):
         sim = self.sim
         if not self.coeff_set:
-            raise self.cmd.error("All pair coeffs are not set")
+            raise DeckError("All pair coeffs are not set")  # at the run, whose set-up finds it
         self.mat, self.char_vel = materials.mix(sim, self.model)
         self.flags = self.model.flags()
         if self.model.surface == "multicontact" and not sim.fixes_of_style("multicontact/halfspace"):
@@ -75,25 +75,26 @@ class PairGran:
 
 
 INCORRECT = "Incorrect args for pair coefficients"
+OUT_OF_BOUNDS = "Numeric index is out of bounds"
 
 
-class AtomType(Value):
-    """An atom type of ``pair_coeff``: ``*`` (every type) or a number; its range is checked against
-    the box's types by the command."""
+class TypeRange(Value):
+    """An atom type range of ``pair_coeff`` as LIGGGHTS' Force::bounds reads it, with atoi:
+    ``n``, ``*``, ``*n``, ``n*`` or ``m*n``, read as (lo, hi), hi None for the last type; the
+    command checks it against the box's types."""
 
-    meta = "*|type"
+    meta = "n|*|*n|n*|m*n"
 
     def read(self, word):
-        if word == "*":
-            return word
-        try:
-            return numbers.inumeric(word)
-        except DeckError:
-            raise DeckError(INCORRECT) from None
+        lo, star, hi = word.partition("*")
+        if not star:
+            return (numbers.atoi(word),) * 2
+        return (numbers.atoi(lo) if lo else 1, numbers.atoi(hi) if hi else None)
 
 
-PAIR_COEFF = Signature("pair_coeff", most=2, messages=Messages(too_few=INCORRECT, too_many=INCORRECT),
-                       args=(Arg("I", AtomType()), Arg("J", AtomType())))
+# LIGGGHTS 3.8 reads a missing second type as one out of bounds
+PAIR_COEFF = Signature("pair_coeff", most=2, messages=Messages(too_few=OUT_OF_BOUNDS, too_many=INCORRECT),
+                       args=(Arg("I", TypeRange()), Arg("J", TypeRange())))
 
 
 def pair_coeff_order(ctx, cmd):
@@ -105,11 +106,13 @@ def pair_coeff_order(ctx, cmd):
 
 @command("pair_coeff", PAIR_COEFF, before=pair_coeff_order)
 def pair_coeff(ctx, cmd, params):
-    sim = ctx.sim
-    for t in (params.I, params.J):
-        if t != "*" and not 1 <= t <= sim.ntypes:
-            raise cmd.error(INCORRECT)
-    sim.pair.coeff_set = True
+    ntypes = ctx.sim.ntypes
+    (ilo, ihi), (jlo, jhi) = ((lo, ntypes if hi is None else hi) for lo, hi in (params.I, params.J))
+    if ilo < 1 or ihi > ntypes or jlo < 1 or jhi > ntypes:
+        raise cmd.error(OUT_OF_BOUNDS)
+    if not any(max(jlo, i) <= jhi for i in range(ilo, ihi + 1)):
+        raise cmd.error(INCORRECT)
+    ctx.sim.pair.coeff_set = True
 
 
 @command("pair_style")

@@ -79,8 +79,20 @@ class SubModelName(Word):
         self.meta = "|".join(sorted(BY_SLOT[slot]))
 
 
+class ModelWords(Signature):
+    """The slot keywords: a slot keyword where they end (after a later slot's, or without its name)
+    is LIGGGHTS' 'Unknown argument or wrong keyword order', met where its settings parser meets it,
+    before the names are checked."""
+
+    def _parse(self, words, error, counted=None, partial=False):
+        out, used = super()._parse(words, error, counted, partial)
+        if out.given and used < len(words) and words[used] in KEYWORD.values():
+            raise error(_unknown_setting(words[used]))
+        return out, used
+
+
 # the slot keywords, in LIGGGHTS' order, each at most once; the first other word ends them
-MODELS = Signature("contact model", order="fixed", stop_short=True, keywords=tuple(
+MODELS = ModelWords("contact model", order="fixed", stop_short=True, keywords=tuple(
     Keyword(KEYWORD[slot], SubModelName(slot), attr=slot, meta=(slot,), default=DEFAULT[slot]) for slot in SLOTS))
 
 
