@@ -4,14 +4,20 @@ clear, echo, if, include, jump, label, log, next, partition, print, quit, shell,
 """
 
 import os
-import subprocess
 
 from ..deck.interpreter import Quit
 from ..deck.lines import Source
 from ..deck.signature import Arg, Choice, File, Keyword, Messages, Signature, Value, Variants, Word
 from ..deck.variables import VARIABLE
 from ..errors import DeckError
+from ..io.output_files import OutputFiles
 from ..registry import command
+
+
+def _files(ctx):
+    """Where the deck's files are made: the simulation's (a dry run's makes none); the language
+    also runs on a simulation without one."""
+    return getattr(ctx.sim, "files", None) or OutputFiles()
 
 
 def _illegal(name):
@@ -212,7 +218,7 @@ def print_(ctx, cmd, params):
     handles = []
     for path, mode in files:
         try:
-            handles.append(open(path, mode, encoding="utf-8", errors="surrogateescape"))
+            handles.append(_files(ctx).open(path, mode, encoding="utf-8", errors="surrogateescape"))
         except (OSError, ValueError):  # ValueError: a NUL in the name
             raise cmd.error(f"Cannot open print file {path}") from None
     if screen:
@@ -257,11 +263,12 @@ def shell(ctx, cmd, params):
             ctx.warning(f"Shell command 'cd {params.paths}' failed")
     elif sub == "mv":
         try:
-            os.rename(params.old, params.new)
+            _files(ctx).rename(params.old, params.new)
         except (OSError, ValueError):  # ValueError: a NUL in the name
             pass
     elif sub in ("mkdir", "rm", "rmdir"):
-        act = {"mkdir": lambda d: os.mkdir(d, 0o750), "rm": os.unlink, "rmdir": os.rmdir}[sub]
+        files = _files(ctx)
+        act = {"mkdir": lambda d: files.mkdir(d, 0o750), "rm": files.remove, "rmdir": files.rmdir}[sub]
         for path in params.paths:
             try:
                 act(path)
@@ -276,7 +283,7 @@ def shell(ctx, cmd, params):
                 pass
     else:
         ctx.flush()
-        subprocess.run(" ".join(params.words), shell=True, check=False)
+        _files(ctx).shell(" ".join(params.words))
 
 
 @command("variable", VARIABLE, parses=False)

@@ -19,6 +19,7 @@ from .domain import inside_box, lost_message, reset_box
 from .fastloop import FastPlan, FastRunner
 from .neighbor import check_bins, max_displacement_exceeds, outside_fixed_box
 from .run_monitor import RunMonitor
+from .stage_kernels import compile_registered
 from .threads import set_run_threads
 from .timer import Timer
 
@@ -170,8 +171,10 @@ class Verlet:
         self.call("end_of_step")
 
 
-def run(sim, nsteps, upto=False, pre=True, post=True, every=None, commands=(), ctx=None):
-    """The ``run`` command: ``nsteps`` steps (or up to step ``nsteps`` with ``upto``)."""
+def run(sim, nsteps, upto=False, pre=True, post=True, every=None, commands=(), ctx=None, chunk=None):
+    """The ``run`` command: ``nsteps`` steps (or up to step ``nsteps`` with ``upto``).  ``chunk``:
+    what runs each part of the steps (``run_chunk``; a dry run's only sets it up)."""
+    chunk = run_chunk if chunk is None else chunk
     if sim.box is None:
         raise DeckError("Run command before simulation box is defined")
     if sim.dt is None:
@@ -181,8 +184,8 @@ def run(sim, nsteps, upto=False, pre=True, post=True, every=None, commands=(), c
         if nsteps < 0:
             raise DeckError("Invalid run command upto value")
     chunks = [nsteps] if not every else [every] * (nsteps // every) + ([nsteps % every] if nsteps % every else [])
-    for chunk in chunks:
-        run_chunk(sim, chunk)
+    for part in chunks:
+        chunk(sim, part)
         if signal_handling.requested() is not None:
             break  # no more chunks or commands after a SIGINT/SIGTERM
         if every and ctx is not None:
@@ -213,6 +216,7 @@ def run_chunk(sim, nsteps):
     from ..io.schedule import OutputSchedule
 
     announce_compilation(sim)
+    compile_registered()
     sim.init_run()
     set_run_threads(sim)
     integrator = Verlet(sim)

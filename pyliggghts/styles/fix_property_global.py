@@ -17,23 +17,31 @@ STYLES = {
 }
 NAME = Arg("variablename", doc="the property's name (youngsModulus, coefficientFriction, ...)")
 VALUES = Arg("values", Float(), missing="not enough arguments")
+PAIR_VALUES = Arg("values", Float())
+
+
+def _group(kind):
+    """How the values after ``kind`` are read: as a vector (a scalar's too), a matrix, or a
+    per-type-pair matrix."""
+    if STYLES[kind] != "matrix":
+        return "vector"
+    return "matrix" if kind == "matrix" else "pairs"
 
 
 def data_signature(kind):
     """The words after ``variablename style``: the values, a matrix's column count first.  The style
-    word was checked by the Variants that chose this signature."""
-    matrix = STYLES[kind] == "matrix"
-    args = (NAME, Arg("style", Choice(*(k for k in STYLES if (STYLES[k] == "matrix") == matrix))))
-    if matrix:
+    word was checked by the Variants that chose this signature.  A per-type-pair matrix may come
+    without values: LIGGGHTS then finds it not square."""
+    args = (NAME, Arg("style", Choice(*(k for k in STYLES if _group(k) == _group(kind)))))
+    if STYLES[kind] == "matrix":
         args += (Arg("nCols", Int(gt=0, message="the number of columns must be a positive integer")),)
-    return Signature("fix property/global", args=args, rest=VALUES)
+    return Signature("fix property/global", args=args, rest=PAIR_VALUES if _group(kind) == "pairs" else VALUES)
 
 
-_VECTOR = data_signature("peratomtype")
-_MATRIX = data_signature("peratomtypepair")
+_SIGNATURES = {_group(kind): data_signature(kind) for kind in ("peratomtype", "matrix", "peratomtypepair")}
 SIGNATURE = Variants("fix property/global", at=1, least=3,
                      missing=Plain("Illegal fix property/global command, not enough arguments"),
-                     table={kind: _MATRIX if STYLES[kind] == "matrix" else _VECTOR for kind in STYLES},
+                     table={kind: _SIGNATURES[_group(kind)] for kind in STYLES},
                      unknown="Unknown style. Valid styles are scalar, vector, atomtype/peratomtype, matrix, "
                              "or atomtypepair/peratomtypepair",
                      syntax="fix ID group-ID property/global variablename scalar|vector|peratomtype value ...\n"
@@ -51,12 +59,16 @@ class FixPropertyGlobal(Fix):
         kind = params.variant
         self.data_style = STYLES[kind]
         values = params.values
+        pairs = self.data_style == "matrix" and kind != "matrix"
         if self.data_style == "matrix":
             self.ncols = params.nCols
             if len(values) % self.ncols:
                 raise self.fix_error("the number of default values must be a multiple of nCols.")
             arr = np.array(values).reshape(-1, self.ncols)
-            if kind != "matrix" and not np.array_equal(arr, arr.T):
+            if pairs and arr.shape[0] != arr.shape[1]:  # no values at all included, as in LIGGGHTS
+                raise self.fix_error("per-atomtype property matrix must be symmetric, i.e. N atom types require "
+                                     "you to define N columns and N rows with N*N total values")
+            if pairs and not np.array_equal(arr, arr.T):
                 raise self.fix_error("per-atomtype property matrix must be symmetric")
             self.values = arr
         else:
