@@ -17,10 +17,10 @@ class IdRange(Value):
     meta = "n|lo:hi"
 
     def read(self, word):
-        parts = word.split(":")[:2]
-        if not all(numbers.INT_WORD.fullmatch(p) for p in parts):
+        values = [numbers.int_word(p) for p in word.split(":")[:2]]
+        if None in values:
             raise DeckError(ILLEGAL)
-        lo, hi = (numbers.atoi(p) for p in parts) if len(parts) == 2 else (numbers.atoi(parts[0]),) * 2
+        lo, hi = values if len(values) == 2 else values * 2
         return lo, hi
 
 

@@ -1,0 +1,101 @@
+"""The typed values of deck words, read through ``grammar/values.lark``.
+
+Each start rule of the grammar is one of LIGGGHTS' readers (``float_word``: ``Force::numeric``,
+``int_word``: ``Force::inumeric``, ``steps_word``: ``ATOBIGINT``, ``atof_text``/``atoi_text``:
+C's ``atof``/``atoi``, ``reference``: ``v_name``, ``c_ID[i]``, ``f_ID[i]``); ``ValueTransformer``
+runs inside the LALR parser and turns the parse into a Python float, int or ``Ref``.
+``read(word, start)`` returns that value, or raises ``lark.exceptions.LarkError`` for a word the
+rule refuses; deck/numbers.py turns that into LIGGGHTS' message.
+
+A deck repeats its words (``0``, ``1``, ``1e-3``, the same IDs), so the values of the words read
+so far are kept; a value is immutable (a number or a ``Ref``), so handing it out again is safe.
+"""
+
+from typing import NamedTuple
+
+import lark
+
+from .grammar import grammar_text
+
+START = ("float_word", "int_word", "steps_word", "atof_text", "atoi_text", "reference")
+
+
+class Ref(NamedTuple):
+    """A reference word: ``kind`` ``"v"``, ``"c"`` or ``"f"``; ``name`` the text between ``x_`` and
+    the first ``[``; ``index`` the number in the brackets (C's ``atoi``), ``None`` without brackets."""
+
+    kind: str
+    name: str
+    index: int | None = None
+
+
+class ValueTransformer(lark.Transformer):
+    """A parse of ``values.lark`` into its Python value (applied by the LALR parser as it reduces)."""
+
+    @staticmethod
+    def FLOAT(token):  # noqa: N802 -- lark calls a terminal's callback by the terminal's name
+        return float(token)
+
+    @staticmethod
+    def INT(token):  # noqa: N802
+        return int(token)
+
+    @staticmethod
+    def number(children):
+        return children[0]
+
+    @staticmethod
+    def float_zero(children):
+        return 0.0
+
+    @staticmethod
+    def int_zero(children):
+        return 0
+
+    @staticmethod
+    def atof_text(children):
+        return children[-1]
+
+    atoi_text = atof_text
+
+    @staticmethod
+    def reference(children):
+        kind = str(children[0])[0]
+        name, index = "", None
+        for tok in children[1:]:
+            if tok.type == "REF_NAME":
+                name = str(tok)
+            else:
+                index = read(str(tok)[1:-1], "atoi_text")
+        return Ref(kind, name, index)
+
+
+_PARSER = None
+_SEEN = {start: {} for start in START}
+_REFUSED = object()
+_KEEP = 100_000  # words kept per rule; a deck has far fewer distinct ones
+
+
+def parser():
+    """The LALR parser of ``grammar/values.lark``, built once per process (cached on disk by lark)."""
+    global _PARSER
+    if _PARSER is None:
+        _PARSER = lark.Lark(grammar_text("values"), parser="lalr", start=list(START),
+                            transformer=ValueTransformer(), cache=True)
+    return _PARSER
+
+
+def read(word, start):
+    """The value of ``word`` under the grammar's rule ``start``; a ``LarkError`` if it refuses it."""
+    seen = _SEEN[start]
+    value = seen.get(word)
+    if value is None:
+        try:
+            value = parser().parse(word, start=start)
+        except lark.exceptions.LarkError:
+            value = _REFUSED
+        if len(seen) < _KEEP:
+            seen[word] = value
+    if value is _REFUSED:
+        raise lark.exceptions.LarkError(f"{word!r} is not a {start}")
+    return value
