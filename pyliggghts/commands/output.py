@@ -7,6 +7,7 @@ The thermo period lives on the Thermo object (``sim.thermo.every``) and survives
 
 from ..deck import numbers
 from ..deck.signature import ID, Arg, Choice, Int, Keyword, Messages, Signature, Value
+from ..deck.values import var_name
 from ..errors import DeckError
 from ..io.thermo import THERMO_MODIFY, THERMO_STYLE, Thermo, get_thermo
 from ..registry import command, lookup_style
@@ -24,8 +25,9 @@ class ThermoEvery(Value):
     meta = "N|v_name"
 
     def read(self, word):
-        if word.startswith("v_"):
-            return word[2:]
+        name = var_name(word)
+        if name is not None:
+            return name
         every = numbers.inumeric(word)
         if every < 0:
             raise DeckError(_ILLEGAL_THERMO)

@@ -8,6 +8,7 @@ more file at the step it stopped at (docs/restart.md).
 
 from ..deck import numbers
 from ..deck.signature import Arg, File, Messages, Signature, Value
+from ..deck.values import var_name
 from ..errors import DeckError
 from ..io import restart_state
 from ..registry import command
@@ -19,7 +20,7 @@ class Every(Value):
     meta = "N"
 
     def read(self, word):
-        if word.startswith("v_"):
+        if var_name(word) is not None:
             raise DeckError("restart with a variable (v_name) is not supported by pyliggghts yet: give a step count")
         return numbers.inumeric(word)
 

@@ -27,6 +27,7 @@ from types import SimpleNamespace
 
 from ..errors import DeckError
 from . import numbers
+from .values import var_name
 
 _MISSING = object()
 
@@ -139,7 +140,8 @@ class File(Word):
 
 
 class VarRef(Value):
-    """``v_name``: a reference to a variable; the value is the variable's name."""
+    """``v_name``: a reference to a variable (the grammar's ``var_name`` rule); the value is the
+    variable's name."""
 
     meta = "v_name"
 
@@ -147,9 +149,10 @@ class VarRef(Value):
         self.message = message
 
     def read(self, word):
-        if not word.startswith("v_") or len(word) == 2:
+        name = var_name(word)
+        if not name:
             raise DeckError(self.message or f"Expected a variable reference (v_name), got {word}")
-        return word[2:]
+        return name
 
 
 class Choice(Value):

@@ -2,8 +2,9 @@
 
 Each start rule of the grammar is one of LIGGGHTS' readers (``float_word``: ``Force::numeric``,
 ``int_word``: ``Force::inumeric``, ``steps_word``: ``ATOBIGINT``, ``atof_text``/``atoi_text``:
-C's ``atof``/``atoi``, ``reference``: ``v_name``, ``c_ID[i]``, ``f_ID[i]``); ``ValueTransformer``
-runs inside the LALR parser and turns the parse into a Python float, int or ``Ref``.
+C's ``atof``/``atoi``, ``reference``: ``v_name``, ``c_ID[i]``, ``f_ID[i]``, ``var_name``: the
+``v_name`` of a command that takes a variable only); ``ValueTransformer`` runs inside the LALR
+parser and turns the parse into a Python float, int, ``Ref`` or variable name.
 ``read(word, start)`` returns that value, or raises ``lark.exceptions.LarkError`` for a word the
 rule refuses; deck/numbers.py turns that into LIGGGHTS' message.
 
@@ -17,16 +18,18 @@ import lark
 
 from .grammar import grammar_text
 
-START = ("float_word", "int_word", "steps_word", "atof_text", "atoi_text", "reference")
+START = ("float_word", "int_word", "steps_word", "atof_text", "atoi_text", "reference", "var_name")
 
 
 class Ref(NamedTuple):
     """A reference word: ``kind`` ``"v"``, ``"c"`` or ``"f"``; ``name`` the text between ``x_`` and
-    the first ``[``; ``index`` the number in the brackets (C's ``atoi``), ``None`` without brackets."""
+    the first ``[``; ``index`` the number in the brackets (C's ``atoi``), ``None`` without brackets;
+    ``word`` the word itself, as LIGGGHTS writes it back (a file's column titles)."""
 
     kind: str
     name: str
     index: int | None = None
+    word: str = ""
 
 
 class ValueTransformer(lark.Transformer):
@@ -67,7 +70,11 @@ class ValueTransformer(lark.Transformer):
                 name = str(tok)
             else:
                 index = read(str(tok)[1:-1], "atoi_text")
-        return Ref(kind, name, index)
+        return Ref(kind, name, index, "".join(children))
+
+    @staticmethod
+    def var_name(children):
+        return str(children[1]) if len(children) > 1 else ""
 
 
 _PARSER = None
@@ -99,3 +106,21 @@ def read(word, start):
     if value is _REFUSED:
         raise lark.exceptions.LarkError(f"{word!r} is not a {start}")
     return value
+
+
+def reference(word):
+    """``word`` as a ``Ref`` (``v_name``, ``c_ID``, ``c_ID[i]``, ``f_ID``, ``f_ID[i]``), or ``None`` when it is
+    no reference (another prefix, or text after the closing bracket)."""
+    try:
+        return read(word, "reference")
+    except lark.exceptions.LarkError:
+        return None
+
+
+def var_name(word):
+    """The name in ``v_name`` (all the text after ``v_``, as LIGGGHTS takes it), or ``None`` when
+    ``word`` does not start with ``v_``."""
+    try:
+        return read(word, "var_name")
+    except lark.exceptions.LarkError:
+        return None

@@ -22,8 +22,8 @@ divided by the number of averaged Nfreq blocks, as in LIGGGHTS).
 
 import numpy as np
 
-from ..deck import numbers
 from ..deck.signature import Arg, Choice, File, Int, Keyword, Messages, Signature, Value, Word
+from ..deck.values import reference
 from ..registry import style
 from .base import Fix
 
@@ -35,13 +35,18 @@ ILLEGAL = "Illegal fix ave/time command"
 
 
 class Reference(Value):
-    """A value to average: ``c_ID``, ``c_ID[I]``, ``f_ID``, ``f_ID[I]`` or ``v_name``."""
+    """A value to average: ``c_ID``, ``c_ID[I]``, ``f_ID``, ``f_ID[I]`` or ``v_name``, read by the
+    grammar's ``reference`` rule into a ``Ref`` (LIGGGHTS reads the index with ``atoi``); ``None`` for
+    a '[' not closed at the end of the word, which LIGGGHTS refuses after the keywords."""
 
     meta = "c_ID|c_ID[I]|f_ID|f_ID[I]|v_name"
 
     @staticmethod
     def accepts(word):
         return word[:2] in ("c_", "f_", "v_")
+
+    def read(self, word):
+        return reference(word)
 
 
 def _ave(params, tail):
@@ -84,13 +89,10 @@ class FixAveTime(Fix):
 
         # values; in vector mode a global array without index stands for all its columns
         self.which, self.ids, self.argindex = [], [], []
-        for word in params.value:
-            which, ident, index = word[0], word[2:], 0
-            if "[" in ident:
-                if not ident.endswith("]"):
-                    raise cmd.error("Illegal fix ave/time command")
-                ident, _, rest = ident.partition("[")
-                index = numbers.atoi(rest[:-1])  # LIGGGHTS reads the index with atoi
+        for ref in params.value:
+            if ref is None:
+                raise cmd.error(ILLEGAL)
+            which, ident, index = ref.kind, ref.name, ref.index or 0
             if self.mode == "vector" and which in (COMPUTE, FIX) and index == 0:
                 obj = self._source(which, ident)
                 cols = getattr(obj, "size_array_cols", 0) if getattr(obj, "size_array_rows", 0) else 0
@@ -148,7 +150,7 @@ class FixAveTime(Fix):
                 self.fp = open(self.file, "w", encoding="utf-8", newline="\n")
             except OSError:
                 raise cmd.error(f"Cannot open fix ave/time file {self.file}") from None
-            self._write_comments(params.value)
+            self._write_comments([ref.word for ref in params.value])
 
         shape = (self.nvalues,) if self.mode == "scalar" else (self.nrows, self.nvalues)
         self.values = np.zeros(shape)  # LIGGGHTS' vector / array: the current Nfreq block

@@ -3,6 +3,7 @@
 import math
 
 from ..deck.signature import Arg, Choice, Float, Messages, Signature, Variants
+from ..deck.values import var_name
 from ..engine.integrate import gravity_rows
 from ..engine.stage_kernels import POST_FORCE, atom_kernel, run_atom_kernel
 from ..errors import DeckError
@@ -23,7 +24,7 @@ class Constant(Float):
     """A number of fix gravity: LIGGGHTS also takes a variable (v_name), pyliggghts does not yet."""
 
     def read(self, word):
-        if word.startswith("v_"):
+        if var_name(word) is not None:
             raise DeckError("Fix gravity with variables is not supported by pyliggghts")
         return super().read(word)
 
