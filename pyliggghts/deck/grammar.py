@@ -19,3 +19,17 @@ def deck_parser():
 @cache
 def expression_parser():
     return lark.Lark(grammar_text("expression"), parser="lalr", propagate_positions=False, cache=True)
+
+
+# the start rules of grammar/values.lark, one for each of LIGGGHTS' readers of a value
+VALUE_RULES = ("float_word", "int_word", "steps_word", "atof_text", "atoi_text", "reference", "var_name")
+
+
+@cache
+def values_parser():
+    """The parser of deck values; its Transformer (deck/values.py) runs as the LALR parser reduces,
+    so a parse gives the value itself."""
+    from .values import ValueTransformer  # deck/values.py reads its words through this parser
+
+    return lark.Lark(grammar_text("values"), parser="lalr", start=list(VALUE_RULES),
+                     transformer=ValueTransformer(), cache=True)

@@ -16,9 +16,7 @@ from typing import NamedTuple
 
 import lark
 
-from .grammar import grammar_text
-
-START = ("float_word", "int_word", "steps_word", "atof_text", "atoi_text", "reference", "var_name")
+from .grammar import VALUE_RULES, values_parser
 
 
 class Ref(NamedTuple):
@@ -77,19 +75,9 @@ class ValueTransformer(lark.Transformer):
         return str(children[1]) if len(children) > 1 else ""
 
 
-_PARSER = None
-_SEEN = {start: {} for start in START}
+_SEEN = {start: {} for start in VALUE_RULES}
 _REFUSED = object()
 _KEEP = 100_000  # words kept per rule; a deck has far fewer distinct ones
-
-
-def parser():
-    """The LALR parser of ``grammar/values.lark``, built once per process (cached on disk by lark)."""
-    global _PARSER
-    if _PARSER is None:
-        _PARSER = lark.Lark(grammar_text("values"), parser="lalr", start=list(START),
-                            transformer=ValueTransformer(), cache=True)
-    return _PARSER
 
 
 def read(word, start):
@@ -98,7 +86,7 @@ def read(word, start):
     value = seen.get(word)
     if value is None:
         try:
-            value = parser().parse(word, start=start)
+            value = values_parser().parse(word, start=start)
         except lark.exceptions.LarkError:
             value = _REFUSED
         if len(seen) < _KEEP:
