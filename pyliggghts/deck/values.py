@@ -41,6 +41,9 @@ class ValueTransformer(lark.Transformer):
     def INT(token):  # noqa: N802
         return int(token)
 
+    TEXT_FLOAT = FLOAT
+    TEXT_INT = INT
+
     @staticmethod
     def number(children):
         return children[0]
