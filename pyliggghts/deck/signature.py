@@ -12,7 +12,8 @@ substituted deck line into a ``Params`` object with one attribute per argument a
 
     SIGNATURE.parse(("geometric_prefactor", "1.125"), cmd, error).max_penetration_ratio  # 1.0
 
-Numbers go through ``deck/numbers.py`` (LIGGGHTS' ``Force::numeric``/``inumeric``/``bnumeric``).
+Numbers go through ``deck/numbers.py`` (LIGGGHTS' ``Force::numeric``/``inumeric``/``bnumeric``),
+references (``v_name``) through ``deck/values.py``: both read the word with ``grammar/values.lark``.
 The messages are LIGGGHTS': the signature holds the wording of a missing value, an unknown keyword
 and a count of words that is wrong; a range gives ``name > 0 required`` unless it names its own.
 The words were split by the deck grammar (``grammar/liggghts.lark``); a signature walks them once,
