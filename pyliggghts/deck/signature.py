@@ -12,7 +12,8 @@ substituted deck line into a ``Params`` object with one attribute per argument a
 
     SIGNATURE.parse(("geometric_prefactor", "1.125"), cmd, error).max_penetration_ratio  # 1.0
 
-Numbers go through ``deck/numbers.py`` (LIGGGHTS' ``Force::numeric``/``inumeric``/``bnumeric``).
+Numbers go through ``deck/numbers.py`` (LIGGGHTS' ``Force::numeric``/``inumeric``/``bnumeric``),
+references (``v_name``) through ``deck/values.py``: both read the word with ``grammar/values.lark``.
 The messages are LIGGGHTS': the signature holds the wording of a missing value, an unknown keyword
 and a count of words that is wrong; a range gives ``name > 0 required`` unless it names its own.
 The words were split by the deck grammar (``grammar/liggghts.lark``); a signature walks them once,
@@ -27,6 +28,7 @@ from types import SimpleNamespace
 
 from ..errors import DeckError
 from . import numbers
+from .values import var_name
 
 _MISSING = object()
 
@@ -139,7 +141,8 @@ class File(Word):
 
 
 class VarRef(Value):
-    """``v_name``: a reference to a variable; the value is the variable's name."""
+    """``v_name``: a reference to a variable (the grammar's ``var_name`` rule); the value is the
+    variable's name."""
 
     meta = "v_name"
 
@@ -147,9 +150,10 @@ class VarRef(Value):
         self.message = message
 
     def read(self, word):
-        if not word.startswith("v_") or len(word) == 2:
+        name = var_name(word)
+        if not name:
             raise DeckError(self.message or f"Expected a variable reference (v_name), got {word}")
-        return word[2:]
+        return name
 
 
 class Choice(Value):
