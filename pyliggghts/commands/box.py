@@ -13,7 +13,7 @@ UNITS_SKIN = {"lj": 0.3, "real": 2.0, "metal": 2.0, "si": 0.001, "cgs": 0.1, "el
 
 
 ILLEGAL_UNITS = "Illegal units command"
-UNITS = Signature("units", most=1, messages=Messages(too_few=ILLEGAL_UNITS, too_many=ILLEGAL_UNITS),
+UNITS = Signature("units", most=1, messages=Messages.wrong_count(ILLEGAL_UNITS),
                   args=(Arg("style", Choice(*UNITS_DT, message=ILLEGAL_UNITS), doc="si, cgs and lj run"),))
 
 
@@ -92,7 +92,7 @@ class Sides(Value):
 
 
 ILLEGAL_BOUNDARY = "Illegal boundary command"
-BOUNDARY = Signature("boundary", most=3, messages=Messages(too_few=ILLEGAL_BOUNDARY, too_many=ILLEGAL_BOUNDARY),
+BOUNDARY = Signature("boundary", most=3, messages=Messages.wrong_count(ILLEGAL_BOUNDARY),
                      args=tuple(Arg(d, Sides()) for d in ("x", "y", "z")))
 
 
@@ -108,7 +108,7 @@ def boundary(ctx, cmd, params):
 
 ILLEGAL_NEWTON = "Illegal newton command"
 _ON_OFF_NEWTON = Choice("on", "off", message=ILLEGAL_NEWTON)
-NEWTON = Signature("newton", most=2, messages=Messages(too_few=ILLEGAL_NEWTON, too_many=ILLEGAL_NEWTON),
+NEWTON = Signature("newton", most=2, messages=Messages.wrong_count(ILLEGAL_NEWTON),
                    args=(Arg("flag", _ON_OFF_NEWTON),), rest=Arg("bond_flag", Word(), doc="not read"))
 
 
@@ -121,7 +121,7 @@ def newton(ctx, cmd, params):
 def particles_signature(name):
     """soft_particles' and hard_particles': yes or no."""
     text = f"{name} expects 'yes' or 'no'"
-    return Signature(name, most=1, messages=Messages(too_few=text, too_many=text),
+    return Signature(name, most=1, messages=Messages.wrong_count(text),
                      args=(Arg("flag", Choice("yes", "no", message=text)),))
 
 

@@ -48,7 +48,7 @@ SIGNATURE = Variants("group", at=1, least=2, missing=ILLEGAL, unknown=ILLEGAL, t
     "type": _listing("type", IdRange()),
     "id": _listing("id", IdRange()),
     "region": Signature("group", args=(_NAME, Arg("style", Choice("region")), Arg("region-ID", ID(), attr="region")),
-                        most=3, messages=Messages(too_few=_REGION, too_many=_REGION)),
+                        most=3, messages=Messages.wrong_count(_REGION)),
     **{style: _listing(style, GroupID(), ILLEGAL) for style in ("union", "intersect", "subtract")},
 })
 

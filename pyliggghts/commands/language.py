@@ -28,7 +28,7 @@ def _words(name, *args, most=None, rest=None):
     """A command of a few words, each wrong count LIGGGHTS' 'Illegal <name> command'."""
     text = _illegal(name)
     most = len(args) + (1 if rest else 0) if most is None else most
-    return Signature(name, args=args, rest=rest, most=most, messages=Messages(too_few=text, too_many=text))
+    return Signature(name, args=args, rest=rest, most=most, messages=Messages.wrong_count(text))
 
 
 @command("clear", _words("clear"))
@@ -239,7 +239,7 @@ def _shell(sub, *args, most=None, rest=None):
     if rest is not None:
         rest = Arg(rest[0], File(), attr="paths", missing=text, doc=rest[1])
     return Signature("shell", args=(Arg("sub", Choice(sub)),) + args, rest=rest, most=most,
-                     messages=Messages(too_few=text, too_many=text))
+                     messages=Messages.wrong_count(text))
 
 
 # Input::shell: its own sub-commands; any other line goes to the system's shell

@@ -38,7 +38,7 @@ class ThermoEvery(Value):
 
 
 _ILLEGAL_THERMO = "Illegal thermo command"
-THERMO = Signature("thermo", most=1, messages=Messages(too_few=_ILLEGAL_THERMO, too_many=_ILLEGAL_THERMO),
+THERMO = Signature("thermo", most=1, messages=Messages.wrong_count(_ILLEGAL_THERMO),
                    args=(Arg("N", ThermoEvery()),))
 
 
@@ -118,7 +118,7 @@ def dump_modify(ctx, cmd):
 
 def _one_id(name):
     text = f"Illegal {name} command"
-    return Signature(name, most=1, messages=Messages(too_few=text, too_many=text), args=(Arg("ID", ID()),))
+    return Signature(name, most=1, messages=Messages.wrong_count(text), args=(Arg("ID", ID()),))
 
 
 @command("undump", _one_id("undump"))

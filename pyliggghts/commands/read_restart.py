@@ -29,7 +29,7 @@ def latest(cmd, pattern):
 
 
 _ILLEGAL = "Illegal read_restart command"
-READ_RESTART = Signature("read_restart", most=1, messages=Messages(too_few=_ILLEGAL, too_many=_ILLEGAL),
+READ_RESTART = Signature("read_restart", most=1, messages=Messages.wrong_count(_ILLEGAL),
                          args=(Arg("file", File(), doc="its * stands for the largest step found"),))
 
 

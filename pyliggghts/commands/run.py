@@ -13,7 +13,7 @@ from ..registry import command, lookup_style
 from ..styles.base import FIX_HEAD
 
 ILLEGAL_NEIGHBOR = "Illegal neighbor command"
-NEIGHBOR = Signature("neighbor", most=2, messages=Messages(too_few=ILLEGAL_NEIGHBOR, too_many=ILLEGAL_NEIGHBOR), args=(
+NEIGHBOR = Signature("neighbor", most=2, messages=Messages.wrong_count(ILLEGAL_NEIGHBOR), args=(
     Arg("skin", Float(ge=0.0, message=ILLEGAL_NEIGHBOR), doc="the skin added to the contact distance"),
     Arg("style", Choice("bin", "nsq", "multi", message=ILLEGAL_NEIGHBOR),
         doc="how pairs are found; all three build the same list"),
@@ -175,7 +175,7 @@ def mesh_in_box(sim, mesh):
                         "Please use 'boundary m m m' or scale/translate/rotate the mesh or change its dynamics")
 
 
-UNFIX = Signature("unfix", most=1, messages=Messages(too_few="Illegal unfix command", too_many="Illegal unfix command"),
+UNFIX = Signature("unfix", most=1, messages=Messages.wrong_count("Illegal unfix command"),
                   args=(Arg("ID", ID()),))
 
 

@@ -285,6 +285,11 @@ class Messages:
     unknown: str = "unknown keyword or wrong keyword order: {word}"
     too_many: str = "too many arguments"
 
+    @classmethod
+    def wrong_count(cls, text):
+        """One message for too few and too many words (LIGGGHTS' 'Illegal <name> command')."""
+        return cls(too_few=text, too_many=text)
+
 
 class Signature:
     """The syntax of one command or style: positional ``args``, then ``keywords``.

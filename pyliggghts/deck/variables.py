@@ -18,7 +18,7 @@ def _style(style, *values, rest=None, doc=""):
     """The words of one variable style, each wrong count LIGGGHTS' 'Illegal variable command'."""
     args = (Arg("name", Word(), doc="letters, digits and _"), Arg("style", Choice(style), doc=doc)) + values
     return Signature("variable", args=args, rest=rest, most=None if rest else len(args),
-                     messages=Messages(too_few=ILLEGAL, too_many=ILLEGAL))
+                     messages=Messages.wrong_count(ILLEGAL))
 
 
 def _listed(name, doc, missing=ILLEGAL):

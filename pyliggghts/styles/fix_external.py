@@ -23,7 +23,7 @@ from .base import Fix
 
 ILLEGAL = Plain("Illegal fix external command")
 _EVERY = Int(gt=0, message=ILLEGAL)
-_MESSAGES = Messages(too_few=ILLEGAL, too_many=ILLEGAL)
+_MESSAGES = Messages.wrong_count(ILLEGAL)
 SIGNATURE = Variants("fix external", at=0, missing=ILLEGAL, unknown=ILLEGAL, table={
     "pf/callback": Signature("fix external", most=3, messages=_MESSAGES, args=(
         Arg("mode", Choice("pf/callback")), Arg("Ncall", _EVERY, doc="steps between two calls of the callback"),

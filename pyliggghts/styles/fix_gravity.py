@@ -30,7 +30,7 @@ class Constant(Float):
 
 
 def _style(name, *values):
-    return Signature("fix gravity", most=2 + len(values), messages=Messages(too_few=ILLEGAL, too_many=ILLEGAL),
+    return Signature("fix gravity", most=2 + len(values), messages=Messages.wrong_count(ILLEGAL),
                      args=(Arg("magnitude", Constant(), doc="the acceleration"), Arg("style", Choice(name)))
                      + tuple(Arg(v, Constant()) for v in values))
 
