@@ -201,10 +201,12 @@ def cache_files(folder):
 
 
 def is_cached(module_file, function):
-    """Whether numba's cache holds an index for ``function`` of the module at ``module_file``."""
+    """Whether numba's cache holds an index for ``function`` of the module at ``module_file``: in
+    the one folder numba reads, NUMBA_CACHE_DIR's when it is set (files left beside the sources
+    by runs without it do not count: numba does not read them then)."""
     stem = os.path.splitext(os.path.basename(module_file))[0]
-    source_dir = os.path.dirname(os.path.abspath(module_file))
-    return any(glob.glob(os.path.join(folder, f"{stem}.{function}-*.nbi")) for folder in cache_folders(source_dir))
+    folder = cache_folders(os.path.dirname(os.path.abspath(module_file)))[-1]
+    return bool(glob.glob(os.path.join(folder, f"{stem}.{function}-*.nbi")))
 
 
 def listen_to_compilations(started, ended):

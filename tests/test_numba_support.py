@@ -2,6 +2,7 @@
 numba is not one the tests ran on; pyproject.toml pins the same releases."""
 
 import io
+import os
 import re
 from pathlib import Path
 
@@ -56,6 +57,22 @@ def test_is_cached_reads_numbas_index_file_names(tmp_path, monkeypatch):
     (tmp_path / "__pycache__" / "loop.advance-12.py311.nbi").write_bytes(b"")
     assert numba_support.is_cached(str(module), "advance")
     assert not numba_support.is_cached(str(module), "adv")
+
+
+def test_is_cached_looks_only_where_numba_reads_with_a_cache_dir(tmp_path, monkeypatch):
+    # a first run with NUMBA_CACHE_DIR set must compile everything, whatever lies beside the sources
+    base = tmp_path / "cache"
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(base))
+    module = tmp_path / "src" / "loop.py"
+    module.parent.mkdir()
+    module.write_text("")
+    (module.parent / "__pycache__").mkdir()
+    (module.parent / "__pycache__" / "loop.advance-12.py311.nbi").write_bytes(b"")
+    assert not numba_support.is_cached(str(module), "advance")
+    folder = numba_support.cache_folders(str(module.parent))[-1]
+    os.makedirs(folder)
+    open(os.path.join(folder, "loop.advance-12.py311.nbi"), "wb").close()
+    assert numba_support.is_cached(str(module), "advance")
 
 
 def test_experimental_feature_warnings_are_silenced(recwarn):
