@@ -11,7 +11,8 @@ from pyliggghts import registry
 from pyliggghts.engine.models.entry import KEYWORD, SLOTS
 from pyliggghts.engine.models.table import BY_SLOT
 
-CATEGORY = {"fix": "fix", "compute": "compute", "dump": "dump", "pair": "pair_style", "atom": "atom_style"}
+CATEGORY = {"fix": "fix", "compute": "compute", "dump": "dump", "pair": "pair_style", "atom": "atom_style",
+            "region": "region"}
 
 
 def summary(obj):
@@ -64,7 +65,7 @@ def _fmt_default(keyword):
 
 
 # the commands that name a style: what follows the style's name is the style's signature
-STYLE_COMMANDS = ("fix", "compute", "dump", "pair_style", "atom_style")
+STYLE_COMMANDS = ("fix", "compute", "dump", "pair_style", "atom_style", "region")
 
 
 def signatures():

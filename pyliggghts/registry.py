@@ -18,7 +18,7 @@ from .errors import DeckError
 
 COMMANDS = {}
 COMMAND_SIGNATURES = {}  # name -> deck/signature.Signature, for the commands that declare one
-STYLES = {"fix": {}, "compute": {}, "dump": {}, "pair": {}, "atom": {}}
+STYLES = {"fix": {}, "compute": {}, "dump": {}, "pair": {}, "atom": {}, "region": {}}
 
 # LIGGGHTS' wording for an unknown style, per category
 UNKNOWN_STYLE = {
@@ -158,7 +158,7 @@ def load_all():
 
 # the words a user may put before a style's name in --help-style
 HELP_CATEGORY = {"fix": "fix", "compute": "compute", "dump": "dump", "pair_style": "pair", "pair": "pair",
-                 "atom_style": "atom"}
+                 "atom_style": "atom", "region": "region"}
 
 
 def signature_of(text):

@@ -20,7 +20,7 @@ BOX = "region b block 0 1 0 1 0 1\ncreate_box 1 b\n"
         ("fix a all nve/sphre", 'Invalid fix style: "nve/sphre" (did you mean nve/sphere?)'),
         ("fix a all frobnicate", 'Invalid fix style: "frobnicate"'),
         ("velocity all set 0 0 0", "velocity is a LIGGGHTS command that pyliggghts does not support yet"),
-        ("region r cylinder z 0 0 1 0 1", "region style cylinder is a LIGGGHTS style that pyliggghts does "
+        ("region r wedge z 0 0 1 0 1", "region style wedge is a LIGGGHTS style that pyliggghts does "
                                           "not support yet"),
         ("region r blok 0 1 0 1 0 1", "Invalid region style: blok (did you mean block?)"),
         ("compute c all ke/atom", "compute style ke/atom is a LIGGGHTS style that pyliggghts does not support yet"),

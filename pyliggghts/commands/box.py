@@ -1,11 +1,10 @@
 """Commands that define the simulation domain: units, atom_style, boundary, region, create_box…"""
 
-import numpy as np
 
-from ..deck.signature import ID, Arg, Choice, Float, Int, Keyword, Messages, Signature, Value, Variants, Word
+from ..deck.signature import ID, Arg, Choice, Int, Keyword, Messages, Signature, StyleName, Value, Word
 from ..engine.domain import set_initial_box
 from ..errors import DeckError
-from ..registry import command, unknown_style_message
+from ..registry import command, lookup_style, unknown_style_message
 
 UNITS_DT = {"lj": 0.005, "real": 1.0, "metal": 0.001, "si": 1.0e-8, "cgs": 1.0e-8, "electron": 0.001,
             "micro": 2.0}
@@ -158,23 +157,25 @@ def processors(ctx, cmd, params):
 
 
 ILLEGAL_REGION = "Illegal region command"
-BLOCK = Signature("region", messages=Messages(too_few=ILLEGAL_REGION, missing=ILLEGAL_REGION, unknown=ILLEGAL_REGION),
-                  args=(Arg("ID", ID()), Arg("style", Choice("block")))
-                  + tuple(Arg(f"{d}{end}", Float()) for d in "xyz" for end in ("lo", "hi")),
-                  keywords=(Keyword("units", Choice("box", "lattice", message=ILLEGAL_REGION), default="box",
-                                    doc="lattice is refused"),
-                            Keyword("side", Choice("in", "out", message=ILLEGAL_REGION), default="in",
-                                    doc="accepted; the block is only the box of create_box")))
-REGION = Variants("region", at=1, least=2, missing=ILLEGAL_REGION, table={"block": BLOCK},
-                  unknown=lambda kind: unknown_style_message("region", kind))
+# the words after the style's name are the style's own (pyliggghts/styles/region_*.py)
+REGION = Signature("region", messages=Messages(too_few=ILLEGAL_REGION),
+                   args=(Arg("ID", ID()), Arg("style", StyleName())), rest=Arg("args", Word()),
+                   syntax="region ID style args ...")
 
 
 @command("region", REGION)
 def region(ctx, cmd, params):
-    if params.units == "lattice":
-        raise cmd.error("Region units lattice is not supported by pyliggghts (use units box)")
-    bounds = [params.xlo, params.xhi, params.ylo, params.yhi, params.zlo, params.zhi]
-    ctx.sim.regions[params.ID] = np.array(bounds).reshape(3, 2)
+    sim = ctx.sim
+    if params.style == "delete":
+        if params.ID not in sim.regions:
+            raise cmd.error("Delete region ID does not exist")
+        del sim.regions[params.ID]
+        return
+    if params.ID in sim.regions:
+        raise cmd.error("Reuse of region ID")
+    if params.style == "none":
+        raise cmd.error("Invalid region style")
+    sim.regions[params.ID] = lookup_style("region", params.style, cmd)(sim, cmd)
 
 
 CREATE_BOX = Signature("create_box", messages=Messages(too_few="Illegal create_box command"),
@@ -194,8 +195,10 @@ def create_box(ctx, cmd, params):
     reg = sim.regions.get(params.region)
     if reg is None:
         raise cmd.error("Create_box region ID does not exist")
+    if not reg.bboxflag:
+        raise cmd.error("Create_box region does not support a bounding box")
     sim.ntypes = params.N
-    sim.box = (reg[:, 0].copy(), reg[:, 1].copy())
-    ctx.message(f"Created orthogonal box = ({reg[0, 0]:g} {reg[1, 0]:g} {reg[2, 0]:g}) to "
-                f"({reg[0, 1]:g} {reg[1, 1]:g} {reg[2, 1]:g})")
+    lo, hi = reg.extent_lo.copy(), reg.extent_hi.copy()
+    sim.box = (lo, hi)
+    ctx.message(f"Created orthogonal box = ({lo[0]:g} {lo[1]:g} {lo[2]:g}) to ({hi[0]:g} {hi[1]:g} {hi[2]:g})")
     set_initial_box(sim)  # printed before, as LIGGGHTS prints it

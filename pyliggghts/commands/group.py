@@ -74,7 +74,7 @@ def group(ctx, cmd, params):
         if params.region not in sim.regions:
             raise cmd.error(_REGION)
         reg = sim.regions[params.region]
-        sel = np.all((a.x >= reg[:, 0]) & (a.x <= reg[:, 1]), axis=1)
+        sel = reg.match(a.x)
     elif style in ("union", "intersect", "subtract"):
         bits = []
         for other in params.values:

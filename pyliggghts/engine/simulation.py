@@ -67,7 +67,7 @@ class Simulation:
         self.neigh_every, self.neigh_delay, self.neigh_check = 1, 10, True
         self.thermo = None  # created lazily by the thermo commands
         self.meshes = {}  # mesh ID -> engine mesh (owned by fix mesh/surface)
-        self.regions = {}  # region ID -> bounds (3, 2)
+        self.regions = {}  # region ID -> Region (styles/region_base.py)
         self.first_run = True
         self.wall_start = time.perf_counter()
         self.run_start = None

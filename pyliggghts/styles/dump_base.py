@@ -98,13 +98,8 @@ def box_bounds(sim):
 
 
 def region_match(region, x):
-    """Region::match for every atom: a region object's ``match(x)`` or, for the block regions the
-    simulation stores as (3, 2) bounds, lo <= x <= hi in every dimension."""
-    match = getattr(region, "match", None)
-    if match is not None:
-        return np.asarray(match(x), dtype=bool)
-    bounds = np.asarray(region, dtype=np.float64).reshape(3, 2)
-    return np.all((x >= bounds[:, 0]) & (x <= bounds[:, 1]), axis=1)
+    """Region::match for every atom."""
+    return np.asarray(region.match(x), dtype=bool)
 
 
 class Dump:
