@@ -67,6 +67,7 @@ class Simulation:
         self.neigh_every, self.neigh_delay, self.neigh_check = 1, 10, True
         self.thermo = None  # created lazily by the thermo commands
         self.meshes = {}  # mesh ID -> engine mesh (owned by fix mesh/surface)
+        self.compiled_runs = []  # per run: whether it ran the compiled step
         self.regions = {}  # region ID -> Region (styles/region_base.py)
         self.first_run = True
         self.wall_start = time.perf_counter()

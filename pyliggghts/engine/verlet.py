@@ -229,6 +229,7 @@ def run_chunk(sim, nsteps):
     out.setup()
     plan = FastPlan(sim) if os.environ.get("PYLIGGGHTS_PYTHON_LOOP") != "1" else None
     runner = FastRunner(sim, integrator, plan) if plan is not None and plan.ok else None
+    sim.compiled_runs.append(runner is not None)  # which step each run took
     if runner is not None:
         runner.load()  # set-up, as in LIGGGHTS: the loop time is the steps' own
     t0 = time.perf_counter()
