@@ -1,5 +1,5 @@
-"""Boundaries: a shrink-wrapped box against Debian LIGGGHTS 3.8 (tests/data/shrink), meshes inside
-the shrink-wrapped box, and the refusal of periodic boundaries (LIGGGHTS' default)."""
+"""Boundaries: a shrink-wrapped box against Debian LIGGGHTS 3.8 (tests/data/shrink) and meshes inside
+the shrink-wrapped box (periodic boundaries: tests/test_periodic.py)."""
 
 import io
 import re
@@ -73,22 +73,6 @@ def test_shrink_wrapped_box_holds_the_meshes():
     np.testing.assert_allclose(lo, [0.0 - small[0], -0.01, 0.05 - small[2]], rtol=0, atol=1e-15)
     # y: the minimum bound below, the mesh's node above; z: the mesh's highest node
     np.testing.assert_allclose(hi, [0.08 + small[0], 0.2 + small[1], 0.072 + small[2]], rtol=0, atol=1e-15)
-
-
-def test_a_deck_without_boundary_is_refused_at_its_first_run(run_text):
-    deck = ("atom_style sphere\nunits si\nregion b block 0 1 0 1 0 1 units box\ncreate_box 1 b\n"
-            "create_atoms 1 single 0.5 0.5 0.5\nfix i all nve/sphere\nrun 3\n")
-    with pytest.raises(DeckError) as info:
-        run_text(deck)
-    assert info.value.line == 7
-    assert info.value.message.startswith("Periodic boundaries are not supported by pyliggghts yet (periodic in "
-                                         "x y z; a deck without a boundary command is periodic in x y z")
-
-
-def test_periodic_boundary_command_is_refused(run_text):
-    with pytest.raises(DeckError) as info:
-        run_text("boundary f p f\n")
-    assert info.value.message == "Periodic boundaries (p) are not supported by pyliggghts yet"
 
 
 @pytest.mark.liggghts

@@ -52,7 +52,7 @@ CASES = [
     ('units si', 'ERROR: Units command after simulation box is defined (in.t:5)'),
     ('!boundary f f', 'ERROR: Illegal boundary command (in.t:1)'),
     ('boundary f f f', 'ERROR: Boundary command after simulation box is defined (in.t:5)'),
-    ('!boundary p f f', 'ERROR: Periodic boundaries (p) are not supported by pyliggghts yet (in.t:1)'),
+    ('!boundary p f f', 'OK'),
     ('!boundary pf f f', 'ERROR: Both sides of boundary must be periodic (in.t:1)'),
     ('!boundary x f f', 'ERROR: Illegal boundary command (in.t:1)'),
     ('!boundary fm f f', 'OK'),

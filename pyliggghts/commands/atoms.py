@@ -6,7 +6,7 @@ import os
 import numpy as np
 
 from ..deck.signature import Arg, Choice, File, Float, Int, Keyword, Messages, Signature, Variants, Word
-from ..engine.domain import set_initial_box
+from ..engine.domain import periodicity, remap, set_initial_box
 from ..errors import DeckError
 from ..registry import command
 
@@ -177,13 +177,15 @@ def read_data(ctx, cmd, params):
         density = arr[:, 3]
         if not np.all(density > 0.0) or not np.all(np.isfinite(density)):
             raise DeckError("Invalid density in Atoms section of data file")
-        unassigned = _outside(arr[:, 4:7], lo, hi, sim.boundary)
+        image = arr[:, 7:10].astype(np.int32) if arr.shape[1] == 10 else np.zeros((len(arr), 3), dtype=np.int32)
+        xyz = arr[:, 4:7].copy()
+        remap(sim, xyz, image)  # Atom::data_atoms: into the box along the periodic dimensions
+        unassigned = _outside(xyz, lo, hi, sim.boundary)
         if unassigned:
             # LIGGGHTS gives each atom to the process whose part of the box holds it; an atom with
             # a non-finite coordinate or outside a fixed boundary belongs to none
             raise DeckError(f"Did not assign all atoms correctly: {unassigned}")
-        image = arr[:, 7:10].astype(np.int32) if arr.shape[1] == 10 else np.zeros((len(arr), 3), dtype=np.int32)
-        sim.atoms.add(x=arr[:, 4:7], tag=tag, type=atype, radius=radius, density=density,
+        sim.atoms.add(x=xyz, tag=tag, type=atype, radius=radius, density=density,
                       rmass=sphere_mass(radius, density), mask=np.ones(len(arr), dtype=np.int64),
                       image=image)
         ctx.message(f"  {len(arr)} atoms")
@@ -215,7 +217,9 @@ CREATE_ATOMS = Variants("create_atoms", at=1, least=2, missing=_ILLEGAL_CREATE, 
     "single": Signature("create_atoms", args=(_TYPE, Arg("style", Choice("single")), Arg("x", Float()),
                                               Arg("y", Float()), Arg("z", Float())),
                         keywords=(Keyword("units", Choice("box", message=_ILLEGAL_CREATE), default="box",
-                                          doc="lattice units are refused"),),
+                                          doc="lattice units are refused"),
+                                  Keyword("remap", Choice("yes", "no", message=_ILLEGAL_CREATE), default="no",
+                                          doc="map the position into the box along the periodic dimensions")),
                         messages=Messages(too_few=_ILLEGAL_CREATE, missing=_ILLEGAL_CREATE,
                                           unknown=_ILLEGAL_CREATE)),
 }, unknown="create_atoms style {word} is not supported by pyliggghts (single only)")
@@ -233,6 +237,16 @@ def create_atoms(ctx, cmd, params):
     if atype <= 0 or atype > sim.ntypes:
         raise cmd.error("Invalid atom type in create_atoms command")
     pos = np.array([params.x, params.y, params.z])
+    if params.remap == "yes":
+        # (LIGGGHTS remaps a copy of the image flags and creates the atom with image 0)
+        remap(sim, pos[None, :], np.zeros((1, 3), np.int32))
+    lo, hi = sim.box
+    periodic = periodicity(sim)
+    if np.any(periodic & ((pos < lo) | (pos >= hi))):
+        # CreateAtoms::add_single makes the atom only inside the box (outside a periodic side
+        # without remap it is in no process's part of the box)
+        ctx.message("Created 0 atoms")
+        return
     tag = int(sim.atoms.tag.max()) + 1 if sim.atoms.n else 1
     # LIGGGHTS' defaults for a new granular atom: diameter 1, density 1
     radius = np.array([0.5])

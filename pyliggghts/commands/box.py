@@ -85,9 +85,8 @@ class Sides(Value):
             raise DeckError("Illegal boundary command")
         if (lo_side == "p") != (hi_side == "p"):
             raise DeckError("Both sides of boundary must be periodic")
-        if lo_side == "p":
-            raise DeckError("Periodic boundaries (p) are not supported by pyliggghts yet")
-        # s and m sides follow the atoms (engine/domain.py); atoms are lost only through f sides
+        # s and m sides follow the atoms, p sides wrap them (engine/domain.py); atoms are lost
+        # only through f sides
         return lo_side + hi_side if lo_side != hi_side else lo_side
 
 
@@ -142,13 +141,15 @@ COMMUNICATE = Signature("communicate", messages=Messages(too_few="Illegal commun
 
 @command("communicate", COMMUNICATE)
 def communicate(ctx, cmd, params):
-    ctx.warning("communicate has no effect in pyliggghts (one process, no ghost atoms)")
+    ctx.warning("communicate has no effect in pyliggghts (one process; the ghost images of the periodic "
+                "sides always carry velocities)")
 
 
 @command("comm_modify", Signature("comm_modify", rest=Arg("keywords", Word(), missing="Illegal comm_modify command",
                                                            doc="accepted, not read")))
 def comm_modify(ctx, cmd, params):
-    ctx.warning("comm_modify has no effect in pyliggghts (one process, no ghost atoms)")
+    ctx.warning("comm_modify has no effect in pyliggghts (one process; the ghost images of the periodic "
+                "sides reach as far as the neighbor cutoff)")
 
 
 @command("processors", Signature("processors", messages=Messages(too_few="Illegal processors command"),

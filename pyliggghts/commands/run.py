@@ -6,7 +6,6 @@ import numpy as np
 from .. import compile_progress
 from ..deck import numbers
 from ..deck.signature import ID, Arg, Choice, Float, Int, Keyword, Messages, Signature, Steps, Word
-from ..engine.domain import check_boundaries
 from ..engine.verlet import run as verlet_run
 from ..errors import DeckError
 from ..registry import command, lookup_style
@@ -126,8 +125,6 @@ def run(ctx, cmd, params):
             raise cmd.error("Invalid run command start/stop value")
         if stop < end:
             raise cmd.error("Run command stop value is before end of run")
-    if sim.box is not None:  # after the run command's own checks, which LIGGGHTS makes too
-        check_boundaries(sim)
     # while the run lasts (its every-commands included), ramp() and the other time-dependent
     # formulas measure the step against start/stop, or against each part's own first/last step
     # a dry run (deck/dry_run.py) sets the run up and counts its steps; it compiles nothing

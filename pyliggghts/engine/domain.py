@@ -10,11 +10,16 @@ Each side of the box is fixed (``f``), shrink-wrapped (``s``) or shrink-wrapped 
   shrink-wrapped side moves to the atoms' extent (their centres, and the nodes of every mesh) plus
   that same margin; an ``m`` side never moves inside its minimum (Domain::reset_box).
 * Atoms outside the box after that are lost (Comm::exchange): only fixed sides can lose atoms.
-* Periodic boundaries (``p``, also LIGGGHTS' default when a deck names no ``boundary``) are not
-  implemented: a run refuses them instead of treating them as fixed or open walls.
+* Periodic dimensions (``p``, also LIGGGHTS' default when a deck names no ``boundary``): at the
+  set-up and at every neighbour rebuild, before the shrink-wrapped sides move, an atom outside
+  the box along one of them comes back in by one box length and its image flag counts the
+  crossing (Domain::pbc); ``read_data`` and ``create_atoms ... remap yes`` map positions into
+  the box the same way (Domain::remap).  Contacts across the seam go through ghost images
+  (engine/ghosts.py).
 """
 
 import numpy as np
+from numba import njit
 
 from ..errors import DeckError
 
@@ -52,14 +57,48 @@ def set_initial_box(sim):
     sim.box_change = shrink_wrapped(sim)
 
 
-def check_boundaries(sim):
-    """At the start of a run: refuse what the engine cannot do rather than do it wrong."""
-    periodic = [c for c, (lo_side, _) in zip("xyz", sides(sim), strict=True) if lo_side == "p"]
-    if periodic:
-        raise DeckError(f"Periodic boundaries are not supported by pyliggghts yet (periodic in "
-                        f"{' '.join(periodic)}; a deck without a boundary command is periodic in x y z, "
-                        "as in LIGGGHTS): name fixed or shrink-wrapped boundaries, e.g. 'boundary f f f', "
-                        "before the box is created")
+def periodicity(sim):
+    """Per dimension: whether it is periodic (``boundary p``; both sides are, or neither)."""
+    return np.array([lo_side == "p" for lo_side, _ in sides(sim)], dtype=np.bool_)
+
+
+@njit(cache=True)
+def pbc(x, image, lo, hi, periodic):
+    """Domain::pbc: an atom below a periodic dimension's lower side moves up by the box length
+    (image flag one less), one at or above the upper side moves down (one more), kept at or
+    above the lower side where rounding would leave it just below.  Returns whether any moved."""
+    moved = False
+    for i in range(x.shape[0]):
+        for d in range(3):
+            if not periodic[d]:
+                continue
+            prd = hi[d] - lo[d]
+            if x[i, d] < lo[d]:
+                x[i, d] += prd
+                image[i, d] -= 1
+                moved = True
+            if x[i, d] >= hi[d]:
+                x[i, d] -= prd
+                x[i, d] = max(x[i, d], lo[d])
+                image[i, d] += 1
+                moved = True
+    return moved
+
+
+def remap(sim, x, image):
+    """Domain::remap of positions ``x`` (rows) and their image flags, in place: along each
+    periodic dimension as many box lengths as bring a position into [lo, hi)."""
+    lo, hi = sim.box
+    for d in np.flatnonzero(periodicity(sim)):
+        prd = hi[d] - lo[d]
+        for i in range(x.shape[0]):
+            while x[i, d] < lo[d]:
+                x[i, d] += prd
+                image[i, d] -= 1
+            while x[i, d] >= hi[d]:
+                x[i, d] -= prd
+                image[i, d] += 1
+            x[i, d] = max(x[i, d], lo[d])
 
 
 def reset_box(sim):
@@ -95,11 +134,13 @@ def reset_box(sim):
 
 
 def inside_box(sim):
-    """Per atom: whether it lies in [lo, hi) in every dimension (Comm::exchange keeps those)."""
+    """Per atom: whether it lies in [lo, hi) in every non-periodic dimension (Comm::exchange
+    keeps those; along a periodic one ``pbc`` has brought every atom in)."""
     a = sim.atoms
     lo, hi = sim.box
     x = a.x[:a.n]
-    return np.all((x >= lo) & (x < hi), axis=1)
+    periodic = periodicity(sim)
+    return np.all((x >= lo) & (x < hi) | periodic, axis=1)
 
 
 def lost_message(step, tags):

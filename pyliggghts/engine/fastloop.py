@@ -27,6 +27,7 @@ import numpy as np
 from numba import njit
 from numba.typed import List
 
+from .ghosts import forward, reverse
 from .integrate import clear_forces, nve_sphere_final, nve_sphere_initial
 from .models.granular_model import N_FLAGS, N_MAT
 from .multicontact_lists import TO_MESH, TO_PRIMITIVE, multicontact_update, runaway_error
@@ -156,9 +157,13 @@ def spread_corrections(meshes, nslots, m_add):
 
 @njit(cache=True, nogil=True)
 def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, nslots, mc, reach_moved, clear,
-                final, clock):
+                final, clock, ghosts):
     """pre_force (multicontact), force clear (with ``clear``), forces, post_force fixes in deck
     order, final_integrate (with ``final``).
+
+    ``ghosts`` is (owned atoms, ghost owners, ghost shifts, then x, v, omega, radius, rmass, type,
+    f and torque of the owned atoms and the ghosts: engine/ghosts.py), the atoms the pair style
+    sees; without ghosts the atoms' own arrays.
 
     Returns (worst, owner) of the multicontact runaway check (-1: no correction computed).
     ``clock[PAIR]`` gets the seconds of the pair style's forces (LIGGGHTS' Pair time).
@@ -193,9 +198,12 @@ def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, 
     if has_pair:
         # (np.bool_: a bare True would have numba compile the pair kernels once more, see pair_contact)
         started = monotonic_seconds()
-        pair_gran_compute(x, v, omega, radius, rmass, atype, f, torque, pi, pj, hist,
+        nown, g_owner, g_shift, xe, ve, omegae, radiuse, rmasse, atypee, fe, torquee = ghosts
+        forward(xe, ve, omegae, fe, torquee, nown, g_owner, g_shift)
+        pair_gran_compute(xe, ve, omegae, radiuse, rmasse, atypee, fe, torquee, pi, pj, hist,
                           pair_flags, pair_mat, char_vel, dt, np.bool_(True), pair_add, pair_close, pair_work,
                           pair_cross, pair_touch, pair_span, pair_cut, pair_cut_age, pair_gap, reach_moved, chunks)
+        reverse(fe, torquee, nown, g_owner)
         clock[PAIR] += monotonic_seconds() - started
     k = 0
     while k < ops.shape[0]:
@@ -238,7 +246,7 @@ def any_mesh_moved(meshes, nslots, dist):
 
 @njit(cache=True, nogil=True)
 def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bits, dt, chunks, pair, ops, kernels,
-            walls, meshes, motions, mc, rec, rec_slot, rec0, runaway, clock):
+            walls, meshes, motions, mc, rec, rec_slot, rec0, runaway, clock, ghosts):
     """Up to ``nsteps`` whole steps.  Returns (status, steps done, step, next_reneighbor, ago).
 
     ``neighbor`` is (xhold, skin, delay, every, check); ``motions`` the mesh motions (table of mesh
@@ -247,7 +255,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
     With NEED_REBUILD the last step stopped after its first half; Python rebuilds
     and calls again with ``resume``, and the first step of that call starts at its forces.
     With RUNAWAY the last step stopped in its pre_force; ``runaway`` holds (worst, owner).
-    ``clock`` is the Timer's compiled part (see ``second_half``).
+    ``clock`` is the Timer's compiled part, ``ghosts`` the pair style's atoms (see ``second_half``).
     """
     xhold, skin, delay, every, check = neighbor
     x, v, omega, f, torque, radius, rmass, atype, mask = atoms
@@ -288,7 +296,7 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
         # pass with the next step's start
         own_end = k + 1 == nsteps or nve_bits.shape[0] != 1
         worst, owner = second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, nslots, mc,
-                                   reach_moved, not seam, own_end, clock)
+                                   reach_moved, not seam, own_end, clock, ghosts)
         if owner >= 0 and not worst < 1.0:
             runaway[0] = worst
             runaway[1] = owner
@@ -550,7 +558,18 @@ class FastRunner:
             (integ.xhold, sim.neighbor_skin, sim.neigh_delay, sim.neigh_every, sim.neigh_check),
             (a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask), self.nve_bits, sim.dt,
             thread_chunks(), self._pair(), self.ops, self.kernels, self._walls(pw_hist, pw_add),
-            self._meshes(), self.motions, self.mc, rec, self.rec_slot, k0, runaway, integ.timer.compiled)
+            self._meshes(), self.motions, self.mc, rec, self.rec_slot, k0, runaway, integ.timer.compiled,
+            self._ghosts())
+
+    def _ghosts(self):
+        """The ghost bundle of ``second_half``: the images of the last rebuild (engine/ghosts.py)."""
+        sim = self.sim
+        g = sim.ghosts
+        names = ("x", "v", "omega", "radius", "rmass", "type", "f", "torque")
+        if g.count:
+            return (g.n, g.owner, g.shift, *(g.extended(sim, name) for name in names))
+        a = sim.atoms
+        return (a.n, g.owner[:0], g.shift[:0], *(getattr(a, name) for name in names))
 
     def load(self):
         """Call the compiled loop for no step, so that numba loads it from its cache (a few tenths

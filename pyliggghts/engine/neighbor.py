@@ -103,9 +103,12 @@ def build_half_list(x, radius, n, skin, factor, extra, chunks=1):
     parallel loops, compiled in a process that had loaded the callee from numba's cache, crashes
     when it is loaded from the cache itself (numba 0.68; numba's issue 8578).  Every deck loads
     the builder, so a compiled wrapper compiled later by another process met that."""
-    pi, pj, npair, _ = build_half_list_into(x, radius, n, skin, factor, extra, chunks, new_build_work.py_func(),
-                                            np.empty(0, np.int64), np.empty(0, np.int64))
+    pi, pj, npair, _ = build_half_list_into(x, radius, n, n, NO_GHOSTS, skin, factor, extra, chunks,
+                                            new_build_work.py_func(), np.empty(0, np.int64), np.empty(0, np.int64))
     return pi[:npair], pj[:npair]
+
+
+NO_GHOSTS = np.zeros(0, np.int64)
 
 
 @njit(cache=True)
@@ -119,12 +122,39 @@ def new_build_work():
 
 
 @njit(cache=True)
-def build_half_list_into(x, radius, n, skin, factor, extra, chunks, work, pi, pj):
+def build_half_list_into(x, radius, n, nown, owner, skin, factor, extra, chunks, work, pi, pj):
     """``build_half_list`` with the working arrays ``work`` (``new_build_work``) and into the
     buffers pi, pj; each is grown where it is too short.  Returns (pi, pj, pair count, work): the
-    list is ``pi[:count]``, ``pj[:count]``."""
+    list is ``pi[:count]``, ``pj[:count]``.
+
+    Atoms ``nown``..n-1 are ghosts (engine/ghosts.py), ghost g the image of atom ``owner[g]``: they
+    are binned with the others, but only the owned atoms' partners are listed, and a pair (i,
+    ghost of j) only where j > i: the pair (j, ghost of i) is the same contact, seen from j."""
     if n == 0:
         return pi, pj, 0, work
+    pi, pj, npair, work = _build_owned(x, radius, n, nown, skin, factor, extra, chunks, work, pi, pj)
+    if owner.shape[0] > 0:
+        npair = _drop_mirrored(pi, pj, npair, nown, owner)
+    return pi, pj, npair, work
+
+
+@njit(cache=True)
+def _drop_mirrored(pi, pj, npair, nown, owner):
+    """The pairs (i, ghost of j) with j <= i left out, in place; returns the pairs kept."""
+    kept = 0
+    for m in range(npair):
+        j = pj[m]
+        if j >= nown and owner[j - nown] <= pi[m]:
+            continue
+        pi[kept] = pi[m]
+        pj[kept] = j
+        kept += 1
+    return kept
+
+
+@njit(cache=True)
+def _build_owned(x, radius, n, nown, skin, factor, extra, chunks, work, pi, pj):
+    """The list of the pairs (i, j > i) of atoms i < ``nown``, binned over all n."""
     blo, cell, nbins = _bins_of(x, radius, n, skin, factor, extra)
     nbx, nby, nbz = nbins[0], nbins[1], nbins[2]
     nb = nbx * nby * nbz
@@ -165,9 +195,9 @@ def build_half_list_into(x, radius, n, skin, factor, extra, chunks, work, pi, pj
         _in_bin_order(x, radius, order, xs, rs, 0, n)
 
     grid = (nbx, nby, nbz, min(27 * most, n))  # (the most a stencil can hold)
-    args = (x, radius, n, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid)
+    args = (x, radius, nown, skin, factor, extra, coord, order, bin_start, row_top, xs, rs, grid)
     if chunks > 1:
-        parts, room = _scan_layout(n, chunks)
+        parts, room = _scan_layout(nown, chunks)
         bi = at_least(bi, parts * room)
         bj = at_least(bj, parts * room)
         count = np.zeros(parts, dtype=np.int64)
@@ -556,16 +586,22 @@ class PairList:
         self._build_work = new_build_work.py_func()  # (Python's: see threads.chunks_for_atoms)
         self._bufs = _Buffers()
 
-    def rebuild(self, atoms, skin, factor, extra=0.0):
-        x, r, n = atoms.x, atoms.radius, atoms.n
+    def rebuild(self, atoms, skin, factor, extra=0.0, ghosts=None):
+        """The list of ``atoms`` (``AtomState``) and, when ``ghosts`` (engine/ghosts.py) has
+        rows, of the contacts across the periodic sides through their images."""
+        x, r, n, tag = atoms.x, atoms.radius, atoms.n, atoms.tag
+        owner = NO_GHOSTS
+        if ghosts is not None and ghosts.count:
+            owner = ghosts.owner
+            x, r, tag = (atoms._data[name][:n + ghosts.count] for name in ("x", "radius", "tag"))
         b = self._bufs
         b.pi, b.pj, npair, self._build_work = build_half_list_into(
-            x, r, n, skin, factor, extra, chunks_for_atoms(n), self._build_work, b.pi, b.pj)
+            x, r, x.shape[0], n, owner, skin, factor, extra, chunks_for_atoms(n), self._build_work, b.pi, b.pj)
         pi, pj = b.pi[:npair], b.pj[:npair]
         width = self.hist.shape[1]
         keys, overlapping, gap, hist, touch = b.room(npair, width)
         chunks = chunks_for_atoms(npair)
-        span, ascending = pair_facts_into(atoms.tag, pi, pj, x, r, factor, extra, chunks, keys, overlapping, gap)
+        span, ascending = pair_facts_into(tag, pi, pj, x, r, factor, extra, chunks, keys, overlapping, gap)
         # keys come out sorted when tags grow with the index (the usual case): then no order is
         # kept (an order without rows stands for the identity), for this and the next rebuild
         if self.dnum <= 0 or ascending:

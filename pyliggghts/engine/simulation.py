@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import DeckError, SimulationError
 from ..io.output_files import OutputFiles
+from .ghosts import Ghosts
 from .state import AtomState
 
 MAX_GROUPS = 32
@@ -44,12 +45,13 @@ class Simulation:
         for obj in getattr(self, "fixes", []) + getattr(self, "dumps", []):
             close_style(obj)
         self.atoms = AtomState()
+        self.ghosts = Ghosts()  # images of the atoms near periodic sides (engine/ghosts.py)
         self.ntimestep = 0
         self.dt = None
         self.units = "lj"
         self.atom_style = None
         self.box = None  # (lo, hi) arrays once a box exists
-        self.boundary = ("p", "p", "p")  # LIGGGHTS' default; a run refuses periodic boundaries
+        self.boundary = ("p", "p", "p")  # LIGGGHTS' default
         self.box_change = False  # shrink-wrapped sides (engine/domain.py)
         self.newton = False
         self.soft_particles = False

@@ -15,16 +15,13 @@ from .. import signal_handling
 from ..errors import DeckError, SimulationError
 from ..numba_support import is_cached
 from ..styles.base import HOOKS
-from .domain import inside_box, lost_message, reset_box
+from .domain import inside_box, lost_message, pbc, periodicity, reset_box
 from .fastloop import FastPlan, FastRunner
 from .neighbor import check_bins, max_displacement_exceeds, outside_fixed_box
 from .run_monitor import RunMonitor
 from .stage_kernels import compile_registered
 from .threads import set_run_threads
 from .timer import Timer
-
-# periodic dimensions are refused before a run (domain.check_boundaries): every side can lose atoms
-_EVERY_DIMENSION = np.ones(3, dtype=np.bool_)
 
 
 def lost_ignored_explicitly(sim):
@@ -61,7 +58,23 @@ class Verlet:
 
     def rebuild_neighbors(self):
         self.timer.timed("comm", self.drop_lost_atoms)
+        self.timer.timed("comm", self.borders)
         self.timer.timed("neigh", self.build_lists)
+
+    def borders(self):
+        """Comm::borders: the ghost images of the atoms within the neighbour cut-off of a periodic
+        side (none without a pair style: nothing else looks across a side)."""
+        sim = self.sim
+        a = sim.atoms
+        periodic = periodicity(sim) if sim.box is not None and sim.pair is not None else np.zeros(3, np.bool_)
+        cut = 0.0
+        if periodic.any() and sim.active_multicontact() is not None:
+            # its sums over an atom's contacts would need the ghosts' contacts at their owners
+            raise DeckError("fix multicontact/halfspace with periodic boundaries is not supported by pyliggghts yet")
+        if periodic.any() and a.n:
+            factor, extra = sim.pair.close
+            cut = 2.0 * float(a.radius.max()) * factor + extra + sim.neighbor_skin
+        sim.ghosts.borders(sim, periodic, cut)
 
     def build_lists(self):
         sim = self.sim
@@ -106,17 +119,22 @@ class Verlet:
             self.ndanger += 1
 
     def drop_lost_atoms(self):
-        """LIGGGHTS' order before a neighbour build: the shrink-wrapped sides follow the atoms
-        (Domain::reset_box), then atoms outside the box are lost (Comm::exchange).  Each loss is
+        """LIGGGHTS' order before a neighbour build: atoms outside a periodic side come back in
+        (Domain::pbc), the shrink-wrapped sides follow the atoms (Domain::reset_box), then atoms
+        outside the box are lost (Comm::exchange).  Each loss is
         reported at once with the step and the ids, unless the deck asked for ``thermo_modify lost
         ignore``; thermo's lost check (warn, error) acts at the next thermo line, as in LIGGGHTS."""
         sim = self.sim
         a = sim.atoms
         if a.n == 0 or sim.box is None:
             return
+        lo, hi = (np.asarray(b, dtype=np.float64) for b in sim.box)
+        periodic = periodicity(sim)
+        if periodic.any():
+            pbc(a.x, a.image, lo, hi, periodic)
         reset_box(sim)
         lo, hi = (np.asarray(b, dtype=np.float64) for b in sim.box)
-        if not outside_fixed_box(a.x, lo, hi, _EVERY_DIMENSION):
+        if not outside_fixed_box(a.x, lo, hi, ~periodic):
             return
         inside = inside_box(sim)
         if not inside.any():

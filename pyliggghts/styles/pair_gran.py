@@ -62,16 +62,27 @@ class PairGran:
 
     def rebuild(self):
         factor, extra = self.close
-        self.list.rebuild(self.sim.atoms, self.sim.neighbor_skin, factor, extra)
+        self.list.rebuild(self.sim.atoms, self.sim.neighbor_skin, factor, extra, self.sim.ghosts)
         self._resize_add()
 
     def compute(self, update_history):
-        a = self.sim.atoms
+        sim = self.sim
+        a = sim.atoms
         lst = self.list
-        pair_gran_compute(a.x, a.v, a.omega, a.radius, a.rmass, a.type, a.f, a.torque,
-                          lst.pi, lst.pj, lst.hist, self.flags, self.mat, self.char_vel,
-                          self.sim.dt, update_history, self.radius_add, self.close, lst.work, lst.cross, lst.touch,
+        ghosts = sim.ghosts
+        if ghosts.count:
+            # the ghost images of the periodic sides take part as atoms of their own
+            # (engine/ghosts.py): their owners' state before, their forces back to them after
+            ghosts.forward_all(sim)
+            atoms = [ghosts.extended(sim, name) for name in ("x", "v", "omega", "radius", "rmass", "type", "f",
+                                                              "torque")]
+        else:
+            atoms = [a.x, a.v, a.omega, a.radius, a.rmass, a.type, a.f, a.torque]
+        pair_gran_compute(*atoms, lst.pi, lst.pj, lst.hist, self.flags, self.mat, self.char_vel,
+                          sim.dt, update_history, self.radius_add, self.close, lst.work, lst.cross, lst.touch,
                           lst.span, lst.cut, lst.cut_age, lst.gap, np.inf, thread_chunks())
+        if ghosts.count:
+            ghosts.reverse_all(sim)
 
 
 INCORRECT = "Incorrect args for pair coefficients"

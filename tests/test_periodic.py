@@ -1,0 +1,150 @@
+"""Periodic boundaries against Debian LIGGGHTS 3.8 on the same decks.
+
+``tests/data/periodic/<name>/`` holds each deck, its data and LIGGGHTS' 15-digit dump
+(``dump_liggghts.txt``, made by ``liggghts -in in.<name>``; the live test checks that LIGGGHTS
+still writes it):
+
+* ``seam``: two spheres collide across the periodic x sides with friction, one of them crossing
+  the side (and wrapped at a rebuild) while they touch: the contact keeps its tangential spring;
+* ``settle``: 294 spheres fall on a primitive floor in a box periodic in x and y, moving across
+  the sides;
+* ``default``: a deck without ``boundary`` (``p p p``), atoms made by ``create_atoms single``
+  (``remap yes`` and an atom outside the box, not made), touching across an edge and a corner;
+* ``mixed``: ``boundary p f m``, spheres across the x sides, on primitive walls in y and z, the
+  ``m`` top following them.
+
+pyliggghts runs each deck through the compiled step and through the Python step; positions agree
+to 1e-10 m, the image flags exactly, and no atom is lost.
+"""
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pyliggghts import run_deck
+from pyliggghts.engine.fastloop import FastPlan
+
+DATA = Path(__file__).parent / "data" / "periodic"
+DECKS = {"seam": "in.seam", "settle": "in.settle", "default": "in.default", "mixed": "in.mixed"}
+
+
+def snapshots(path):
+    """{step: (box bounds lines, rows sorted by id)} of a multi-step text dump."""
+    lines = Path(path).read_text().splitlines()
+    out = {}
+    k = 0
+    while k < len(lines):
+        step = int(lines[k + 1])
+        natoms = int(lines[k + 3])
+        rows = np.loadtxt(lines[k + 9: k + 9 + natoms], ndmin=2)
+        out[step] = (lines[k + 4: k + 8], rows[np.argsort(rows[:, 0])])
+        k += 9 + natoms
+    return out
+
+
+def run_periodic(name, work, monkeypatch, python_step):
+    shutil.copytree(DATA / name, work)
+    (work / "post").mkdir()
+    monkeypatch.chdir(work)
+    if python_step:
+        monkeypatch.setenv("PYLIGGGHTS_PYTHON_LOOP", "1")
+    else:
+        monkeypatch.delenv("PYLIGGGHTS_PYTHON_LOOP", raising=False)
+    sim = run_deck(str(work / DECKS[name]), screen=False).sim
+    plan = FastPlan(sim)
+    assert plan.ok, plan.reason
+    return sim, snapshots(work / "post" / "dump.txt")
+
+
+def assert_agrees(ours, theirs, box_digits=None):
+    assert sorted(ours) == sorted(theirs)
+    for step, (want_box, want) in theirs.items():
+        got_box, got = ours[step]
+        assert got.shape == want.shape, step  # no atom lost across a periodic side
+        np.testing.assert_array_equal(got[:, 0], want[:, 0])
+        np.testing.assert_allclose(got[:, 1:4], want[:, 1:4], rtol=0, atol=1e-10, err_msg=f"x at step {step}")
+        np.testing.assert_array_equal(got[:, 4:7], want[:, 4:7], err_msg=f"image flags at step {step}")
+        np.testing.assert_allclose(got[:, 7:10], want[:, 7:10], rtol=0, atol=1e-8, err_msg=f"v at step {step}")
+        np.testing.assert_allclose(got[:, 10:13], want[:, 10:13], rtol=1e-6, atol=1e-6,
+                                   err_msg=f"omega at step {step}")
+        assert got_box[0] == want_box[0], step  # ITEM: BOX BOUNDS and the boundary letters
+        np.testing.assert_allclose(np.loadtxt(got_box[1:]), np.loadtxt(want_box[1:]), rtol=0, atol=1e-12)
+
+
+def crossed(theirs):
+    """The ids of the atoms whose image flag changed during the run."""
+    steps = sorted(theirs)
+    first, last = theirs[steps[0]][1], theirs[steps[-1]][1]
+    return set(first[np.any(first[:, 4:7] != last[:, 4:7], axis=1), 0].astype(int))
+
+
+@pytest.mark.parametrize("python_step", [False, True], ids=["compiled", "python"])
+def test_two_spheres_touching_across_the_seam_keep_their_contact_as_one_crosses(tmp_path, monkeypatch,
+                                                                                 python_step):
+    sim, ours = run_periodic("seam", tmp_path / "run", monkeypatch, python_step)
+    theirs = snapshots(DATA / "seam" / "dump_liggghts.txt")
+    assert sim.boundary == ("p", "f", "f")
+    assert crossed(theirs) == {2}
+    # they touch (closer than the sum of the radii, 0.008 m, through the side) at dumps before
+    # and after sphere 2 crossed, and the friction spun sphere 1 about x
+    touching = [rows[1, 4] for _, rows in (theirs[s] for s in sorted(theirs)) if seam_distance(rows) < 0.008]
+    assert 0 in touching and 1 in touching
+    last = theirs[max(theirs)][1]
+    assert abs(last[0, 10]) > 1.0
+    assert_agrees(ours, theirs)
+
+
+def seam_distance(rows, length=0.1):
+    """The distance of the two spheres' centres, the nearer of their images along x."""
+    d = rows[0, 1:4] - rows[1, 1:4]
+    d[0] -= length * round(d[0] / length)
+    return float(np.sqrt(d @ d))
+
+
+@pytest.mark.parametrize("python_step", [False, True], ids=["compiled", "python"])
+def test_spheres_settling_in_a_box_periodic_in_x_and_y_agree_with_liggghts(tmp_path, monkeypatch, python_step):
+    sim, ours = run_periodic("settle", tmp_path / "run", monkeypatch, python_step)
+    theirs = snapshots(DATA / "settle" / "dump_liggghts.txt")
+    assert sim.atoms.n == 294
+    assert len(crossed(theirs)) > 5
+    assert_agrees(ours, theirs)
+
+
+@pytest.mark.parametrize("python_step", [False, True], ids=["compiled", "python"])
+def test_a_deck_without_boundary_is_periodic_in_x_y_z_as_in_liggghts(tmp_path, monkeypatch, python_step):
+    sim, ours = run_periodic("default", tmp_path / "run", monkeypatch, python_step)
+    theirs = snapshots(DATA / "default" / "dump_liggghts.txt")
+    assert sim.boundary == ("p", "p", "p")
+    assert sim.atoms.n == 5  # create_atoms outside the box without remap made none
+    first = theirs[0][1]
+    np.testing.assert_allclose(first[3:5, 1:4], [[2.1, 2.3, 0.75], [3.5, 1.0, 1.0]], rtol=0, atol=1e-12)
+    assert not first[:, 4:7].any()  # create_atoms remap yes keeps image 0
+    assert crossed(theirs) == {1, 2, 3, 4, 5}
+    assert_agrees(ours, theirs)
+
+
+@pytest.mark.parametrize("python_step", [False, True], ids=["compiled", "python"])
+def test_periodic_fixed_and_minimum_shrink_wrapped_sides_together_agree_with_liggghts(tmp_path, monkeypatch,
+                                                                                       python_step):
+    sim, ours = run_periodic("mixed", tmp_path / "run", monkeypatch, python_step)
+    theirs = snapshots(DATA / "mixed" / "dump_liggghts.txt")
+    assert sim.boundary == ("p", "f", "m")
+    assert theirs[0][0][0] == "ITEM: BOX BOUNDS pp ff mm"
+    assert max(float(box[3].split()[1]) for box, _ in theirs.values()) > 0.05  # the top followed them up
+    assert len(crossed(theirs)) == 6
+    assert_agrees(ours, theirs)
+
+
+@pytest.mark.liggghts
+@pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")
+@pytest.mark.parametrize("name", sorted(DECKS))
+def test_liggghts_still_writes_the_committed_dump(tmp_path, name):
+    work = tmp_path / name
+    shutil.copytree(DATA / name, work)
+    (work / "post").mkdir()
+    subprocess.run(["liggghts", "-in", DECKS[name], "-log", "none", "-echo", "none"], cwd=work, check=True,
+                   capture_output=True)
+    assert (work / "post" / "dump.txt").read_text() == (DATA / name / "dump_liggghts.txt").read_text()
