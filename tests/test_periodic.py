@@ -11,12 +11,14 @@ still writes it):
 * ``default``: a deck without ``boundary`` (``p p p``), atoms made by ``create_atoms single``
   (``remap yes`` and an atom outside the box, not made), touching across an edge and a corner;
 * ``mixed``: ``boundary p f m``, spheres across the x sides, on primitive walls in y and z, the
-  ``m`` top following them.
+  ``m`` top following them;
+* ``remap``: ``read_data`` of positions outside the periodic sides, with and without image flags.
 
 pyliggghts runs each deck through the compiled step and through the Python step; positions agree
 to 1e-10 m, the image flags exactly, and no atom is lost.
 """
 
+import io
 import shutil
 import subprocess
 from pathlib import Path
@@ -28,7 +30,7 @@ from pyliggghts import run_deck
 from pyliggghts.engine.fastloop import FastPlan
 
 DATA = Path(__file__).parent / "data" / "periodic"
-DECKS = {"seam": "in.seam", "settle": "in.settle", "default": "in.default", "mixed": "in.mixed"}
+DECKS = {"seam": "in.seam", "settle": "in.settle", "default": "in.default", "mixed": "in.mixed", "remap": "in.remap"}
 
 
 def snapshots(path):
@@ -138,6 +140,11 @@ def test_periodic_fixed_and_minimum_shrink_wrapped_sides_together_agree_with_lig
     assert_agrees(ours, theirs)
 
 
+def test_read_data_maps_positions_into_the_periodic_box_as_liggghts(tmp_path, monkeypatch):
+    run_periodic("remap", tmp_path / "run", monkeypatch, python_step=False)
+    assert (tmp_path / "run" / "post" / "dump.txt").read_text() == (DATA / "remap" / "dump_liggghts.txt").read_text()
+
+
 @pytest.mark.liggghts
 @pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")
 @pytest.mark.parametrize("name", sorted(DECKS))
@@ -148,3 +155,32 @@ def test_liggghts_still_writes_the_committed_dump(tmp_path, name):
     subprocess.run(["liggghts", "-in", DECKS[name], "-log", "none", "-echo", "none"], cwd=work, check=True,
                    capture_output=True)
     assert (work / "post" / "dump.txt").read_text() == (DATA / name / "dump_liggghts.txt").read_text()
+
+
+def test_a_restart_file_written_while_two_spheres_touch_across_the_seam_continues_exactly(tmp_path, monkeypatch):
+    """Split at step 6700, while the contact goes through the ghost image of sphere 2 (it crosses
+    at about step 6750): the second deck's list takes the ghost rows of the file's last rebuild."""
+    work = tmp_path / "seam"
+    shutil.copytree(DATA / "seam", work)
+    (work / "post").mkdir()
+    monkeypatch.chdir(work)
+    full = (work / "in.seam").read_text()
+    dump = 'dump_modify\td format "%d %.15g %.15g %.15g %d %d %d %.15g %.15g %.15g %.15g %.15g %.15g" sort id\n'
+    assert dump in full and "run\t\t12000\n" in full
+    exact = full.replace(dump, 'dump_modify\td format "%d' + " %.17g" * 3 + " %d" * 3 + " %.17g" * 6 + '" sort id\n')
+    (work / "in.full").write_text(exact)
+    (work / "in.first").write_text(exact.replace("post/dump.txt", "post/first.txt")
+                                   .replace("run\t\t12000\n", "run\t\t6700\nwrite_restart\tpost/w.*\n"))
+    (work / "in.second").write_text(exact.replace("post/dump.txt", "post/second.txt")
+                                    .replace("read_data\tdata.spheres", "read_restart\tpost/w.6700")
+                                    .replace("run\t\t12000\n", "run\t\t5300\n"))
+    for name in ("in.full", "in.first"):
+        run_deck(str(work / name), screen=False)
+    screen = io.StringIO()
+    run_deck(str(work / "in.second"), screen=screen)
+    assert "set up afresh" not in screen.getvalue()
+    full_text = (work / "post" / "dump.txt").read_text().split("ITEM: TIMESTEP\n")[1:]
+    second_text = (work / "post" / "second.txt").read_text().split("ITEM: TIMESTEP\n")[1:]
+    by_step = {int(p.split("\n", 1)[0]): p for p in full_text}
+    assert second_text and all(p == by_step[int(p.split("\n", 1)[0])] for p in second_text)
+    assert min(int(p.split("\n", 1)[0]) for p in second_text) == 6750

@@ -77,7 +77,8 @@ def test_atoms_and_velocities_land_on_their_atoms(tmp_path):
 def test_numbers_are_read_to_the_last_bit(tmp_path):
     text = ["1.0000000000000002", "0.1", "3.14159265358979311", "2.2250738585072014e-308", "1e-310"]
     rows = "".join(f"{k + 1} 1 1 2500 {v} {v} {v}\n" for k, v in enumerate(text))
-    header = HEADER.replace("3 atoms", f"{len(text)} atoms")
+    # (x from 0 to 4: every value inside the box, which is periodic and would map one outside in)
+    header = HEADER.replace("3 atoms", f"{len(text)} atoms").replace("0 1 xlo xhi", "0 4 xlo xhi")
     a = read(tmp_path, header + "\nAtoms\n\n" + rows)
     assert a.x[: len(text), 0].tolist() == [float(v) for v in text]
 

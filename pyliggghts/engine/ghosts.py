@@ -106,8 +106,10 @@ class Ghosts:
     def count(self):
         return self.owner.shape[0]
 
-    def borders(self, sim, periodic, cut):
-        """Comm::borders: the ghosts of the owned atoms within ``cut`` of a periodic side."""
+    def borders(self, sim, periodic, cut, positions=None):
+        """Comm::borders: the ghosts of the owned atoms within ``cut`` of a periodic side (of their
+        ``positions``, when given, instead: those of the rebuild a restart file continues), at
+        their owners' current positions."""
         a = sim.atoms
         n = a.n
         if not periodic.any() or n == 0:
@@ -121,12 +123,15 @@ class Ghosts:
                 raise DeckError(f"Periodic box length in {'xyz'[d]} ({hi[d] - lo[d]:g}) is less than twice the "
                                 f"neighbor cutoff ({cut:g}): pyliggghts does not support a periodic box that short "
                                 "yet")
-        count = _count_borders(a.x, n, lo, hi, periodic, cut)
+        at = a.x if positions is None else positions
+        count = _count_borders(at, n, lo, hi, periodic, cut)
         a.grow(n + count)
         owner = np.empty(count, np.int64)
         shift = np.empty((count, 3))
+        rows = np.empty((n + count, 3))
+        rows[:n] = at
+        made = _make_borders(rows, n, lo, hi, periodic, cut, owner, shift)
         full = a._data
-        made = _make_borders(full["x"], n, lo, hi, periodic, cut, owner, shift)
         self.owner, self.shift, self.n = owner[:made], shift[:made], n
         for name in _COPIED:
             arr = full[name]

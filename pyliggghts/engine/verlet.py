@@ -61,9 +61,10 @@ class Verlet:
         self.timer.timed("comm", self.borders)
         self.timer.timed("neigh", self.build_lists)
 
-    def borders(self):
+    def borders(self, positions=None):
         """Comm::borders: the ghost images of the atoms within the neighbour cut-off of a periodic
-        side (none without a pair style: nothing else looks across a side)."""
+        side (none without a pair style: nothing else looks across a side); ``positions``: see
+        ``Ghosts.borders``."""
         sim = self.sim
         a = sim.atoms
         periodic = periodicity(sim) if sim.box is not None and sim.pair is not None else np.zeros(3, np.bool_)
@@ -74,7 +75,7 @@ class Verlet:
         if periodic.any() and a.n:
             factor, extra = sim.pair.close
             cut = 2.0 * float(a.radius.max()) * factor + extra + sim.neighbor_skin
-        sim.ghosts.borders(sim, periodic, cut)
+        sim.ghosts.borders(sim, periodic, cut, positions)
 
     def build_lists(self):
         sim = self.sim

@@ -358,6 +358,9 @@ class Continuation:
         nb = self.p.meta["neighbor"]
         xhold = self.p.arrays["neighbor/xhold"]
         integrator.xhold = xhold.copy() if xhold.shape[0] else None
+        if integrator.xhold is not None:
+            # the list's ghost rows: the images the file's last rebuild made, from its positions
+            integrator.borders(integrator.xhold)
         integrator.ago = int(nb["ago"])
         integrator.nbuilds = 0
         sim.next_reneighbor = int(nb["next_reneighbor"])
