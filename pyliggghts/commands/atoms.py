@@ -5,7 +5,7 @@ import os
 
 import numpy as np
 
-from ..deck.signature import Arg, Choice, File, Float, Int, Keyword, Messages, Signature, Variants, Word
+from ..deck.signature import ID, Arg, Choice, File, Float, Int, Keyword, Messages, Signature, Variants, Word
 from ..engine.domain import set_initial_box
 from ..errors import DeckError
 from ..registry import command
@@ -210,15 +210,35 @@ def read_data(ctx, cmd, params):
 
 
 _ILLEGAL_CREATE = "Illegal create_atoms command"
+_YES_NO = Choice("yes", "no", message=_ILLEGAL_CREATE)
+_CREATE_KEYWORDS = (
+    Keyword("basis", (Int(), Int()), meta=("M", "itype"), repeat="list",
+            doc="the type of the lattice's basis atom M"),
+    Keyword("remap", _YES_NO, default="no", doc="single: the point mapped into a periodic box"),
+    Keyword("all_in", Float(gt=0.0, message="Illegal create_atoms command, 'all_in' > 0 required"),
+            default=None, doc="region: only points at least this far inside the region"),
+    Keyword("units", Choice("box", "lattice", message=_ILLEGAL_CREATE), default="box"),
+)
+_CREATE_MESSAGES = Messages(too_few=_ILLEGAL_CREATE, missing=_ILLEGAL_CREATE, unknown=_ILLEGAL_CREATE)
 _TYPE = Arg("type", Int(), doc="the atom type")
+
+
+def _create_signature(style, *args):
+    return Signature("create_atoms", args=(_TYPE, Arg("style", Choice(style))) + args,
+                     keywords=_CREATE_KEYWORDS, messages=_CREATE_MESSAGES)
+
+
 CREATE_ATOMS = Variants("create_atoms", at=1, least=2, missing=_ILLEGAL_CREATE, head=(_TYPE,), table={
-    "single": Signature("create_atoms", args=(_TYPE, Arg("style", Choice("single")), Arg("x", Float()),
-                                              Arg("y", Float()), Arg("z", Float())),
-                        keywords=(Keyword("units", Choice("box", message=_ILLEGAL_CREATE), default="box",
-                                          doc="lattice units are refused"),),
-                        messages=Messages(too_few=_ILLEGAL_CREATE, missing=_ILLEGAL_CREATE,
-                                          unknown=_ILLEGAL_CREATE)),
-}, unknown="create_atoms style {word} is not supported by pyliggghts (single only)")
+    "box": _create_signature("box"),
+    "region": _create_signature("region", Arg("region-ID", ID(), attr="region")),
+    "single": _create_signature("single", Arg("x", Float()), Arg("y", Float()), Arg("z", Float())),
+    # LIGGGHTS 3.8 seeds its generator with the word after 'random', the count, not the seed
+    "random": _create_signature("random", Arg("N", Int()), Arg("seed", Word(), doc="not read by LIGGGHTS 3.8"),
+                                Arg("region-ID", ID(), attr="region", doc="or NULL")),
+}, unknown=_ILLEGAL_CREATE)
+
+EPSILON = 1.0e-6
+_PARK_IA, _PARK_IM = 16807, 2147483647
 
 
 def _box_for_atoms(ctx, cmd):
@@ -226,19 +246,175 @@ def _box_for_atoms(ctx, cmd):
         raise cmd.error("Create_atoms command before simulation box is defined")
 
 
+def new_granular_atoms(sim, x, types):
+    """Append atoms at ``x`` with LIGGGHTS' defaults for a new sphere (AtomVecSphere::create_atom):
+    diameter 1, density 1, at rest, in group all only; ids after the largest one (tag_extend)."""
+    n = len(x)
+    if n == 0:
+        return
+    first = int(sim.atoms.tag.max()) + 1 if sim.atoms.n else 1
+    radius = np.full(n, 0.5)
+    density = np.ones(n)
+    sim.atoms.add(x=x, tag=np.arange(first, first + n, dtype=np.int64), type=np.asarray(types, dtype=np.int32),
+                  radius=radius, density=density, rmass=sphere_mass(radius, density),
+                  mask=np.ones(n, dtype=np.int64))
+
+
+def _subdomain(sim, lattice_points):
+    """This process' part of the box, [lo, hi): the whole box.  Filling a periodic dimension from a
+    lattice, LIGGGHTS moves both ends down by a millionth of the box length, so that a point on
+    both faces is made once."""
+    lo, hi = (np.array(b, dtype=np.float64) for b in sim.box)
+    if lattice_points:
+        eps = (hi - lo) * EPSILON
+        for d in range(3):
+            if sim.boundary[d][0] == "p":
+                lo[d] -= eps[d]
+                hi[d] -= 2.0 * eps[d]
+    return lo, hi
+
+
+def _in_subdomain(x, lo, hi):
+    return np.all((x >= lo) & (x < hi), axis=1)
+
+
+def _region_of(sim, cmd, name):
+    region = sim.regions.get(name)
+    if region is None or not hasattr(region, "match"):
+        raise cmd.error("Create_atoms region ID does not exist")
+    return region
+
+
+def _matches(region, x, all_in):
+    if all_in is None:
+        return np.asarray(region.match(x), dtype=bool)
+    return np.array([bool(region.match_shrinkby_cut(p, all_in)) for p in x], dtype=bool)
+
+
+def lattice_points(sim, lat, region=None, all_in=None, basistype=None):
+    """The points create_atoms box|region makes, in LIGGGHTS' order (unit cells k, j, i, then the
+    basis atoms), and the basis index of each; one k-plane of cells at a time."""
+    lo, hi = _subdomain(sim, True)
+    corners = np.array([(hi[0] if c & 1 else lo[0], hi[1] if c & 2 else lo[1], hi[2] if c & 4 else lo[2])
+                        for c in range(8)])
+    lat_corners = lat.box2lattice(corners)
+    cmin, cmax = lat_corners.min(axis=0), lat_corners.max(axis=0)
+    # C's int cast truncates towards zero: one cell more on each side, two below a negative minimum
+    ilo = np.trunc(cmin).astype(np.int64) - 1 - (cmin < 0.0)
+    ihi = np.trunc(cmax).astype(np.int64) + 1
+    i = np.arange(ilo[0], ihi[0] + 1, dtype=np.float64)
+    j = np.arange(ilo[1], ihi[1] + 1, dtype=np.float64)
+    nb = lat.nbasis
+    jj, ii, mm = np.meshgrid(j, i, np.arange(nb), indexing="ij")
+    jj, ii, mm = jj.ravel(), ii.ravel(), mm.ravel()
+    plane = np.empty((len(ii), 3))
+    plane[:, 0] = ii + lat.basis[mm, 0]
+    plane[:, 1] = jj + lat.basis[mm, 1]
+    xs, ms = [], []
+    for k in range(ilo[2], ihi[2] + 1):
+        plane[:, 2] = float(k) + lat.basis[mm, 2]
+        x = lat.lattice2box(plane)
+        keep = np.ones(len(x), dtype=bool) if region is None else _matches(region, x, all_in)
+        keep &= _in_subdomain(x, lo, hi)
+        xs.append(x[keep])
+        ms.append(mm[keep])
+    return np.concatenate(xs), np.concatenate(ms)
+
+
+def park_uniforms(rng, n):
+    """The next ``n`` draws of a Park-Miller generator ``rng`` (LIGGGHTS' RanPark, whose ``seed``
+    is its state) at once: the k-th state is the seed times 16807^k modulo 2^31 - 1, the powers
+    made by doubling; the generator is left after the n-th draw, as n calls of uniform() leave it."""
+    powers = np.empty(n, dtype=np.int64)
+    powers[:1] = _PARK_IA
+    filled = min(n, 1)
+    while filled < n:
+        step = min(filled, n - filled)
+        # the states filled+1..filled+step: IA^(filled) * IA^(1..step), products below 2^62
+        powers[filled:filled + step] = (powers[filled - 1] * powers[:step]) % _PARK_IM
+        filled += step
+    states = (np.int64(rng.seed) * powers) % _PARK_IM
+    if n:
+        rng.seed = int(states[-1])
+    return (1.0 / _PARK_IM) * states.astype(np.float64)
+
+
+def random_points(sim, cmd, rng, count, region, all_in):
+    """create_atoms random: ``count`` tries, each drawing points in the box (the region's bounding
+    box where it has one) until one is in the region; only those in this process' part are made."""
+    lo, hi = (np.array(b, dtype=np.float64) for b in sim.box)
+    if region is not None and region.bboxflag:
+        lo = np.maximum(lo, region.extent_lo)
+        hi = np.minimum(hi, region.extent_hi)
+    if np.any(lo > hi):
+        raise cmd.error("No overlap of box and region for create_atoms")
+    # each try takes three draws, whatever it gives: the valid tries of a batch of draws, in
+    # order, are the points LIGGGHTS' loop makes (the generator is not used afterwards)
+    made = []
+    found = 0
+    batch = max(64, count)
+    while found < count:
+        u = park_uniforms(rng, 3 * batch).reshape(batch, 3)
+        x = lo + u * (hi - lo)
+        ok = np.ones(batch, dtype=bool) if region is None else _matches(region, x, all_in)
+        chosen = x[ok][:count - found]
+        if not ok.any() and batch >= 1 << 22:
+            raise cmd.error(f"create_atoms random: no point of the region in {batch} tries")
+        made.append(chosen)
+        found += len(chosen)
+        batch = min(4 * batch, 1 << 22)
+    x = np.concatenate(made) if made else np.zeros((0, 3))
+    sublo, subhi = _subdomain(sim, False)
+    return x[_in_subdomain(x, sublo, subhi)]
+
+
 @command("create_atoms", CREATE_ATOMS, before=_box_for_atoms)
 def create_atoms(ctx, cmd, params):
+    from .lattice import current_lattice
+
     sim = ctx.sim
     atype = params.type
     if atype <= 0 or atype > sim.ntypes:
         raise cmd.error("Invalid atom type in create_atoms command")
-    pos = np.array([params.x, params.y, params.z])
-    tag = int(sim.atoms.tag.max()) + 1 if sim.atoms.n else 1
-    # LIGGGHTS' defaults for a new granular atom: diameter 1, density 1
-    radius = np.array([0.5])
-    density = np.array([1.0])
-    sim.atoms.add(x=pos[None, :], tag=np.array([tag]), type=np.array([atype], dtype=np.int32),
-                  radius=radius, density=density, rmass=sphere_mass(radius, density),
-                  mask=np.ones(1, dtype=np.int64))
+    style = params.variant
+    region = None
+    if style == "region" or (style == "random" and params.region != "NULL"):
+        region = _region_of(sim, cmd, params.region)
+    lat = current_lattice(sim)
+    basistype = np.full(lat.nbasis, atype, dtype=np.int32)
+    for ibasis, itype in params.basis:
+        if ibasis <= 0 or ibasis > lat.nbasis or itype <= 0 or itype > sim.ntypes:
+            raise cmd.error("Invalid basis setting in create_atoms command")
+        basistype[ibasis - 1] = itype
+    if style == "random" and params.N < 0:
+        raise cmd.error(_ILLEGAL_CREATE)
+    if params.all_in is not None and style != "region":
+        raise cmd.error("Illegal create_atoms command, 'all_in' can only be used together with region")
+    if style in ("box", "region"):
+        if lat.nbasis == 0:
+            raise cmd.error("Cannot create atoms with undefined lattice")
+        x, basis_index = lattice_points(sim, lat, region, params.all_in)
+        types = basistype[basis_index]
+    elif style == "single":
+        point = np.array([params.x, params.y, params.z])
+        if params.units == "lattice":
+            point = point * lat.spacings
+        if params.remap == "yes" and any(b[0] == "p" for b in sim.boundary):
+            lo, hi = sim.box
+            for d in range(3):
+                if sim.boundary[d][0] == "p":
+                    length = hi[d] - lo[d]
+                    point[d] = lo[d] + (point[d] - lo[d]) % length
+        lo, hi = _subdomain(sim, False)
+        x = point[None, :][_in_subdomain(point[None, :], lo, hi)]
+        types = np.full(len(x), atype, dtype=np.int32)
+    else:
+        from ..engine.random_park import RanPark, check_seed
+
+        seed = params.N
+        check_seed(seed, cmd)
+        x = random_points(sim, cmd, RanPark(seed), params.N, region, params.all_in)
+        types = np.full(len(x), atype, dtype=np.int32)
+    new_granular_atoms(sim, x, types)
     sim.natoms_original = sim.atoms.n
-    ctx.message("Created 1 atoms")
+    ctx.message(f"Created {len(x)} atoms")

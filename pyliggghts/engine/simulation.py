@@ -56,6 +56,7 @@ class Simulation:
         self.hard_particles = False
         self.contact_distance_factor = 1.0
         self.ntypes = 0
+        self.lattice = None  # the lattice command's (commands/lattice.py); None: LIGGGHTS' default "none 1.0"
         self.next_reneighbor = -1
         self.natoms_original = 0
         self.groups = {"all": 1}
