@@ -248,7 +248,8 @@ def _box_for_atoms(ctx, cmd):
 
 def new_granular_atoms(sim, x, types):
     """Append atoms at ``x`` with LIGGGHTS' defaults for a new sphere (AtomVecSphere::create_atom):
-    diameter 1, density 1, at rest, in group all only; ids after the largest one (tag_extend)."""
+    diameter 1, density 1, at rest, in group all only; ids after the largest one (tag_extend).
+    Every field is given: the rows past the atoms may hold deleted atoms' values."""
     n = len(x)
     if n == 0:
         return
@@ -257,7 +258,8 @@ def new_granular_atoms(sim, x, types):
     density = np.ones(n)
     sim.atoms.add(x=x, tag=np.arange(first, first + n, dtype=np.int64), type=np.asarray(types, dtype=np.int32),
                   radius=radius, density=density, rmass=sphere_mass(radius, density),
-                  mask=np.ones(n, dtype=np.int64))
+                  mask=np.ones(n, dtype=np.int64), v=np.zeros((n, 3)), omega=np.zeros((n, 3)),
+                  f=np.zeros((n, 3)), torque=np.zeros((n, 3)), image=np.zeros((n, 3), dtype=np.int32))
 
 
 def _subdomain(sim, lattice_points):

@@ -121,6 +121,8 @@ def delete_atoms(ctx, cmd, params):
     before = a.n
     style = params.variant
     if style == "group":
+        if params.group not in sim.groups:
+            raise cmd.error("Could not find delete_atoms group ID")
         dlist = (a.mask & sim.groups[params.group]) != 0
     elif style == "region":
         dlist = np.asarray(_region(sim, cmd, params.region).match(a.x), dtype=bool)

@@ -145,7 +145,7 @@ def _set_values(sim, sel, key, values, ctx, cmd):
         a.type[idx] = value
     elif key in ("x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz"):
         value = _number(ctx, cmd, values[0])
-        field = {"x": a.x, "v": a.v, "o": a.omega}[key[0]]
+        field = a.x if key in ("x", "y", "z") else a.v if key[0] == "v" else a.omega
         field[idx, "xyz".index(key[-1])] = value
     elif key == "mass":
         value = _number(ctx, cmd, values[0])
