@@ -1,8 +1,8 @@
 """lattice, create_atoms, set, velocity and delete_atoms against Debian LIGGGHTS 3.8.
 
 ``tests/data/lattice/`` holds the decks and LIGGGHTS' 15-digit dumps of their atoms after the
-set-up (``liggghts -in in.lattice``, ``liggghts -in in.set``; the live test checks that LIGGGHTS
-still writes them): pyliggghts must make the same atoms, with the same ids, types, positions,
+set-up (``liggghts -in in.lattice``, ``in.set``, ``in.region``; the live test checks that
+LIGGGHTS still writes them): pyliggghts must make the same atoms, with the same ids, types, positions,
 velocities, radii and masses.
 """
 
@@ -21,7 +21,7 @@ from pyliggghts.commands.set import park_hash_seeds
 from pyliggghts.errors import DeckError
 
 DATA = Path(__file__).parent / "data" / "lattice"
-DECKS = {"in.lattice": "dump_lattice.txt", "in.set": "dump_set.txt"}
+DECKS = {"in.lattice": "dump_lattice.txt", "in.set": "dump_set.txt", "in.region": "dump_region.txt"}
 
 
 def dump_rows(path):
@@ -87,6 +87,19 @@ def test_liggghts_still_writes_the_committed_dumps(deck, tmp_path):
     subprocess.run(["liggghts", "-in", deck, "-log", "none"], cwd=tmp_path / "run", check=True,
                    capture_output=True)
     np.testing.assert_array_equal(dump_rows(tmp_path / "run" / DECKS[deck]), dump_rows(DATA / DECKS[deck]))
+
+
+def test_region_messages_are_liggghts(tmp_path, monkeypatch):
+    """create_atoms random draws from a generator seeded by the count word (LIGGGHTS 3.8 reads
+    the word after 'random' for both); porosity from a Marsaglia one; overlap walks LIGGGHTS'
+    order of the atoms left by the deletions before it."""
+    screen, _ = run_copy("in.region", tmp_path / "run", monkeypatch)
+    lines = [ln for ln in screen.splitlines() if ln.startswith(("Created", "Deleted", "  4"))]
+    assert lines == ["Created orthogonal box = (0 0 0) to (1 1 1)", "Created 912 atoms",
+                     "  448 settings made for type", "  448 settings made for diameter", "Created 10007 atoms",
+                     "Created 10009 atoms", "Deleted 15933 atoms, new total = 4995",
+                     "Deleted 974 atoms, new total = 4021", "Created 2000 atoms",
+                     "Deleted 820 atoms, new total = 5201"]
 
 
 # ---- pieces ---------------------------------------------------------------------------------------
@@ -155,6 +168,13 @@ create_box 2 reg
     ("velocity all set 1 0 0", "Velocity command with no atoms existing"),
     ("create_atoms 1 single 0.5 0.5 0.5\ndelete_atoms group none", "Could not find delete_atoms group ID"),
     ("create_atoms 1 single 0.5 0.5 0.5\ndelete_atoms all", "Illegal delete_atoms command"),
+    ("create_atoms 1 region nowhere", "Create_atoms region ID does not exist"),
+    ("create_atoms 1 single 0.5 0.5 0.5\nset region nowhere type 1", "Set region ID does not exist"),
+    ("create_atoms 1 single 0.5 0.5 0.5\ndelete_atoms region nowhere", "Could not find delete_atoms region ID"),
+    ("create_atoms 1 single 0.5 0.5 0.5\npair_style gran model hertz tangential history\n"
+     "delete_atoms overlap 2.5 all all", "Delete_atoms cutoff > neighbor cutoff"),
+    ("create_atoms 1 single 0.5 0.5 0.5\ndelete_atoms overlap 0.5 all all",
+     "Delete_atoms requires a pair style be defined"),
 ])
 def test_liggghts_messages(lines, message):
     with pytest.raises(DeckError) as err:

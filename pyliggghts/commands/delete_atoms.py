@@ -3,7 +3,8 @@
 
 LIGGGHTS takes an atom out by copying the last atom into its slot, so the atoms after a deletion
 are in another order than before, and ``compress yes`` numbers them in that order: pyliggghts
-moves them the same way, so that the ids (and a dump's order) are LIGGGHTS'.
+moves them the same way, so that the ids, a dump's order and the next ``delete_atoms overlap``
+(which walks the atoms in that order) are LIGGGHTS'.
 """
 
 import numpy as np
@@ -70,6 +71,12 @@ def _overlap(ctx, cmd, params):
     if sim.pair is None:
         raise cmd.error("Delete_atoms requires a pair style be defined")
     a = sim.atoms
+    from .box import UNITS_SKIN
+
+    # a granular pair style's neighbour cutoff: the largest contact distance and the skin
+    skin = sim.neighbor_skin if sim.neighbor_skin is not None else UNITS_SKIN[sim.units]
+    if a.n and cut > 2.0 * float(a.radius.max()) * sim.contact_distance_factor + skin:
+        raise cmd.error("Delete_atoms cutoff > neighbor cutoff")
     in1 = (a.mask & sim.groups[params.group1]) != 0
     in2 = (a.mask & sim.groups[params.group2]) != 0
     dlist = np.zeros(a.n, dtype=bool)
@@ -138,18 +145,25 @@ def delete_atoms(ctx, cmd, params):
         dlist[inside] = draws <= fraction  # one draw per atom in the region, in the atoms' order
     if params.mol == "yes" and style == "region" and dlist.any():
         raise cmd.error("delete_atoms mol yes needs molecule IDs, which a granular atom style has not")
-    # LIGGGHTS' slots after the deletion give the new ids; pyliggghts keeps its atoms in their
-    # order (the styles' per-atom rows follow it) and numbers them as LIGGGHTS does
     order = liggghts_order_after_delete(dlist)
-    new_tag = np.empty(a.n, dtype=np.int64)
-    new_tag[order] = np.arange(1, len(order) + 1)
     keep = ~dlist
-    for fix in sim.fixes:  # the styles that keep per-atom data drop the deleted atoms' rows
-        hook = getattr(fix, "atoms_removed", None)
-        if hook is not None:
-            hook(keep)
-    if params.compress == "yes":
-        a.tag[:] = np.where(keep, new_tag, a.tag)
+    holders = [fix for fix in sim.fixes if getattr(fix, "atoms_removed", None) is not None]
+    for fix in holders:  # the styles that keep per-atom rows drop the deleted atoms' rows
+        fix.atoms_removed(keep)
     a.remove(keep)
+    # then LIGGGHTS' slots: the order its later commands (overlap, compress, a dump) walk.  A
+    # style's per-atom rows follow removals only: with such a style the atoms keep their order,
+    # and only their new ids are LIGGGHTS'
+    rank = np.cumsum(keep) - 1
+    slots = rank[order]
+    if holders:
+        if params.compress == "yes":
+            a.tag[slots] = np.arange(1, a.n + 1)
+    else:
+        for name in list(a._data):
+            a._data[name][:a.n] = a._data[name][slots]
+        a._refresh_views()
+        if params.compress == "yes":
+            a.tag[:] = np.arange(1, a.n + 1)
     sim.natoms_original = a.n
     ctx.message(f"Deleted {before - a.n} atoms, new total = {a.n}")
