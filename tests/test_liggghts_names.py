@@ -19,7 +19,7 @@ BOX = "region b block 0 1 0 1 0 1\ncreate_box 1 b\n"
                                                  "that pyliggghts does not support yet"),
         ("fix a all nve/sphre", 'Invalid fix style: "nve/sphre" (did you mean nve/sphere?)'),
         ("fix a all frobnicate", 'Invalid fix style: "frobnicate"'),
-        ("velocity all set 0 0 0", "velocity is a LIGGGHTS command that pyliggghts does not support yet"),
+        ("displace_atoms all move 0 0 0", "displace_atoms is a LIGGGHTS command that pyliggghts does not support yet"),
         ("region r wedge z 0 0 1 0 1", "region style wedge is a LIGGGHTS style that pyliggghts does "
                                           "not support yet"),
         ("region r blok 0 1 0 1 0 1", "Invalid region style: blok (did you mean block?)"),
