@@ -153,6 +153,23 @@ def test_centroids_are_inside_and_points_off_the_mesh_are_not(tmp_path, monkeypa
     assert (region.volumes > 0.0).all()
 
 
+def test_random_points_lie_in_the_mesh_and_take_four_draws_each(tmp_path, monkeypatch):
+    sim = run_mesh_line(tmp_path, monkeypatch, "region m mesh/tet file data/test.vtk scale 1 move 0 0 0 "
+                                               "rotate 0 0 0 units box")
+    region = sim.regions["m"]
+    assert region.random.seed == 3012211
+    points = np.array([region.generate_random(sim) for _ in range(200)])
+    assert region.match(points).sum() >= 199  # a point may fall on a face between two tetrahedra
+    from pyliggghts.engine.random_park import RanPark
+
+    rng = RanPark(3012211)
+    for _ in range(4 * 200):
+        rng.uniform()
+    assert region.random.seed == rng.seed
+    # the points fill the cylinder: their mean height is about half of it
+    assert abs(points[:, 2].mean() - 0.5) < 0.1
+
+
 @pytest.mark.parametrize("line, message", [
     ("region m mesh/tet file data/test.vtk scale 1 move 0 0 0", "Illegal region mesh/tet command"),
     ("region m mesh/tet file data/test.vtk scale 1 shift 0 0 0 rotate 0 0 0",

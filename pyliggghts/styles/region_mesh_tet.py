@@ -234,13 +234,71 @@ class RegionMeshTet(Region):
         raise DeckError("This feature is not available for tet mesh regions")
 
     # ---- random points and volume: from the tetrahedra, as LIGGGHTS draws them -------------------
+    def _random_tet(self):
+        """RegTetMesh::tet_rand_tri: a tetrahedron drawn by volume, LIGGGHTS' bisection of the
+        running sums, step for step (its ends and its failures included)."""
+        acc = self.acc_volume
+        rd = self.total_volume * self.random.uniform()
+        ntet = len(acc)
+        i, imin, imax = ntet // 2, 0, ntet - 1
+        for _ in range(10000):
+            if rd < acc[i] and (i == 0 or rd > acc[i - 1]):
+                return i
+            if imax == imin:
+                break
+            if rd > acc[i]:
+                imin = i
+                i = (imax + imin) // 2
+                if i == imin:
+                    i += 1
+            elif rd < acc[i - 1]:
+                imax = i
+                i = (imax + imin) // 2
+                if i == imin:
+                    i += 1
+                if i == imax and i > 0:
+                    i -= 1
+            else:
+                break
+        raise DeckError("internal error")
+
+    def _random_point_in(self, itet):
+        """RegTetMesh::tet_randpos: three draws folded into barycentric coordinates."""
+        u = self.random.uniform
+        s, t, w = u(), u(), u()
+        if s + t > 1.0:
+            s, t = 1.0 - s, 1.0 - t
+        if t + w > 1.0:
+            tmp = w
+            w = 1.0 - s - t
+            t = 1.0 - tmp
+        elif s + t + w > 1.0:
+            tmp = w
+            w = s + t + w - 1.0
+            s = 1.0 - t - tmp
+        bary = (1.0 - s - t - w, s, t, w)
+        n = self.nodes[itet]
+        pos = np.array([bary[0] * n[0, d] + bary[1] * n[1, d] + bary[2] * n[2, d] + bary[3] * n[3, d]
+                        for d in range(3)])
+        if pos[0] == 0.0 and pos[1] == 0.0 and pos[2] == 0.0:
+            raise DeckError("illegal RegTetMesh::mesh_randpos")
+        return pos
+
     def generate_random(self, sim, subdomain=True):
+        """A point drawn uniformly in the mesh: a tetrahedron by volume, then a point in it (four
+        draws a try); with ``subdomain``, again until it lies in this process' part of the box."""
         if not self.interior:
             raise DeckError("Impossible to generate random points on tet mesh region with side = out")
-        raise DeckError("random points in a region mesh/tet are not supported by pyliggghts yet")
+        lo, hi = (np.asarray(b, dtype=np.float64) for b in sim.box)
+        for _ in range(10000):
+            pos = self._random_point_in(self._random_tet())
+            if not subdomain or np.all((pos >= lo - SMALL_DMBRDR) & (pos < hi + SMALL_DMBRDR)):
+                return pos
+        raise DeckError("internal error")
 
     def generate_random_shrinkby_cut(self, sim, cut, subdomain=True):
-        raise DeckError("random points in a region mesh/tet are not supported by pyliggghts yet")
+        raise DeckError("random points away from a region mesh/tet's surface (all_in) are not supported by "
+                        "pyliggghts yet")
 
     def volume_mc(self, sim, n_test, cutflag, cut):
         """LIGGGHTS' volume of a tet mesh: the tetrahedra's sum (no Monte Carlo draw)."""
