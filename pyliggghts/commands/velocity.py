@@ -27,7 +27,7 @@ _OPTIONS = (
     Keyword("mom", _choice("no", "yes"), default="yes", doc="read; acts on nothing"),
     Keyword("rot", _choice("no", "yes"), default="no", doc="read; acts on nothing"),
     Keyword("loop", _choice("all", "local", "geom"), default="all", doc="read; acts on nothing"),
-    Keyword("rigid", Word(), meta=("fix-ID",), doc="no rigid fix in pyliggghts"),
+    Keyword("rigid", Word(), meta=("fix-ID",), doc="zero: LIGGGHTS' rigid fixes; pyliggghts has none"),
     Keyword("units", _choice("box", "lattice"), default="box"),
 )
 _GROUP = Arg("group-ID", GroupID(), attr="group")
@@ -135,10 +135,10 @@ def _zero(ctx, cmd, params, sel):
     what = params.what
     if what not in ("linear", "angular", "angularIndividual"):
         raise cmd.error(ILLEGAL)
-    if params.rigid is not None:
+    if params.rigid is not None:  # a fix of that ID exists (velocity checked it): none is rigid
         if what == "angularIndividual":
             raise cmd.error("angularIndividual not used correctly")
-        raise cmd.error("Fix ID for velocity does not exist")
+        raise cmd.error("Velocity rigid used with non-rigid fix-ID")
     idx = np.flatnonzero(sel)
     if what == "angularIndividual":
         a.omega[idx] = 0.0
@@ -198,6 +198,8 @@ def velocity(ctx, cmd, params):
     sim = ctx.sim
     sel = (sim.atoms.mask & sim.groups[params.group]) != 0
     style = params.variant
+    if params.rigid is not None and sim.find_fix(params.rigid) is None:
+        raise cmd.error("Fix ID for velocity does not exist")
     if style == "set":
         _set(ctx, cmd, params, sel)
     elif style == "setAngular":
