@@ -60,8 +60,19 @@ class Verlet:
         a.torque[:] = 0.0
 
     def rebuild_neighbors(self):
+        if not self.sim.setupflag:
+            self.pre_exchange()  # LIGGGHTS counts it as Other time
         self.timer.timed("comm", self.drop_lost_atoms)
         self.timer.timed("neigh", self.build_lists)
+
+    def pre_exchange(self):
+        """LIGGGHTS' pre_exchange of a step that rebuilds (the set-up has none): a request for
+        this step's rebuild is served now, and each fix that forces rebuilds (an insertion) asks
+        again for its next one in its hook."""
+        sim = self.sim
+        if sim.next_reneighbor == sim.ntimestep:
+            sim.next_reneighbor = -1
+        self.call("pre_exchange")
 
     def build_lists(self):
         sim = self.sim

@@ -6,6 +6,8 @@ hook, only the fixes that override it, in the order the fixes were defined (LIGG
     setup_pre_force / setup         once per run, around the setup force computation
     initial_integrate               first half of velocity Verlet
     post_integrate
+    pre_exchange                    on steps that rebuild the neighbour list, before the lost
+                                    atoms go (insertion fixes add their atoms here)
     pre_neighbor                    only on steps that rebuild the neighbour list
     pre_force                       after force_clear, before the pair force (multicontact)
     post_force                      walls, gravity, … in deck order
@@ -34,6 +36,7 @@ HOOKS = (
     "setup",
     "initial_integrate",
     "post_integrate",
+    "pre_exchange",
     "pre_neighbor",
     "pre_force",
     "post_force",
@@ -96,6 +99,9 @@ class Fix:
         pass
 
     def post_integrate(self):
+        pass
+
+    def pre_exchange(self):
         pass
 
     def pre_neighbor(self):

@@ -205,6 +205,20 @@ class FixWallGran(Fix):
         for c in self.contacts:
             c.resize_atoms(keep)
 
+    def atoms_added(self, n_before):
+        """Atoms appended (an insertion): no history, no corrections, no mesh contacts yet."""
+        n = self.sim.atoms.n
+        extra = n - self.hist.shape[0]
+        if extra > 0:
+            self.hist = np.concatenate([self.hist, np.zeros((extra, self.hist.shape[1]))])
+        if self.radius_add.shape[0] and self.radius_add.shape[0] < n:
+            self.radius_add = np.concatenate([self.radius_add, np.zeros(n - self.radius_add.shape[0])])
+        for c in self.contacts:
+            c.ensure_atoms(n)
+            if c.radius_add.shape[0] and c.radius_add.shape[0] < n:
+                extra = n - c.radius_add.shape[0]
+                c.radius_add = np.concatenate([c.radius_add, np.zeros((extra, c.radius_add.shape[1]))])
+
     def pre_neighbor(self):
         a = self.sim.atoms
         if self.primitive is not None:
