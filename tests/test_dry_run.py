@@ -169,9 +169,9 @@ def test_a_file_in_a_missing_folder_is_an_error(tmp_path):
 
 
 def test_what_a_run_refuses_before_its_outputs_is_found(tmp_path):
-    base_deck(tmp_path, lambda lines: lines[:-1] + ["variable n equal 10", "dump_modify d every v_n", "run 10"])
+    base_deck(tmp_path, lambda lines: lines[:-1] + ["variable n equal 10", "dump_modify d every v_m", "run 10"])
     interp = dry(tmp_path)
-    assert located(interp) == [(31, "Dump d: dump_modify every with a variable is not supported by pyliggghts")]
+    assert located(interp) == [(31, "Variable name for dump every does not exist")]
 
 
 def test_the_set_up_of_a_run_is_checked(tmp_path):

@@ -64,12 +64,27 @@ class OutputSchedule:
         return (step // every) * every + every
 
     def check(self):
-        """What the set-up refuses before it writes anything (the dry run asks it too)."""
+        """What the set-up refuses before it writes anything (the dry run asks it too): a dump
+        whose ``dump_modify every v_name`` names no equal-style variable (LIGGGHTS' Output::init)."""
+        from ..errors import DeckError
+
+        variables = getattr(self.sim.ctx, "variables", None)
         for dump in self.sim.dumps:
             if not dump.every:
-                from ..errors import DeckError
+                var = variables.table.get(dump.every_variable) if variables is not None else None
+                if var is None:
+                    raise DeckError("Variable name for dump every does not exist")
+                if var.style != "equal":
+                    raise DeckError("Variable for dump every is invalid style")
 
-                raise DeckError(f"Dump {dump.id}: dump_modify every with a variable is not supported by pyliggghts")
+    def _next_by_variable(self, dump):
+        """The next step of a dump whose variable gives it; it must lie after this step."""
+        from ..errors import DeckError
+
+        step = int(self.sim.ctx.variables.compute_equal(dump.every_variable))
+        if step <= self.sim.ntimestep:
+            raise DeckError("Dump every variable returned a bad timestep")
+        return step
 
     def setup(self):
         sim = self.sim
@@ -78,7 +93,7 @@ class OutputSchedule:
         for dump in sim.dumps:
             if self._due_at_setup(dump, step):
                 self._write_dump(dump)
-            dump.next_step = self._next_multiple(dump.every)
+            dump.next_step = self._next_multiple(dump.every) if dump.every else self._next_by_variable(dump)
         # restart files: on multiples of N, never at the first step of a run (LIGGGHTS' Output)
         self.next_restart = self.restart.next_step(step) if self.restart is not None else None
         sim.message(f"Memory usage per processor = {memory_bytes(sim) / 1048576.0:g} Mbytes")
@@ -93,7 +108,8 @@ class OutputSchedule:
     def _due_at_setup(dump, step):
         if getattr(dump, "last_step", None) == step:
             return False
-        return step % dump.every == 0 or (getattr(dump, "first", False) and not getattr(dump, "written", False))
+        return ((dump.every and step % dump.every == 0)
+                or (getattr(dump, "first", False) and not getattr(dump, "written", False)))
 
     def _write_dump(self, dump):
         dump.write()
@@ -106,7 +122,7 @@ class OutputSchedule:
         for dump in sim.dumps:
             if step == dump.next_step:
                 self._write_dump(dump)
-                dump.next_step += dump.every
+                dump.next_step = dump.next_step + dump.every if dump.every else self._next_by_variable(dump)
         if step == self.next_restart:
             self.restart.write_due(sim, self.integrator)
             self.next_restart = self.restart.next_step(step)
