@@ -6,9 +6,11 @@ Debian LIGGGHTS 3.8 on the same decks.
 the live test checks that LIGGGHTS still writes it).  The decks are the tutorials
 contactModels/in.newModels (one insertion of 1800 spheres in a cylinder), cohesion/in.noCohesion
 and hysteresis/in.noHysteresis (250 spheres every 3000 steps) as LIGGGHTS ships them, with
-shorter runs and their VTK dump replaced by a text dump right after each insertion; and
+shorter runs and their VTK dump replaced by a text dump right after each insertion;
 blockTwoTemplates, two templates of two types filling a block to a volume fraction, topped up
-every 2000 steps, with uniform random velocities.
+every 2000 steps, with uniform random velocities; and sphereThreeTypes, three templates by number
+fractions into a sphere region to a mass, from step 101 every 1500 steps, gaussian velocities, an
+angular velocity, counts per template drawn uncorrelated and particles sticking out (all_in no).
 """
 
 import gzip
@@ -28,14 +30,15 @@ DATA = Path(__file__).parent / "data" / "insertion"
 
 
 def snapshots(text):
-    """{step: rows sorted by id} of a multi-step text dump (id type x y z vx vy vz radius)."""
+    """{step: rows sorted by id} of a multi-step text dump (id type x y z vx vy vz radius [omega])."""
     lines = text.splitlines()
     out = {}
     k = 0
     while k < len(lines):
         step = int(lines[k + 1])
         natoms = int(lines[k + 3])
-        rows = np.loadtxt(lines[k + 9: k + 9 + natoms], ndmin=2).reshape(-1, 9)
+        ncol = len(lines[k + 8].split()) - 2  # ITEM: ATOMS id type ...
+        rows = np.loadtxt(lines[k + 9: k + 9 + natoms], ndmin=2).reshape(-1, ncol)
         out[step] = rows[np.argsort(rows[:, 0])]
         k += 9 + natoms
     return out
@@ -99,6 +102,8 @@ def assert_same_insertions(name, sim, ours, log, trajectory_steps):
         np.testing.assert_allclose(got[new, 2:5], want[new, 2:5], rtol=0, atol=tol_x, err_msg=f"x at {step}")
         np.testing.assert_allclose(got[new, 5:8], want[new, 5:8], rtol=0, atol=tol_v, err_msg=f"v at {step}")
         np.testing.assert_array_equal(got[:, 8], want[:, 8], err_msg=f"radius at step {step}")
+        if want.shape[1] > 9:
+            np.testing.assert_allclose(got[new, 9:], want[new, 9:], rtol=0, atol=tol_v, err_msg=f"omega at {step}")
         # and the atoms inserted before, which moved since
         np.testing.assert_allclose(got[:, 2:5], want[:, 2:5], rtol=0, atol=1e-10, err_msg=f"x at step {step}")
         np.testing.assert_allclose(got[:, 5:8], want[:, 5:8], rtol=0, atol=1e-7, err_msg=f"v at step {step}")
@@ -147,6 +152,21 @@ def test_two_templates_fill_a_block_to_a_volume_fraction_as_liggghts(tmp_path, m
     # step 2001 inserted nothing (the region was full enough), step 4001 topped it up
     assert [len(ours[s]) for s in sorted(ours)] == [219, 219, 233]
     assert_same_insertions("blockTwoTemplates", sim, ours, log, trajectory_steps={2001})
+
+
+def test_three_templates_by_number_into_a_sphere_to_a_mass_with_gaussian_velocities_as_liggghts(tmp_path,
+                                                                                              monkeypatch):
+    sim, ours, log = run_case("sphereThreeTypes", tmp_path / "run", monkeypatch)
+    plan = FastPlan(sim)
+    assert plan.ok, plan.reason
+    first = ours[101]
+    # the first insertion waited for its start step; all three types, spun at (1, 2, 3) rad/s,
+    # velocities spread about (0, 0, -0.2)
+    assert set(first[:, 1]) == {1.0, 2.0, 3.0}
+    assert np.std(first[:, 5]) > 0.02 and abs(np.mean(first[:, 7]) + 0.2) < 0.02
+    np.testing.assert_allclose(first[:, 9:12], [[1.0, 2.0, 3.0]] * len(first), rtol=0, atol=1e-3)
+    assert [len(ours[s]) for s in sorted(ours)] == [180, 190, 213]
+    assert_same_insertions("sphereThreeTypes", sim, ours, log, trajectory_steps=set())
 
 
 def test_the_largest_template_comes_first_and_tags_follow_the_largest(tmp_path, monkeypatch):
@@ -239,7 +259,7 @@ def test_exactly_one_target_is_required():
 
 @pytest.mark.liggghts
 @pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")
-@pytest.mark.parametrize("name", ["newModels", "noCohesion", "noHysteresis", "blockTwoTemplates"])
+@pytest.mark.parametrize("name", ["newModels", "noCohesion", "noHysteresis", "blockTwoTemplates", "sphereThreeTypes"])
 def test_liggghts_still_writes_the_committed_dump(tmp_path, name):
     work = tmp_path / name
     shutil.copytree(DATA / name, work)
