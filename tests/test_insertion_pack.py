@@ -68,6 +68,11 @@ def insertion_lines(log_text):
     return [line for line in log_text.splitlines() if line.startswith(("INFO: Particle insertion", " - a total"))]
 
 
+def build_counts(log_text):
+    """The ``Neighbor list builds`` of each run's summary: an insertion step forces one."""
+    return [int(line.split()[-1]) for line in log_text.splitlines() if line.startswith("Neighbor list builds")]
+
+
 def run_case(name, work, monkeypatch, python_step=False):
     shutil.copytree(DATA / name, work)
     (work / "post").mkdir()
@@ -88,6 +93,7 @@ def assert_same_insertions(name, sim, ours, log, trajectory_steps):
     assert len(thermo_rows(their_log)) >= 4 and len(insertion_lines(their_log)) >= 3
     assert thermo_rows(log) == thermo_rows(their_log)
     assert insertion_lines(log) == insertion_lines(their_log)
+    assert build_counts(log) == build_counts(their_log)
     seen = set()
     for step in sorted(theirs):
         got, want = ours[step], theirs[step]

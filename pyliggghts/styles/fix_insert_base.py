@@ -364,6 +364,13 @@ class FixInsert(Fix):
             raise self.fix_error("'start' step can not be before current step")
         self.request_next()
 
+    def unfix(self):
+        """A removed insertion fix no longer forces its rebuild (LIGGGHTS' fix leaves its own
+        next_reneighbor with it)."""
+        sim = self.sim
+        if sim.next_reneighbor == self.next_reneighbor and sim.next_reneighbor > sim.ntimestep:
+            sim.next_reneighbor = -1
+
     def request_next(self):
         """Ask for the neighbour rebuild at the next insertion step (LIGGGHTS' force_reneighbor)."""
         if self.next_reneighbor > self.sim.ntimestep:
