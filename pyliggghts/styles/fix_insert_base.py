@@ -506,6 +506,8 @@ class FixInsert(Fix):
         if self.ninsert_exists and self.ninserted + ninsert_this > self.ninsert:
             sim.warning("INFO: Particle insertion: Number of particles to insert was slightly exceeded by random "
                         "process")
+        if self.compress_flag:
+            screen(sim, f"FixInsertStream: resetting tags @ step {step}. ")  # LIGGGHTS' words, any style
         insert_atoms(sim, {
             "x": np.array([q.x for q in placed]).reshape(-1, 3),
             "v": np.array([q.v for q in placed]).reshape(-1, 3),
