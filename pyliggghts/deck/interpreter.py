@@ -14,6 +14,7 @@ The interpreter is the ``ctx`` every command handler receives:
 * ``ctx.warning(text)``           ``WARNING: text`` to screen and log
 * ``ctx.evaluate(formula)``       an equal-style formula -> float
 * ``ctx.variable_value(name)``    the value of variable ``name`` -> float
+* ``ctx.atom_variable(name, groupbit)``  an atom-style variable -> one float per atom
 * ``ctx.current_file``, ``ctx.current_line``  where the executing command came from
 """
 
@@ -130,6 +131,12 @@ class Interpreter:
 
     def retrieve(self, name):
         return self.variables.retrieve(name)
+
+    def atom_variable(self, name, groupbit=1):
+        """The atom-style variable ``name`` for every atom (0 outside the group ``groupbit``)."""
+        from .atom_formula import compute_atom
+
+        return compute_atom(self.variables, lambda: self.sim, name, groupbit)
 
     # ---- reading input -------------------------------------------------------------------
     def run_file(self, path):

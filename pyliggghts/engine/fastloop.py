@@ -30,7 +30,7 @@ from numba.typed import List
 from .integrate import clear_forces, nve_sphere_final, nve_sphere_initial
 from .models.granular_model import N_FLAGS, N_MAT
 from .multicontact_lists import TO_MESH, TO_PRIMITIVE, multicontact_update, runaway_error
-from .neighbor import max_displacement_exceeds
+from .neighbor import max_displacement_exceeds, moved_or_grown
 from .pair_contact import WORK_WIDTH, pair_gran_compute
 from .post_force import OP_KERNEL, OP_MESH, OP_PRIMITIVE, by_atoms_until, post_force
 from .stability import first_non_finite
@@ -41,7 +41,10 @@ from .timer import PAIR, monotonic_seconds
 from .trimesh import turn_geometry
 from .wall_mesh import wall_mesh_compute
 
-DONE, NEED_REBUILD, NON_FINITE, RUNAWAY = 0, 1, 2, 3
+DONE, NEED_REBUILD, NON_FINITE, RUNAWAY, PRE_FORCE = 0, 1, 2, 3, 4
+# how a call of ``advance`` starts: a new step, or the step the last call stopped in, after Python
+# rebuilt the lists, or after Python ran that step's pre_force fixes (fix adapt)
+FRESH, AFTER_REBUILD, AFTER_PRE_FORCE = 0, 1, 2
 
 
 
@@ -238,18 +241,24 @@ def any_mesh_moved(meshes, nslots, dist):
 
 @njit(cache=True, nogil=True)
 def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bits, dt, chunks, pair, ops, kernels,
-            walls, meshes, motions, mc, rec, rec_slot, rec0, runaway, clock):
+            walls, meshes, motions, mc, rec, rec_slot, rec0, runaway, clock, pre_force_step):
     """Up to ``nsteps`` whole steps.  Returns (status, steps done, step, next_reneighbor, ago).
 
-    ``neighbor`` is (xhold, skin, delay, every, check); ``motions`` the mesh motions (table of mesh
+    ``neighbor`` is (xhold, rhold, skin, delay, every, check): ``rhold``, the radii at the build,
+    has a row per atom only when radii change during the run (radvary), and the rebuild check then
+    takes their change into account; ``motions`` the mesh motions (table of mesh
     motion kernels, slot, kernel id and settings per motion); the other bundles are those of
     ``second_half``.  ``rec`` gets the total force and torque of mesh slot ``rec_slot`` at every step.
     With NEED_REBUILD the last step stopped after its first half; Python rebuilds
-    and calls again with ``resume``, and the first step of that call starts at its forces.
+    and calls again with ``resume`` AFTER_REBUILD, and the first step of that call starts at its forces.
+    With PRE_FORCE step ``pre_force_step`` stopped before its pre_force stage (after a rebuild, if
+    it needed one), where Python runs the fixes whose pre_force is Python's (fix adapt evaluates a
+    variable); it calls again with AFTER_PRE_FORCE.
     With RUNAWAY the last step stopped in its pre_force; ``runaway`` holds (worst, owner).
     ``clock`` is the Timer's compiled part (see ``second_half``).
     """
-    xhold, skin, delay, every, check = neighbor
+    xhold, rhold, skin, delay, every, check = neighbor
+    radvary = rhold.shape[0] > 0
     x, v, omega, f, torque, radius, rmass, atype, mask = atoms
     recorded = meshes[rec_slot]
     nslots = len(meshes) - 1  # the mesh walls: all bundles but the unused last one
@@ -258,10 +267,11 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
     seam = False  # whether the last step's end already began this one (step_seam)
     moved = False
     # how far two atoms can have come closer since the list was built (pair_contact's skip of the
-    # pairs that cannot touch): nothing yet on resuming after a rebuild, unknown otherwise
-    reach_moved = 0.0 if resume else np.inf
+    # pairs that cannot touch): nothing yet on resuming after a rebuild, unknown otherwise (radii
+    # that changed since the build are unknown too: the seam, which measures it, is off then)
+    reach_moved = 0.0 if resume == AFTER_REBUILD else np.inf
     for k in range(nsteps):
-        if k > 0 or not resume:
+        if k > 0 or resume == FRESH:
             step += 1
             first_half(atoms, nve_bits, dt, meshes, nslots, motions, ac, not seam)
             rebuild = False
@@ -274,6 +284,8 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
                         rebuild = True
                     elif seam:
                         rebuild = moved
+                    elif radvary:
+                        rebuild = moved_or_grown(x, xhold, radius, rhold, x.shape[0], triggersq)
                     else:
                         rebuild = max_displacement_exceeds(x, xhold, x.shape[0], triggersq, ac)
             if rebuild:
@@ -284,9 +296,14 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
             if nslots > 0 and any_mesh_moved(meshes, nslots, 0.5 * skin):
                 if next_reneighbor < step or step + 1 < next_reneighbor:
                     next_reneighbor = step + 1
-        # the step's end: its own passes before an output (or with several integrators), else one
-        # pass with the next step's start
-        own_end = k + 1 == nsteps or nve_bits.shape[0] != 1
+            python_pre_force = step == pre_force_step
+        else:
+            python_pre_force = resume == AFTER_REBUILD and step == pre_force_step
+        if python_pre_force:
+            return PRE_FORCE, k, step, next_reneighbor, ago
+        # the step's end: its own passes before an output (or with several integrators, or radii
+        # that change, whose rebuild check is not the seam's), else one pass with the next step's start
+        own_end = k + 1 == nsteps or nve_bits.shape[0] != 1 or radvary
         worst, owner = second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, nslots, mc,
                                    reach_moved, not seam, own_end, clock)
         if owner >= 0 and not worst < 1.0:
@@ -335,6 +352,7 @@ class FastPlan:
         self.motions = []  # (fix mesh/surface, mesh motion kernel, settings), in deck order
         self.stress_fixes = []
         self.ave_fixes = []
+        self.python_pre_force = []  # fixes whose pre_force the loop hands back to Python for
         self.multicontact = None  # the fix whose corrections the loop computes
         self.stress = None  # the stress mesh fix ave/time averages
         for fix in sim.fixes:
@@ -352,6 +370,13 @@ class FastPlan:
             return f"an atom kernel at {stage}"
         self.ops.append((OP_KERNEL, len(self.kernel_rows)))
         self.kernel_rows.append((kernel, tuple(ip), tuple(fp)))
+        return None
+
+    def add_python_pre_force(self, fix):
+        """A fix whose pre_force stage runs in Python, at the steps ``fix.next_pre_force(step)``
+        names (the first such step from ``step`` on): the loop stops there, before the step's
+        forces, and goes on after it."""
+        self.python_pre_force.append(fix)
         return None
 
     def add_primitive_wall(self, fix):
@@ -542,20 +567,28 @@ class FastRunner:
         self._hist_block = block
         return block
 
+    def _pre_force_step(self, resume):
+        """The next step whose pre_force is Python's (-1: none): from the step the call starts
+        with (the current one, when a rebuild stopped it before its pre_force)."""
+        first = self.sim.ntimestep + (0 if resume == AFTER_REBUILD else 1)
+        steps = [s for s in (f.next_pre_force(first) for f in self.plan.python_pre_force) if s >= 0]
+        return min(steps) if steps else -1
+
     def _advance(self, nsteps, resume, rec, k0, pw_hist, pw_add, runaway):
         sim, integ = self.sim, self.integ
         a = sim.atoms
         return advance(
             nsteps, resume, sim.ntimestep, sim.next_reneighbor, integ.ago,
-            (integ.xhold, sim.neighbor_skin, sim.neigh_delay, sim.neigh_every, sim.neigh_check),
+            (integ.xhold, integ.rhold, sim.neighbor_skin, sim.neigh_delay, sim.neigh_every, sim.neigh_check),
             (a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask), self.nve_bits, sim.dt,
             thread_chunks(), self._pair(), self.ops, self.kernels, self._walls(pw_hist, pw_add),
-            self._meshes(), self.motions, self.mc, rec, self.rec_slot, k0, runaway, integ.timer.compiled)
+            self._meshes(), self.motions, self.mc, rec, self.rec_slot, k0, runaway, integ.timer.compiled,
+            self._pre_force_step(resume))
 
     def load(self):
         """Call the compiled loop for no step, so that numba loads it from its cache (a few tenths
         of a second on the first run of a process) before the run's loop time starts."""
-        self._advance(0, False, np.zeros((0, self.rec_width)), 0, self._pw_hist(), self._pw_add(), np.zeros(2))
+        self._advance(0, FRESH, np.zeros((0, self.rec_width)), 0, self._pw_hist(), self._pw_add(), np.zeros(2))
 
     def run(self, nsteps, next_output):
         """Run ``nsteps`` steps, returning to Python at each step ``next_output()`` names."""
@@ -570,7 +603,7 @@ class FastRunner:
             runaway = np.zeros(2)
             k0 = 0
             step0 = sim.ntimestep
-            resume = False
+            resume = FRESH
             while k0 < target:
                 if writer is not None:
                     writer.release()
@@ -589,6 +622,12 @@ class FastRunner:
                     sim.stability_check(integ)
                 if status == DONE:
                     break
+                if status == PRE_FORCE:
+                    # the step stopped before its pre_force stage: Python's part of it, in deck order
+                    for fix in self.plan.python_pre_force:
+                        fix.pre_force()
+                    resume = AFTER_PRE_FORCE
+                    continue
                 # the step stopped before its forces: rebuild; the next call finishes it
                 self._store_wall_hist(pw_hist, pw_add)
                 if sim.neigh_check and step != nre:
@@ -596,7 +635,7 @@ class FastRunner:
                 integ.rebuild_neighbors()
                 pw_hist = self._pw_hist()
                 pw_add = self._pw_add()
-                resume = True
+                resume = AFTER_REBUILD
             self._store_wall_hist(pw_hist, pw_add)
             self._replay(rec[:k0], step0)
             done += k0

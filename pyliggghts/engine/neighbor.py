@@ -531,6 +531,24 @@ def max_displacement_exceeds(x, xhold, n, triggersq, chunks=1):
     return _moved_rows(x, xhold, 0, n, triggersq)
 
 
+@njit(cache=True)
+def moved_or_grown(x, xhold, radius, rhold, n, triggersq):
+    """The check of atoms whose radius changes (LIGGGHTS' radvary, set by fix adapt diameter):
+    an atom whose radius changed by more than delta = sqrt(triggersq) since the build, or that
+    moved farther than delta less that change, asks for a rebuild."""
+    delta = math.sqrt(triggersq)
+    for i in range(n):
+        dx = x[i, 0] - xhold[i, 0]
+        dy = x[i, 1] - xhold[i, 1]
+        dz = x[i, 2] - xhold[i, 2]
+        dr = radius[i] - rhold[i]
+        rsq = dx * dx + dy * dy + dz * dz
+        drsq = dr * dr
+        if drsq > triggersq or rsq > triggersq - 2.0 * dr * delta + drsq:
+            return True
+    return False
+
+
 class PairList:
     """The half list plus its history rows (``hist``, ``dnum`` values per pair).
 

@@ -51,6 +51,9 @@ class Simulation:
         self.box = None  # (lo, hi) arrays once a box exists
         self.boundary = ("p", "p", "p")  # LIGGGHTS' default; a run refuses periodic boundaries
         self.box_change = False  # shrink-wrapped sides (engine/domain.py)
+        # radii and masses change during runs (fix adapt diameter): the rebuild check then looks
+        # at the radii too; like LIGGGHTS' atom->radvary_flag, once set it stays set
+        self.radvary = False
         self.newton = False
         self.soft_particles = False
         self.hard_particles = False

@@ -17,7 +17,7 @@ from ..numba_support import is_cached
 from ..styles.base import HOOKS
 from .domain import inside_box, lost_message, reset_box
 from .fastloop import FastPlan, FastRunner
-from .neighbor import check_bins, max_displacement_exceeds, outside_fixed_box
+from .neighbor import check_bins, max_displacement_exceeds, moved_or_grown, outside_fixed_box
 from .run_monitor import RunMonitor
 from .stage_kernels import compile_registered
 from .threads import set_run_threads
@@ -39,6 +39,8 @@ class Verlet:
         self.sim = sim
         self.hooks = {h: [f for f in sim.fixes if f.overrides(h)] for h in HOOKS}
         self.xhold = None
+        # the radii at the last build, kept only while radii change in the run (sim.radvary)
+        self.rhold = np.zeros(0)
         self.ago = 0
         self.nbuilds = 0
         self.ndanger = 0
@@ -73,6 +75,8 @@ class Verlet:
             self.xhold = x.copy()
         else:
             np.copyto(self.xhold, x)  # into the pages it already has
+        if getattr(sim, "radvary", False):
+            self.rhold = sim.atoms.radius.copy()
         self.ago = 0
         self.nbuilds += 1
 
@@ -85,7 +89,12 @@ class Verlet:
             if not sim.neigh_check:
                 return True
             triggersq = 0.25 * sim.neighbor_skin * sim.neighbor_skin
-            if max_displacement_exceeds(sim.atoms.x, self.xhold, sim.atoms.n, triggersq):
+            a = sim.atoms
+            if self.rhold.shape[0] == a.n and a.n > 0:
+                exceeds = moved_or_grown(a.x, self.xhold, a.radius, self.rhold, a.n, triggersq)
+            else:
+                exceeds = max_displacement_exceeds(a.x, self.xhold, a.n, triggersq)
+            if exceeds:
                 self.count_dangerous()
                 return True
         return False
