@@ -40,7 +40,9 @@ def read_stl(path, cmd):
 def rotation_matrix(axis, angle_deg):
     axis = np.asarray(axis, dtype=float)
     axis = axis / np.linalg.norm(axis)
-    a = math.radians(angle_deg)
+    # LIGGGHTS' FixMesh::rotateMesh turns by angle*3.14159265/180: its meshes are off a right
+    # angle by 1.8e-9 rad, and so are ours (dump mesh/stl writes them as LIGGGHTS does)
+    a = angle_deg * 3.14159265 / 180.0
     c, s = math.cos(a), math.sin(a)
     x, y, z = axis
     return np.array([
