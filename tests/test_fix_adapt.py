@@ -4,8 +4,9 @@
 36 spheres in a walled block grow every 40 steps by ``variable dgrown atom ${Rgrowrate}*2.*c_rad``
 (and once more at the set-up of each run, as LIGGGHTS' fix adapt does), in two runs, then relax.
 ``dump_liggghts.txt`` is LIGGGHTS' 15-digit dump of that deck (``liggghts -in in.adapt``; the live
-test checks that LIGGGHTS still writes it).  pyliggghts runs it through the compiled step and
-through the Python step.
+test checks that LIGGGHTS still writes it); ``dump_liggghts_rebuild_every_step.txt`` LIGGGHTS'
+dump of the same deck with a neighbour rebuild at every step.  pyliggghts runs both through the
+compiled step and through the Python step.
 """
 
 import math
@@ -26,10 +27,25 @@ ADAPT = Path(__file__).parent / "data" / "adapt"
 COLUMNS = "id x y z vx vy vz radius mass c_rad v_dgrown".split()
 
 
-def run_adapt(work, monkeypatch, python_step):
-    """Run in.adapt in ``work``; returns (simulation, snapshots, adaptations made)."""
+# in.adapt with a rebuild at every step, adapt steps included (both steps then stop an adapt
+# step after its rebuild), dumped at two steps: LIGGGHTS' dump_liggghts_rebuild_every_step.txt
+EVERY_STEP = (("neigh_modify\tdelay 0", "neigh_modify\tevery 1 delay 0 check no"),
+              ("d all custom 500 post/dump.txt", "d all custom 2500 post/dump.txt"))
+
+
+def copy_deck(work, variant=()):
     shutil.copytree(ADAPT, work)
     (work / "post").mkdir()
+    text = (work / "in.adapt").read_text()
+    for old, new in variant:
+        assert text.count(old) == 1
+        text = text.replace(old, new)
+    (work / "in.adapt").write_text(text)
+
+
+def run_adapt(work, monkeypatch, python_step, variant=()):
+    """Run in.adapt in ``work``; returns (simulation, snapshots, adaptations made)."""
+    copy_deck(work, variant)
     monkeypatch.chdir(work)
     changes = []
     change = FixAdapt.change_settings
@@ -52,6 +68,16 @@ def run_adapt(work, monkeypatch, python_step):
     return sim, snapshots(work / "post" / "dump.txt"), changes
 
 
+def assert_agrees(ours, theirs):
+    assert sorted(ours) == sorted(theirs)
+    for step, want in theirs.items():
+        got = ours[step]
+        np.testing.assert_array_equal(got[:, 0], want[:, 0])
+        np.testing.assert_allclose(got[:, 1:4], want[:, 1:4], rtol=0, atol=1e-10, err_msg=f"x at step {step}")
+        np.testing.assert_allclose(got[:, 4:7], want[:, 4:7], rtol=0, atol=1e-8, err_msg=f"v at step {step}")
+        np.testing.assert_allclose(got[:, 7:], want[:, 7:], rtol=1e-12, atol=0, err_msg=f"r, m at step {step}")
+
+
 @pytest.mark.parametrize("python_step", [False, True], ids=["compiled", "python"])
 def test_growing_spheres_agree_with_liggghts(tmp_path, monkeypatch, python_step):
     sim, ours, changes = run_adapt(tmp_path / "run", monkeypatch, python_step)
@@ -65,25 +91,30 @@ def test_growing_spheres_agree_with_liggghts(tmp_path, monkeypatch, python_step)
     assert np.allclose(last[:, r] / first[:, r], 1.00329146098246 ** (102 - 13), rtol=1e-12)
     m = COLUMNS.index("mass")
     np.testing.assert_allclose(last[:, m], 2500 * 4.0 / 3.0 * math.pi * last[:, r] ** 3, rtol=1e-12)
-    for step, want in theirs.items():
-        got = ours[step]
-        np.testing.assert_array_equal(got[:, 0], want[:, 0])
-        np.testing.assert_allclose(got[:, 1:4], want[:, 1:4], rtol=0, atol=1e-10, err_msg=f"x at step {step}")
-        np.testing.assert_allclose(got[:, 4:7], want[:, 4:7], rtol=0, atol=1e-8, err_msg=f"v at step {step}")
-        np.testing.assert_allclose(got[:, 7:], want[:, 7:], rtol=1e-12, atol=0, err_msg=f"r, m at step {step}")
+    assert_agrees(ours, theirs)
     # the spheres touched one another and the walls while they grew
     assert sim.pair.list.pi.shape[0] > 0 and np.any(last[:, 6] > 0.0)
 
 
+@pytest.mark.parametrize("python_step", [False, True], ids=["compiled", "python"])
+def test_growing_spheres_rebuilt_at_every_step_agree_with_liggghts(tmp_path, monkeypatch, python_step):
+    sim, ours, changes = run_adapt(tmp_path / "run", monkeypatch, python_step, EVERY_STEP)
+    assert len(changes) == 102
+    theirs = snapshots(ADAPT / "dump_liggghts_rebuild_every_step.txt")
+    assert sorted(theirs) == [2500, 5000]
+    assert_agrees(ours, theirs)
+
+
 @pytest.mark.liggghts
 @pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")
-def test_liggghts_still_writes_the_committed_dump(tmp_path):
+@pytest.mark.parametrize(("variant", "name"), [((), "dump_liggghts.txt"),
+                                               (EVERY_STEP, "dump_liggghts_rebuild_every_step.txt")])
+def test_liggghts_still_writes_the_committed_dump(tmp_path, variant, name):
     work = tmp_path / "ref"
-    shutil.copytree(ADAPT, work)
-    (work / "post").mkdir()
+    copy_deck(work, variant)
     subprocess.run(["liggghts", "-in", "in.adapt", "-log", "none", "-echo", "none"], cwd=work, check=True,
                    capture_output=True)
-    assert (work / "post" / "dump.txt").read_text() == (ADAPT / "dump_liggghts.txt").read_text()
+    assert (work / "post" / "dump.txt").read_text() == (ADAPT / name).read_text()
 
 
 # ---- small decks -----------------------------------------------------------------------------------
