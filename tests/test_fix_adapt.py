@@ -47,25 +47,28 @@ def run_adapt(work, monkeypatch, python_step, variant=()):
     """Run in.adapt in ``work``; returns (simulation, snapshots, adaptations made)."""
     copy_deck(work, variant)
     monkeypatch.chdir(work)
-    changes = []
-    change = FixAdapt.change_settings
+    # (by simulation: a first run compiles the kernels by running decks of its own, both steps)
+    changes, python_steps = [], []
+    change, step = FixAdapt.change_settings, verlet.Verlet.step
 
     def counted(fix):
-        changes.append(fix.sim.ntimestep)
+        changes.append((fix.sim, fix.sim.ntimestep))
         change(fix)
 
+    def python_step_of(integrator):
+        python_steps.append(integrator.sim)
+        step(integrator)
+
     monkeypatch.setattr(FixAdapt, "change_settings", counted)
+    monkeypatch.setattr(verlet.Verlet, "step", python_step_of)
     if python_step:
         monkeypatch.setenv("PYLIGGGHTS_PYTHON_LOOP", "1")
     else:
         monkeypatch.delenv("PYLIGGGHTS_PYTHON_LOOP", raising=False)
-
-        def no_python_step(self):
-            raise AssertionError("the deck took the Python step")
-
-        monkeypatch.setattr(verlet.Verlet, "step", no_python_step)
     sim = run_deck(str(work / "in.adapt"), screen=False).sim
-    return sim, snapshots(work / "post" / "dump.txt"), changes
+    # the compiled run took no Python step; the Python one took them all
+    assert sum(s is sim for s in python_steps) == (5001 if python_step else 0)
+    return sim, snapshots(work / "post" / "dump.txt"), [n for s, n in changes if s is sim]
 
 
 def assert_agrees(ours, theirs):
@@ -229,3 +232,17 @@ run 0
 def test_compute_property_atom_bad_lines(tmp_path, monkeypatch, line, message):
     with pytest.raises(DeckError, match=message):
         deck(tmp_path, monkeypatch, line + "\n")
+
+
+def test_an_atom_style_variable_of_one_atom_in_an_equal_style_formula(tmp_path, monkeypatch):
+    interp = deck(tmp_path, monkeypatch, """
+compute rad all property/atom radius
+variable d atom 2*c_rad
+variable three equal v_d[3]*1000
+variable none equal v_d[99]
+variable e equal 1
+""")
+    assert interp.variables.compute_equal("three") == 8.0  # atom 3 has a diameter of 0.008
+    assert interp.variables.compute_equal("none") == 0.0
+    with pytest.raises(DeckError, match="Mismatched variable in variable formula"):
+        interp.evaluate("v_e[1]")

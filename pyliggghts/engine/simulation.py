@@ -240,6 +240,18 @@ class Simulation:
             raise DeckError(f"Invalid fix ID '{ident}' in variable formula")
         return float(fix.scalar() if index is None else fix.vector(index))
 
+    def atom_variable_value(self, name, ident, evaluator):
+        """``v_name[i]`` in an equal-style formula: atom-style variable ``name`` of the atom whose
+        ID is ``i`` (0 when there is none, as LIGGGHTS' peratom2global sums nothing then)."""
+        var = self.ctx.variables.table.get(name)
+        if var is None:
+            raise DeckError("Invalid variable name in variable formula")
+        if var.style != "atom":
+            raise DeckError("Mismatched variable in variable formula")
+        values = self.ctx.atom_variable(name, self.groups["all"])
+        found = np.flatnonzero(self.atoms.tag == ident)
+        return float(values[found[0]]) if found.size else 0.0
+
     def group_function(self, name, args):
         from .group_functions import evaluate
 
