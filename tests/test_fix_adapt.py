@@ -246,3 +246,14 @@ variable e equal 1
     assert interp.variables.compute_equal("none") == 0.0
     with pytest.raises(DeckError, match="Mismatched variable in variable formula"):
         interp.evaluate("v_e[1]")
+
+
+def test_the_compiled_step_refuses_an_adapt_after_the_multicontact_fix():
+    from pyliggghts.engine.fastloop import FastPlan
+
+    plan = FastPlan.__new__(FastPlan)  # the plan's bookkeeping alone
+    plan.python_pre_force, plan.multicontact = [], None
+    assert plan.add_python_pre_force("adapt") is None and plan.python_pre_force == ["adapt"]
+    # the loop computes the multicontact corrections after Python's pre_force: deck order only so
+    plan.multicontact = "multicontact"
+    assert plan.add_python_pre_force("adapt") == "a fix with a Python pre_force after the multicontact fix"

@@ -376,6 +376,9 @@ class FastPlan:
         """A fix whose pre_force stage runs in Python, at the steps ``fix.next_pre_force(step)``
         names (the first such step from ``step`` on): the loop stops there, before the step's
         forces, and goes on after it."""
+        if self.multicontact is not None:
+            # the loop computes the corrections after Python's part, LIGGGHTS in deck order
+            return "a fix with a Python pre_force after the multicontact fix"
         self.python_pre_force.append(fix)
         return None
 
