@@ -79,13 +79,19 @@ def _overlap(ctx, cmd, params):
         raise cmd.error("Delete_atoms cutoff > neighbor cutoff")
     in1 = (a.mask & sim.groups[params.group1]) != 0
     in2 = (a.mask & sim.groups[params.group2]) != 0
-    dlist = np.zeros(a.n, dtype=bool)
+    # LIGGGHTS walks the atoms in order: one of group 1 goes when a neighbour of group 2 has not
+    # gone (yet).  A neighbour after it has not been walked: such an atom goes whatever comes
+    # before, and only the atoms whose neighbours of group 2 all come before it wait their turn
     i_of, j_of = close_pairs(a.x, cut)
+    pair = in1[i_of] & in2[j_of]
+    i_of, j_of = i_of[pair], j_of[pair]
+    dlist = np.zeros(a.n, dtype=bool)
+    dlist[i_of[j_of > i_of]] = True
+    lower = ~dlist[i_of]
+    i_of, j_of = i_of[lower], j_of[lower]
     starts = np.searchsorted(i_of, np.arange(a.n + 1))
-    # atom after atom: an atom of group 1 goes when a neighbour of group 2 that stays is near it
-    for i in np.flatnonzero(in1 & (starts[1:] > starts[:-1])):
-        js = j_of[starts[i]:starts[i + 1]]
-        if np.any(in2[js] & ~dlist[js]):
+    for i in np.unique(i_of):
+        if not dlist[j_of[starts[i]:starts[i + 1]]].all():
             dlist[i] = True
     return dlist
 
@@ -101,13 +107,20 @@ def close_pairs(x, cut):
     key = ((cell[:, 0] + 1) * dims[1] + cell[:, 1] + 1) * dims[2] + cell[:, 2] + 1
     order = np.argsort(key, kind="stable")
     sorted_keys = key[order]
+    ncells = int(dims.prod())
+    dense = ncells <= 8 * n + 4096  # a table of every cell's first atom, when it is not too large
+    if dense:
+        first_of = np.searchsorted(sorted_keys, np.arange(ncells + 1))
     found_i, found_j = [], []
     for ox in (-1, 0, 1):
         for oy in (-1, 0, 1):
             for oz in (-1, 0, 1):
                 other = key + (ox * dims[1] + oy) * dims[2] + oz
-                lo = np.searchsorted(sorted_keys, other, side="left")
-                hi = np.searchsorted(sorted_keys, other, side="right")
+                if dense:
+                    lo, hi = first_of[other], first_of[other + 1]
+                else:
+                    lo = np.searchsorted(sorted_keys, other, side="left")
+                    hi = np.searchsorted(sorted_keys, other, side="right")
                 counts = hi - lo
                 i = np.repeat(np.arange(n), counts)
                 first = np.repeat(lo - np.cumsum(counts) + counts, counts)
