@@ -183,3 +183,13 @@ def test_liggghts_messages(lines, message):
     with pytest.raises(DeckError) as err:
         run_deck_text(HEAD + lines + "\n", screen=False)
     assert message in str(err.value)
+
+
+def test_a_region_after_a_lattice_is_in_box_units_unless_it_says_lattice():
+    """LIGGGHTS 3.8's regions default to box units: a unit block after 'lattice sc 0.5' holds
+    3 x 3 x 3 lattice points (27 atoms in LIGGGHTS), and 'units lattice' makes it 0.5 wide (8)."""
+    head = HEAD.replace("block 0 1 0 1 0 1", "block 0 4 0 4 0 4") + "lattice sc 0.5\n"
+    box = run_deck_text(head + "region r block 0 1 0 1 0 1\ncreate_atoms 1 region r\n", screen=False).sim
+    lat = run_deck_text(head + "region r block 0 1 0 1 0 1 units lattice\ncreate_atoms 1 region r\n",
+                        screen=False).sim
+    assert (box.atoms.n, lat.atoms.n) == (27, 8)

@@ -39,8 +39,9 @@ def _refused_dynamic(params, tail):
 
 
 COMMON_KEYWORDS = (
-    Keyword("units", Choice("box", "lattice", message=ILLEGAL), default="lattice",
-            doc="lattice: the lengths are in lattice spacings (LIGGGHTS' default)"),
+    # LIGGGHTS 3.8's Region::options starts from box units (LAMMPS' default is lattice)
+    Keyword("units", Choice("box", "lattice", message=ILLEGAL), default="box",
+            doc="lattice: the lengths are in lattice spacings"),
     Keyword("side", Choice("in", "out", message=ILLEGAL), default="in"),
     Keyword("move", _refused_dynamic, meta=("v_x", "v_y", "v_z"), doc="refused: dynamic regions"),
     Keyword("rotate", _refused_dynamic, meta=("v_theta", "Px", "Py", "Pz", "Rx", "Ry", "Rz"),
