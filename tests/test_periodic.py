@@ -12,7 +12,11 @@ still writes it):
   (``remap yes`` and an atom outside the box, not made), touching across an edge and a corner;
 * ``mixed``: ``boundary p f m``, spheres across the x sides, on primitive walls in y and z, the
   ``m`` top following them;
-* ``remap``: ``read_data`` of positions outside the periodic sides, with and without image flags.
+* ``remap``: ``read_data`` of positions outside the periodic sides, with and without image flags;
+* ``multicontact``: soft spheres on a floor in a box periodic in x and y with ``fix
+  multicontact/halfspace``, whose sums take the contacts across the sides: against the same
+  deck with every sphere moved by half the box (no LIGGGHTS dump: on this deck pyliggghts'
+  multicontact differs from LIGGGHTS' by about 1e-6 m after 600 steps with fixed boundaries too).
 
 pyliggghts runs each deck through the compiled step and through the Python step; positions agree
 to 1e-10 m, the image flags exactly, and no atom is lost.
@@ -28,9 +32,11 @@ import pytest
 
 from pyliggghts import run_deck
 from pyliggghts.engine.fastloop import FastPlan
+from pyliggghts.errors import DeckError
 
 DATA = Path(__file__).parent / "data" / "periodic"
 DECKS = {"seam": "in.seam", "settle": "in.settle", "default": "in.default", "mixed": "in.mixed", "remap": "in.remap"}
+DECK_FILES = {**DECKS, "multicontact": "in.multicontact"}
 
 
 def snapshots(path):
@@ -47,15 +53,16 @@ def snapshots(path):
     return out
 
 
-def run_periodic(name, work, monkeypatch, python_step):
-    shutil.copytree(DATA / name, work)
+def run_periodic(name, work, monkeypatch, python_step, copy=True):
+    if copy:
+        shutil.copytree(DATA / name, work)
     (work / "post").mkdir()
     monkeypatch.chdir(work)
     if python_step:
         monkeypatch.setenv("PYLIGGGHTS_PYTHON_LOOP", "1")
     else:
         monkeypatch.delenv("PYLIGGGHTS_PYTHON_LOOP", raising=False)
-    sim = run_deck(str(work / DECKS[name]), screen=False).sim
+    sim = run_deck(str(work / DECK_FILES[name]), screen=False).sim
     plan = FastPlan(sim)
     assert plan.ok, plan.reason
     return sim, snapshots(work / "post" / "dump.txt")
@@ -140,6 +147,47 @@ def test_periodic_fixed_and_minimum_shrink_wrapped_sides_together_agree_with_lig
     assert_agrees(ours, theirs)
 
 
+def shifted_data(src, dst, length):
+    """The data file ``src`` with every sphere moved by half the box along x and y (and mapped in)."""
+    out, section = [], None
+    for line in Path(src).read_text().splitlines():
+        words = line.split()
+        if line.strip() in ("Atoms", "Velocities"):
+            section = line.strip()
+        if section == "Atoms" and len(words) == 7:
+            for k in (4, 5):
+                words[k] = repr((float(words[k]) + 0.5 * length) % length)
+            line = " ".join(words)
+        out.append(line)
+    Path(dst).write_text("\n".join(out) + "\n")
+
+
+@pytest.mark.parametrize("python_step", [False, True], ids=["compiled", "python"])
+def test_multicontact_sums_take_the_contacts_across_the_periodic_sides(tmp_path, monkeypatch, python_step):
+    """Moved by half the box, the spheres that touched across a side touch inside it and the
+    others across it: the same physics, so the same motion (to rounding)."""
+    length = 0.12
+    sim, ours = run_periodic("multicontact", tmp_path / "run", monkeypatch, python_step)
+    assert sim.active_multicontact() is not None
+    lst = sim.pair.list
+    across = int((lst.pj >= sim.atoms.n).sum())
+    assert across > 0 and np.count_nonzero(lst.hist[lst.pj >= sim.atoms.n, 0]) > 0  # touching through ghosts
+    moved = tmp_path / "moved"
+    shutil.copytree(DATA / "multicontact", moved)
+    shifted_data(DATA / "multicontact" / "data.spheres", moved / "data.spheres", length)
+    _, theirs = run_periodic("multicontact", moved, monkeypatch, python_step, copy=False)
+    assert sorted(ours) == sorted(theirs) == [0, 500, 1000, 1500, 2000]
+    for step in ours:
+        a, b = ours[step][1], theirs[step][1]
+        d = b[:, 1:3] - 0.5 * length - a[:, 1:3]
+        d -= length * np.round(d / length)
+        assert np.abs(d).max() < 1e-12, step
+        np.testing.assert_allclose(b[:, 3], a[:, 3], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(b[:, 7:13], a[:, 7:13], rtol=1e-9, atol=1e-9)
+    first, last = ours[0][1], ours[2000][1]
+    assert abs(last[:, 3] - first[:, 3]).max() > 0.001  # they moved
+
+
 def test_read_data_maps_positions_into_the_periodic_box_as_liggghts(tmp_path, monkeypatch):
     run_periodic("remap", tmp_path / "run", monkeypatch, python_step=False)
     assert (tmp_path / "run" / "post" / "dump.txt").read_text() == (DATA / "remap" / "dump_liggghts.txt").read_text()
@@ -184,3 +232,21 @@ def test_a_restart_file_written_while_two_spheres_touch_across_the_seam_continue
     by_step = {int(p.split("\n", 1)[0]): p for p in full_text}
     assert second_text and all(p == by_step[int(p.split("\n", 1)[0])] for p in second_text)
     assert min(int(p.split("\n", 1)[0]) for p in second_text) == 6750
+
+
+def test_a_periodic_box_shorter_than_twice_the_neighbor_cutoff_is_refused(tmp_path, monkeypatch):
+    """One layer of ghost images holds every partner only in a longer box (LIGGGHTS makes more)."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "in.short").write_text(
+        "atom_style granular\nnewton off\nunits si\nregion b block 0 4 0 1.5 0 4 units box\ncreate_box 1 b\n"
+        "create_atoms 1 single 1 0.5 1\nneighbor 0.1 bin\n"
+        "fix m1 all property/global youngsModulus peratomtype 5e6\n"
+        "fix m2 all property/global poissonsRatio peratomtype 0.45\n"
+        "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.8\n"
+        "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5\n"
+        "pair_style gran model hertz tangential history\npair_coeff * *\ntimestep 1e-4\n"
+        "fix i all nve/sphere\nrun 1\n")
+    with pytest.raises(DeckError) as info:
+        run_deck(str(tmp_path / "in.short"), screen=False)
+    assert info.value.message == ("Periodic box length in y (1.5) is less than twice the neighbor cutoff (1.1): "
+                                  "pyliggghts does not support a periodic box that short yet")

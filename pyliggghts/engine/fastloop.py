@@ -177,10 +177,13 @@ def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, 
     pw_hist, pw_add, wall_close = walls[8], walls[11], walls[12]
     worst = 0.0
     owner = -1
+    nown, g_owner, g_shift, xe, ve, omegae, radiuse, rmasse, atypee, fe, torquee = ghosts
     if mc_on:
+        # the ghosts at their owners' positions of this step, for the sums and then the forces
+        forward(xe, ve, omegae, fe, torquee, nown, g_owner, g_shift)
         m_partner, m_hist, m_add = mesh_contacts(meshes, nslots, x.shape[0])
         worst, owner = multicontact_update(
-            x, radius, atype, youngs_t, poisson_t, gamma, mpr, pair_close[0], pair_close[1], pi, pj, hist,
+            x, xe, g_owner, radius, atype, youngs_t, poisson_t, gamma, mpr, pair_close[0], pair_close[1], pi, pj, hist,
             pair_add, mc_walls, pw_kind, pw_axis, pw_param, pw_hist, pw_add, m_partner, m_hist, m_add, chunks)
         if nslots > 1:
             spread_corrections(meshes, nslots, m_add)
@@ -198,7 +201,6 @@ def second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, 
     if has_pair:
         # (np.bool_: a bare True would have numba compile the pair kernels once more, see pair_contact)
         started = monotonic_seconds()
-        nown, g_owner, g_shift, xe, ve, omegae, radiuse, rmasse, atypee, fe, torquee = ghosts
         forward(xe, ve, omegae, fe, torquee, nown, g_owner, g_shift)
         pair_gran_compute(xe, ve, omegae, radiuse, rmasse, atypee, fe, torquee, pi, pj, hist,
                           pair_flags, pair_mat, char_vel, dt, np.bool_(True), pair_add, pair_close, pair_work,

@@ -44,11 +44,17 @@ def _place(k, s0, s1, s2, floor, cpos, normal):
     normal[k, 0], normal[k, 1], normal[k, 2] = mc.outward_normal(s0, s1, s2, floor)
 
 
+@njit(cache=True, inline="always")
+def _owner_of(j, n, owner):
+    """The atom whose entry a partner j takes: j, or the owner of ghost j (engine/ghosts.py)."""
+    return j if j < n else owner[j - n]
+
+
 @njit(cache=True)
-def _count_pairs(x, radius, pi, pj, hist, pfactor, pextra, plen, count):
+def _count_pairs(x, n, owner, radius, pi, pj, hist, pfactor, pextra, plen, count):
     """Which pairs are listed (plen[m] = centre distance, 0 when not), one entry each for i and
-    j: a pair is listed while it has a record and its centre distance is below
-    (ri + rj)*pfactor + pextra."""
+    j (the owner of j where it is a ghost): a pair is listed while it has a record and its centre
+    distance is below (ri + rj)*pfactor + pextra."""
     for m in range(pi.shape[0]):
         plen[m] = 0.0
         i = pi[m]
@@ -59,15 +65,16 @@ def _count_pairs(x, radius, pi, pj, hist, pfactor, pextra, plen, count):
         dy = x[j, 1] - x[i, 1]
         dz = x[j, 2] - x[i, 2]
         length = math.sqrt(dx * dx + dy * dy + dz * dz)
-        if not length < (radius[i] + radius[j]) * pfactor + pextra or length <= 0.0:
+        jo = _owner_of(j, n, owner)
+        if not length < (radius[i] + radius[jo]) * pfactor + pextra or length <= 0.0:
             continue
         plen[m] = length
         count[i] += 1
-        count[j] += 1
+        count[jo] += 1
 
 
 @njit(cache=True)
-def _place_pairs(x, radius, youngs, pi, pj, hist, plen, scaled, slot, cpos, normal, fn, ratio, dest):
+def _place_pairs(x, n, owner, radius, youngs, pi, pj, hist, plen, scaled, slot, cpos, normal, fn, ratio, dest):
     """The listed pairs' entries at slot[o] (the next free entry of owner o); dest[m] = (entry of
     i, entry of j), -1 for a pair not listed.  ratio: the base overlap, divided by the owner's
     radius when ``scaled`` (max_penetration_ratio needs it; otherwise only its sign is read)."""
@@ -79,17 +86,19 @@ def _place_pairs(x, radius, youngs, pi, pj, hist, plen, scaled, slot, cpos, norm
             continue
         i = pi[m]
         j = pj[m]
+        jo = _owner_of(j, n, owner)
         ki = slot[i]
-        kj = slot[j]
+        kj = slot[jo]
         slot[i] += 1
-        slot[j] += 1
+        slot[jo] += 1
         dest[m, 0] = ki
         dest[m, 1] = kj
+        # (from the ghost's position where j is one: the vector across the side)
         dx = x[j, 0] - x[i, 0]
         dy = x[j, 1] - x[i, 1]
         dz = x[j, 2] - x[i, 2]
         ri = radius[i]
-        rj = radius[j]
+        rj = radius[jo]
         f = hist[m, PAIR_FN]
         r0 = hist[m, MC_RAD_I]
         r1 = hist[m, MC_RAD_J]
@@ -223,10 +232,14 @@ TO_PRIMITIVE, TO_MESH = 1, 2
 
 
 @njit(cache=True)
-def multicontact_update(x, radius, atype, youngs_type, poisson_type, gamma, mpr, pfactor, pextra,
+def multicontact_update(x, xe, owner, radius, atype, youngs_type, poisson_type, gamma, mpr, pfactor, pextra,
                         pi, pj, phist, pair_add, walls, pw_kind, pw_axis, pw_param, pw_hist, pw_add,
                         m_partner, m_hist, m_add, chunks):
     """Set every correction from the last step's records.
+
+    ``xe``: the positions of the atoms and then of their ghost images, which the pair list's j
+    may be (engine/ghosts.py), ghost g the image of atom ``owner[g]``, whose entry its contact
+    takes (without ghosts ``xe`` is ``x`` and ``owner`` has no rows).
 
     ``walls[k] = (TO_PRIMITIVE, w)`` or ``(TO_MESH, w)`` in deck order: primitive wall w reads
     ``pw_hist[w]`` (a row per atom) and writes ``pw_add[w]``; mesh wall w reads ``m_partner[w]``,
@@ -249,7 +262,7 @@ def multicontact_update(x, radius, atype, youngs_type, poisson_type, gamma, mpr,
     e1 = np.empty(0)
     pw_dest = np.full(pw_add.shape, -1, dtype=np.int64)
     m_dest = np.full(m_add.shape, -1, dtype=np.int64)
-    _count_pairs(x, radius, pi, pj, phist, pfactor, pextra, plen, offsets[1:])
+    _count_pairs(xe, n, owner, radius, pi, pj, phist, pfactor, pextra, plen, offsets[1:])
     _wall_entries(False, False, x, radius, walls, pw_kind, pw_axis, pw_param, pw_hist, m_partner, m_hist,
                   offsets[1:], e3, e3, e1, e1, pw_dest, m_dest)
     for i in range(n):
@@ -262,7 +275,8 @@ def multicontact_update(x, radius, atype, youngs_type, poisson_type, gamma, mpr,
     pair_dest = np.empty((npair, 2), dtype=np.int64)
     slot = offsets[:n].copy()
     scaled = 0.0 < mpr < 1.0
-    _place_pairs(x, radius, youngs, pi, pj, phist, plen, scaled, slot, cpos, normal, fn, ratio, pair_dest)
+    _place_pairs(xe, n, owner, radius, youngs, pi, pj, phist, plen, scaled, slot, cpos, normal, fn, ratio,
+                 pair_dest)
     _wall_entries(True, scaled, x, radius, walls, pw_kind, pw_axis, pw_param, pw_hist, m_partner, m_hist,
                   slot, cpos, normal, fn, ratio, pw_dest, m_dest)
 
@@ -325,8 +339,13 @@ class MulticontactLists:
         m_partner = _stack([c.partner[:n] for c in meshes], (n, 1), np.int64, -1)
         m_hist = _stack([c.hist[:n] for c in meshes], (n, 1, MC_S + 4), np.float64, 0.0)
         m_add = np.zeros(m_partner.shape)
+        ghosts = sim.ghosts
+        xe = a.x
+        if ghosts.count:
+            ghosts.forward_all(sim)  # the ghosts at their owners' positions of this step
+            xe = ghosts.extended(sim, "x")
         worst, owner = multicontact_update(
-            a.x, a.radius, a.type, fix.youngs, fix.poisson, fix.gamma, fix.mpr, pfactor, pextra,
+            a.x, xe, ghosts.owner, a.radius, a.type, fix.youngs, fix.poisson, fix.gamma, fix.mpr, pfactor, pextra,
             lst.pi, lst.pj, lst.hist, pair.radius_add, np.array(order, dtype=np.int64).reshape(-1, 2),
             kinds, axes, params, pw_hist, pw_add, m_partner, m_hist, m_add, thread_chunks())
         for k, w in enumerate(prims):

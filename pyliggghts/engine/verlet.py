@@ -69,9 +69,6 @@ class Verlet:
         a = sim.atoms
         periodic = periodicity(sim) if sim.box is not None and sim.pair is not None else np.zeros(3, np.bool_)
         cut = 0.0
-        if periodic.any() and sim.active_multicontact() is not None:
-            # its sums over an atom's contacts would need the ghosts' contacts at their owners
-            raise DeckError("fix multicontact/halfspace with periodic boundaries is not supported by pyliggghts yet")
         if periodic.any() and a.n:
             factor, extra = sim.pair.close
             cut = 2.0 * float(a.radius.max()) * factor + extra + sim.neighbor_skin
