@@ -1,0 +1,29 @@
+#!/bin/sh
+# Regenerates tests/data/insertion_stream/ with Debian's LIGGGHTS 3.8.0 (`liggghts`, one process):
+# the insert_stream and meshGran tutorials, shortened, with a 15-digit text dump at the steps the
+# tests compare (tests/data/insertion_stream/README.md).
+set -e
+TUT=${TUT:-/usr/share/doc/liggghts/examples/LIGGGHTS/Tutorials_public}
+OUT=$(cd "$(dirname "$0")" && pwd)/data/insertion_stream
+FORMAT='"%d %d %.15g %.15g %.15g %.15g %.15g %.15g %.15g"'
+
+make_case() {  # name deck edits...
+    name=$1; deck=$2; shift 2
+    rm -rf "$OUT/$name"; mkdir -p "$OUT/$name/post"
+    cp -r "$TUT/$name/meshes" "$OUT/$name/"
+    cp "$TUT/$name/$deck" "$OUT/$name/$deck"
+    for edit in "$@"; do python3 -c "$edit" "$OUT/$name/$deck"; done
+    (cd "$OUT/$name" && liggghts -in "$deck" > /dev/null && rm -f post/*.vtk post/*.restart)
+}
+
+# the edits: python one-liners replacing a whole line of the deck
+REPL='import sys; p=sys.argv[1]; s=open(p).read(); old, new = OLD, NEW; assert old in s, old; open(p, "w").write(s.replace(old, new, 1))'
+
+make_case insert_stream in.insert_stream \
+    "$(echo "$REPL" | sed "s|OLD, NEW|'run\\\\t\\\\t100000', 'run\\\\t\\\\t60100'|")" \
+    "$(echo "$REPL" | sed "s|OLD, NEW|'#insert particles\\\\n', '#15-digit text dump at the compared steps: every 500 steps to 3001, then each insertion step\\\\nvariable\\\\tdstep equal (step<3001)*(step+500)+(step>=3001)*(floor((step-1)/30000+1)*30000+1)\\\\ndump\\\\t\\\\td all custom 1 post/dump.txt id type x y z vx vy vz radius\\\\ndump_modify\\\\td every v_dstep first yes format $FORMAT\\\\n\\\\n#insert particles\\\\n'|")"
+
+make_case meshGran in.meshGran \
+    "$(echo "$REPL" | sed "s|OLD, NEW|'run\\\\t\\\\t\\\\t10000 upto', 'run\\\\t\\\\t\\\\t4000 upto'|")" \
+    "$(echo "$REPL" | sed "s|OLD, NEW|'run\\\\t\\\\t\\\\t40000 upto', 'run\\\\t\\\\t\\\\t5000 upto'|")" \
+    "$(echo "$REPL" | sed "s|OLD, NEW|'dump \\\\t\\\\tdmpstl all mesh/stl 300 post/dump*.stl\\\\n', '#15-digit text dump at the compared steps: each insertion step (1, 401, 801, ...)\\\\nvariable\\\\tdstep equal (step<1)+(step>=1)*((floor((step-1)/400)+1)*400+1)\\\\ndump\\\\t\\\\td all custom 1 post/dump.txt id type x y z vx vy vz radius\\\\ndump_modify\\\\td every v_dstep first yes format $FORMAT\\\\n'|")"
