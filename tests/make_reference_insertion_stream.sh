@@ -13,7 +13,7 @@ make_case() {  # name deck edits...
     cp -r "$TUT/$name/meshes" "$OUT/$name/"
     cp "$TUT/$name/$deck" "$OUT/$name/$deck"
     for edit in "$@"; do python3 -c "$edit" "$OUT/$name/$deck"; done
-    (cd "$OUT/$name" && liggghts -in "$deck" > /dev/null && rm -f post/*.vtk post/*.restart)
+    (cd "$OUT/$name" && liggghts -in "$deck" > /dev/null && rm -f post/*.vtk post/*.restart && mv log.liggghts log.txt)
 }
 
 # the edits: python one-liners replacing a whole line of the deck
