@@ -108,19 +108,22 @@ def test_compiled_loop_ave_time_blocks_equal_python_step(tmp_path, monkeypatch, 
     assert runs[0] == runs[1]
 
 
-@pytest.mark.parametrize("line, reason", [
-    ("fix ts all check/timestep/gran 1000 0.1 0.1", "fix check/timestep/gran"),
-])
-def test_decks_with_other_fixes_take_the_python_step(tmp_path, monkeypatch, line, reason):
-    from pyliggghts.deck.interpreter import Interpreter
-
-    work = copy_example("hydrogel", tmp_path / "plan")
-    monkeypatch.chdir(work)
-    interp = Interpreter(screen=False)
-    text = (work / "in.hydrogel_default").read_text().split("#insert the first particles")[0]
-    interp.run_text(text + "\n" + line + "\n", "in.deck")
-    plan = FastPlan(interp.sim)
-    assert not plan.ok and reason in plan.reason
+def test_compiled_loop_with_check_timestep_gran_equals_python_step(tmp_path, monkeypatch):
+    # fix check/timestep/gran estimates in Python after every nevery-th step, between two calls
+    # of the compiled loop (here between two outputs): the same numbers in thermo's columns
+    old = "thermo_style\tcustom step atoms ke"
+    kw = dict(steps=700, replace=(old, "fix ts all check/timestep/gran 50 0.1 0.1\n"
+                                       "thermo_style\tcustom step atoms ke f_ts[1] f_ts[2] f_ts[3]"))
+    fast_dir, fast = run_short_hydrogel(tmp_path, monkeypatch, "fast", python_loop=False, **kw)
+    plan = FastPlan(fast)
+    assert plan.ok and [f.style_name for f, _ in plan.step_end_calls] == ["check/timestep/gran"], plan.reason
+    slow_dir, slow = run_short_hydrogel(tmp_path, monkeypatch, "slow", python_loop=True, **kw)
+    ts_fast, ts_slow = fast.find_fix("ts"), slow.find_fix("ts")
+    assert ts_fast.fraction_hertz > 0 and ts_fast.fraction_rayleigh > 0
+    for name in ("fraction_rayleigh", "fraction_hertz", "fraction_skin", "v_rel_max"):
+        assert getattr(ts_fast, name) == getattr(ts_slow, name), name
+    for field in ("x", "v", "omega", "f", "torque"):
+        assert (getattr(fast.atoms, field) == getattr(slow.atoms, field)).all(), field
 
 
 @pytest.mark.parametrize("python_loop", [False, True])

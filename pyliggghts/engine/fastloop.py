@@ -33,6 +33,7 @@ from .multicontact_lists import TO_MESH, TO_PRIMITIVE, multicontact_update, runa
 from .neighbor import max_displacement_exceeds
 from .pair_contact import WORK_WIDTH, pair_gran_compute
 from .post_force import OP_KERNEL, OP_MESH, OP_PRIMITIVE, by_atoms_until, post_force
+from .release import no_release, release_end_of_step
 from .stability import first_non_finite
 from .stage_kernels import MESH_MOTION, POST_FORCE, kernel_table, settings_rows
 from .step_seam import final_then_initial
@@ -238,7 +239,7 @@ def any_mesh_moved(meshes, nslots, dist):
 
 @njit(cache=True, nogil=True)
 def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bits, dt, chunks, pair, ops, kernels,
-            walls, meshes, motions, mc, rec, rec_slot, rec0, runaway, clock):
+            walls, meshes, motions, mc, release, rec, rec_slot, rec0, runaway, clock):
     """Up to ``nsteps`` whole steps.  Returns (status, steps done, step, next_reneighbor, ago).
 
     ``neighbor`` is (xhold, skin, delay, every, check); ``motions`` the mesh motions (table of mesh
@@ -248,9 +249,14 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
     and calls again with ``resume``, and the first step of that call starts at its forces.
     With RUNAWAY the last step stopped in its pre_force; ``runaway`` holds (worst, owner).
     ``clock`` is the Timer's compiled part (see ``second_half``).
+    ``release`` (group bit, release rows) holds the atoms of a stream on their line until their
+    release step, at the end of each step (release.py); it has no rows without a stream.
     """
     xhold, skin, delay, every, check = neighbor
     x, v, omega, f, torque, radius, rmass, atype, mask = atoms
+    release_bit, release_rows = release
+    # a stream's end of step comes between the integrators' two halves: no seam then
+    holding = release_rows.shape[0] > 0
     recorded = meshes[rec_slot]
     nslots = len(meshes) - 1  # the mesh walls: all bundles but the unused last one
     triggersq = 0.25 * skin * skin
@@ -286,13 +292,15 @@ def advance(nsteps, resume, step, next_reneighbor, ago, neighbor, atoms, nve_bit
                     next_reneighbor = step + 1
         # the step's end: its own passes before an output (or with several integrators), else one
         # pass with the next step's start
-        own_end = k + 1 == nsteps or nve_bits.shape[0] != 1
+        own_end = k + 1 == nsteps or nve_bits.shape[0] != 1 or holding
         worst, owner = second_half(atoms, nve_bits, dt, chunks, pair, ops, kernels, walls, meshes, nslots, mc,
                                    reach_moved, not seam, own_end, clock)
         if owner >= 0 and not worst < 1.0:
             runaway[0] = worst
             runaway[1] = owner
             return RUNAWAY, k, step, next_reneighbor, ago
+        if holding:
+            release_end_of_step(step, dt, x, v, omega, f, torque, mask, release_bit, release_rows)
         if rec.shape[1] > 0:
             for d in range(3):
                 rec[rec0 + k, d] = recorded[M_F_TOTAL][d]
@@ -337,6 +345,8 @@ class FastPlan:
         self.ave_fixes = []
         self.multicontact = None  # the fix whose corrections the loop computes
         self.stress = None  # the stress mesh fix ave/time averages
+        self.release = None  # the fix whose atoms the loop holds on their line (release.py)
+        self.step_end_calls = []  # (fix, every): end_of_step in Python after every every-th step
         for fix in sim.fixes:
             self.reason = fix.compiled_part(self)
             if self.reason is not None:
@@ -375,6 +385,21 @@ class FastPlan:
 
     def add_mesh_force_average(self, fix):
         self.ave_fixes.append(fix)
+
+    def set_release(self, fix):
+        """A stream's end of step, at the end of every step (the fix's ``release_part()``)."""
+        if self.release is not None:
+            return "more than one stream of atoms to release"
+        if self.step_end_calls:
+            return "a fix acting at the end of the step before a stream's release"
+        self.release = fix
+        return None
+
+    def add_step_end_call(self, fix, every):
+        """A fix whose end_of_step acts every ``every`` steps only and whose work needs no
+        kernel: the loop stops after each such step and Python calls the fix's end_of_step."""
+        self.step_end_calls.append((fix, every))
+        return None
 
     def set_multicontact(self, fix):
         if self.multicontact is not None or self.sim.pair is None:
@@ -542,6 +567,10 @@ class FastRunner:
         self._hist_block = block
         return block
 
+    def _release(self):
+        fix = self.plan.release
+        return no_release() if fix is None else fix.release_part()
+
     def _advance(self, nsteps, resume, rec, k0, pw_hist, pw_add, runaway):
         sim, integ = self.sim, self.integ
         a = sim.atoms
@@ -550,7 +579,8 @@ class FastRunner:
             (integ.xhold, sim.neighbor_skin, sim.neigh_delay, sim.neigh_every, sim.neigh_check),
             (a.x, a.v, a.omega, a.f, a.torque, a.radius, a.rmass, a.type, a.mask), self.nve_bits, sim.dt,
             thread_chunks(), self._pair(), self.ops, self.kernels, self._walls(pw_hist, pw_add),
-            self._meshes(), self.motions, self.mc, rec, self.rec_slot, k0, runaway, integ.timer.compiled)
+            self._meshes(), self.motions, self.mc, self._release(), rec, self.rec_slot, k0, runaway,
+            integ.timer.compiled)
 
     def load(self):
         """Call the compiled loop for no step, so that numba loads it from its cache (a few tenths
@@ -563,7 +593,7 @@ class FastRunner:
         writer = getattr(sim, "writer", None)
         done = 0
         while done < nsteps:
-            target = min(nsteps - done, max(next_output() - sim.ntimestep, 1))
+            target = min(nsteps - done, max(next_output() - sim.ntimestep, 1), self._next_call() - sim.ntimestep)
             rec = np.zeros((target, self.rec_width))
             pw_hist = self._pw_hist()
             pw_add = self._pw_add()
@@ -602,7 +632,15 @@ class FastRunner:
             done += k0
             for sf in self.plan.stress_fixes:
                 sf.updated = True
+            for fix, every in self.plan.step_end_calls:
+                if sim.ntimestep % every == 0:
+                    fix.end_of_step()
             yield sim.ntimestep
+
+    def _next_call(self):
+        """The next step after which a fix's end_of_step runs in Python (``add_step_end_call``)."""
+        step = self.sim.ntimestep
+        return min(((step // every + 1) * every for _, every in self.plan.step_end_calls), default=step + (1 << 62))
 
     def _store_wall_hist(self, pw_hist, pw_add):
         for k, fix in enumerate(self.plan.walls):

@@ -99,6 +99,11 @@ class FixCheckTimestepGran(Fix):
             # the effective modulus of a type with itself, mixed as for a pair of types
             self.yeff_self = 1.0 / ((1.0 - nu * nu) / y + (1.0 - nu * nu) / y)
 
+    def compiled_part(self, plan):
+        # its estimate reads the atoms at the end of every nevery-th step, once: the compiled
+        # loop stops after those steps and Python makes it there
+        return plan.add_step_end_call(self, self.nevery)
+
     def end_of_step(self):
         sim = self.sim
         if sim.ntimestep % self.nevery:
