@@ -67,6 +67,8 @@ def run_case(name, deck, work, monkeypatch):
 
     monkeypatch.setattr(verlet, "FastPlan", recorded)
     sim = run_deck(str(work / deck), log=str(work / "log.pyliggghts"), screen=False).sim
+    # the deck's own runs (a first run after installing also plans the warm-up decks it compiles with)
+    plans = [p for p in plans if p.sim is sim]
     return sim, frames(work / "post" / "dump.txt"), work / "log.pyliggghts", plans
 
 
