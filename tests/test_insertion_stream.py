@@ -160,6 +160,24 @@ def test_mesh_gran_tutorial_agrees_with_liggghts(tmp_path, monkeypatch):
     np.testing.assert_allclose([g for g, _ in early], [w for _, w in early], rtol=1e-7, atol=0)
 
 
+def test_python_step_inserts_and_releases_as_the_compiled_step(tmp_path, monkeypatch):
+    # the Python step calls the same release kernel at end_of_step: the same bits to the last dump
+    _, fast, _, _ = run_case("meshGran", "in.meshGran", tmp_path / "fast", monkeypatch)
+    calls = []
+    made = verlet.FastPlan
+    monkeypatch.setattr(verlet, "FastPlan", lambda sim: calls.append(sim) or made(sim))
+    monkeypatch.setenv("PYLIGGGHTS_PYTHON_LOOP", "1")
+    work = tmp_path / "slow"
+    shutil.copytree(DATA / "meshGran", work, ignore=shutil.ignore_patterns("post", "log.txt"))
+    (work / "post").mkdir()
+    monkeypatch.chdir(work)
+    run_deck(str(work / "in.meshGran"), screen=False)
+    slow = frames(work / "post" / "dump.txt")
+    assert not calls and sorted(slow) == sorted(fast) and len(fast[4801]) == 200
+    for step in fast:
+        assert np.array_equal(slow[step], fast[step]), step
+
+
 FIX_LINE = """fix\t\tins nve_group insert/stream seed 32452867 distributiontemplate pdd1 nparticles 5000 &
 \t\tvel constant 0. -0.5 -2. particlerate 1000 &
 \t\toverlapcheck yes insertion_face ins_mesh extrude_length 0.6"""
