@@ -160,6 +160,26 @@ def test_mesh_gran_tutorial_agrees_with_liggghts(tmp_path, monkeypatch):
     np.testing.assert_allclose([g for g, _ in early], [w for _, w in early], rtol=1e-7, atol=0)
 
 
+@pytest.mark.parametrize("name", ["stream_uniform", "stream_gaussian"])
+def test_stream_keywords_agree_with_liggghts(tmp_path, monkeypatch, name):
+    # the tutorial's stream with its other keywords: insert_every with duration (the extrusion
+    # from the steps), vel uniform / gaussian (the release velocities drawn at each insertion),
+    # overlapcheck no, omega constant, parallel yes: two insertions of 200, steps 1 and 20001
+    sim, ours, log, plans = run_case(name, "in.insert_stream", tmp_path / "run", monkeypatch)
+    assert plans and all(p.ok for p in plans), [p.reason for p in plans]
+    theirs = frames(DATA / name / "post" / "dump.txt")
+    assert sorted(ours) == sorted(theirs) == [1, 20001]
+    ins = sim.find_fix("ins")
+    assert ins.insert_every == 20000 and ins.ninserted == 400
+    want_thermo, got_thermo = thermo(DATA / name / "log.txt", 5), thermo(log, 5)
+    assert len(want_thermo) > 20
+    assert [(s, n) for s, n, _ in got_thermo] == [(s, n) for s, n, _ in want_thermo]
+    assert check_insertions(ours, theirs, {1, 20001}) == 400
+    # the first 200 were released by step 20001 with their drawn velocities: LIGGGHTS' too
+    np.testing.assert_allclose(ours[20001][:, 2:5], theirs[20001][:, 2:5], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(ours[20001][:, 5:8], theirs[20001][:, 5:8], rtol=0, atol=1e-10)
+
+
 def test_python_step_inserts_and_releases_as_the_compiled_step(tmp_path, monkeypatch):
     # the Python step calls the same release kernel at end_of_step: the same bits to the last dump
     _, fast, _, _ = run_case("meshGran", "in.meshGran", tmp_path / "fast", monkeypatch)
@@ -244,7 +264,8 @@ def test_compiled_monte_carlo_draws_as_the_generators_do():
 @pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")
 def test_liggghts_still_writes_the_committed_output(tmp_path):
     # the live check: LIGGGHTS run again on the committed decks writes the committed dumps
-    for name, deck in (("insert_stream", "in.insert_stream"), ("meshGran", "in.meshGran")):
+    for name, deck in (("insert_stream", "in.insert_stream"), ("meshGran", "in.meshGran"),
+                       ("stream_uniform", "in.insert_stream"), ("stream_gaussian", "in.insert_stream")):
         work = tmp_path / name
         shutil.copytree(DATA / name, work, ignore=shutil.ignore_patterns("post", "log.txt"))
         (work / "post").mkdir()
