@@ -15,8 +15,8 @@ BOX = "region b block 0 1 0 1 0 1\ncreate_box 1 b\n"
 @pytest.mark.parametrize(
     "line, message",
     [
-        ("fix a all particletemplate/sphere 1", "fix style particletemplate/sphere is a LIGGGHTS style "
-                                                 "that pyliggghts does not support yet"),
+        ("fix a all lineforce 1 0 0", "fix style lineforce is a LIGGGHTS style that pyliggghts does not "
+                                      "support yet"),
         ("fix a all nve/sphre", 'Invalid fix style: "nve/sphre" (did you mean nve/sphere?)'),
         ("fix a all frobnicate", 'Invalid fix style: "frobnicate"'),
         ("displace_atoms all move 0 0 0", "displace_atoms is a LIGGGHTS command that pyliggghts does not support yet"),
