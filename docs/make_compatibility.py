@@ -34,9 +34,37 @@ def render():
         lines += ["", f"## {CATEGORY[cat]} styles", "", "| style | |", "|---|---|"]
         for name in sorted(table):
             lines.append(f"| `{name}` | {summary(table[name])} |")
+    lines += tutorials()
     lines += submodels()
     lines += signatures()
     return "\n".join(lines) + "\n"
+
+
+def tutorials():
+    """The LIGGGHTS tutorials that run unmodified, from benchmarks/RESULTS-tutorials.json."""
+    import json
+
+    path = Path(__file__).resolve().parent.parent / "benchmarks" / "RESULTS-tutorials.json"
+    lines = ["", "## LIGGGHTS tutorials", "",
+             "The tutorials of Debian's `liggghts-doc` (`examples/LIGGGHTS/Tutorials_public`) that run",
+             "unmodified, each in `tests/test_tutorials.py` against LIGGGHTS' log of the same deck cut at",
+             "a step: the same atom count at every thermo step, the kinetic energy within three times",
+             "LIGGGHTS' own spread (its run with a 1.5 times larger neighbour skin). Times from",
+             "`python benchmarks/tutorials.py` (`benchmarks/RESULTS-tutorials.md`)."]
+    if not path.exists():
+        return lines + ["", "(no benchmark results yet)"]
+    data = json.loads(path.read_text())
+    meta = data["meta"]
+    cut = "whole decks" if meta["full"] else "decks cut at the tests' steps"
+    lines += ["", f"{meta['date']}, {meta['machine']}, {cut}, wall times of whole processes:", "",
+              "| tutorial | deck | runs | agrees | steps | atoms | LIGGGHTS s | pyliggghts s | ratio |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for r in data["rows"]:
+        lines.append(f"| {r['name']} | `{r['deck']}` | {'yes' if r['runs'] else 'no'} | {r['agrees']} | "
+                     f"{r['steps']} | {r['atoms']} | {r['liggghts_s']} | {r['pyliggghts_s']} | {r['ratio']} |")
+    lines += ["", f"All together: LIGGGHTS {meta['total_liggghts_s']} s, pyliggghts {meta['total_pyliggghts_s']} s "
+              f"(ratio {meta['total_ratio']})."]
+    return lines
 
 
 def _cell(text):

@@ -23,7 +23,7 @@ fix m5 all property/global characteristicVelocity scalar 2.0
 _HEADER = """
 atom_style granular
 atom_modify map array
-boundary f f f
+boundary {boundary}
 newton off
 {soft}
 communicate single vel yes
@@ -96,7 +96,33 @@ fix dtcheck all check/timestep/gran 50 0.1 0.1
 thermo 50
 run 100
 """,
+    # periodic sides (ghosts), insertion (the stream's face and release), growing radii
+    "insertion": """
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep 1e-5
+fix gravi all gravity 9.81 vector 0.0 0.0 -1.0
+fix floor all wall/gran model hertz tangential history primitive type 1 zplane 0.0
+fix face all mesh/surface file face.stl type 1
+fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.002
+fix pdd1 all particledistribution/discrete 15485867 1 pts1 1.0
+region top block -0.02 0.02 -0.02 0.02 0.03 0.05 units box
+fix ins all insert/pack seed 32452843 distributiontemplate pdd1 insert_every 100 overlapcheck yes &
+    all_in yes vel constant 0.0 0.0 -0.5 region top particles_in_region 10
+fix stream all insert/stream seed 32452867 distributiontemplate pdd1 nparticles 20 particlerate 4000 &
+    overlapcheck yes vel constant 0.0 0.0 -1.0 insertion_face face extrude_length 0.02
+compute rad all property/atom radius
+variable dgrown atom 1.0002*2.0*c_rad
+fix grow all adapt 50 atom diameter v_dgrown
+fix integr all nve/sphere
+thermo 50
+dump stl all mesh/stl 100 post/mesh*.stl
+run 200
+""",
 }
+
+# the boundary of each deck (the others' is f f f)
+BOUNDARY = {"insertion": "p p f"}
 
 
 def _spheres():
@@ -127,6 +153,9 @@ def _write_inputs(folder):
                                                       ((-a, -a, 0), (a, a, 0), (-a, a, 0))]))
     (folder / "paddle.stl").write_text(_stl("paddle", [((0.002, 0, 0.0005), (0.025, 0, 0.0005), (0.025, 0, 0.012)),
                                                         ((0.002, 0, 0.0005), (0.025, 0, 0.012), (0.002, 0, 0.012))]))
+    b = 0.02
+    (folder / "face.stl").write_text(_stl("face", [((-b, -b, 0.07), (b, -b, 0.07), (b, b, 0.07)),
+                                                    ((-b, -b, 0.07), (b, b, 0.07), (-b, b, 0.07))]))
     (folder / "post").mkdir(exist_ok=True)
 
 
@@ -148,7 +177,8 @@ def compile_all():
             os.chdir(folder)
             for name, body in DECKS.items():
                 soft = "soft_particles yes" if name == "multicontact" else ""
-                text = _HEADER.format(soft=soft, Y="5e4" if soft else "5e6") + body
+                text = _HEADER.format(soft=soft, Y="5e4" if soft else "5e6",
+                                      boundary=BOUNDARY.get(name, "f f f")) + body
                 (folder / f"in.{name}").write_text(text)
                 for python_step in ("0", "1"):
                     os.environ["PYLIGGGHTS_PYTHON_LOOP"] = python_step

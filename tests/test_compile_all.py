@@ -26,7 +26,7 @@ def test_the_compile_decks_take_the_compiled_step_where_their_styles_have_one(tm
     monkeypatch.chdir(tmp_path)
     compile_all.compile_all()
     # each deck once through the compiled step, once through the Python step (no plan made)
-    assert reasons == [None, None, None, "fix check/timestep/gran"]
+    assert reasons == [None] * len(compile_all.DECKS)
     assert os.getcwd() == str(tmp_path) and "PYLIGGGHTS_PYTHON_LOOP" not in os.environ
 
 

@@ -15,7 +15,6 @@ region's volume is the sum of the tetrahedra's.
 import math
 import os
 
-import meshio
 import numpy as np
 
 from ..deck import numbers
@@ -77,6 +76,8 @@ def read_tet_mesh(path, cmd):
         raise cmd.error("Expecting ASCII VTK unstructured grid mesh file, cannot continue")
     if len(head) < 3 or head[2][0] != "POINTS":
         raise cmd.error("Expecting 'POINTS' section in ASCII VTK mesh file, cannot continue")
+    import meshio  # here: 0.1 s at start-up for the decks that read no mesh
+
     try:
         mesh = meshio.read(path, file_format="vtk")
     except Exception as err:  # meshio's own errors name what it could not read
