@@ -1,6 +1,7 @@
-"""Regions (block, cylinder, sphere; side, INF, EDGE) and their random points, against Debian
-LIGGGHTS 3.8: ``tests/data/regions/in.regions`` counts the grid points each region holds
-(``group ... region``), points on the surfaces included; ``log_liggghts.txt`` is LIGGGHTS' log."""
+"""Regions (block, cylinder, sphere, plane, cone, prism; side, INF, EDGE) and their random points,
+against Debian LIGGGHTS 3.8: ``tests/data/regions/in.regions`` and ``in.regions_more`` count the
+grid points each region holds (``group ... region``), points on the surfaces included;
+``log_liggghts.txt`` and ``log_more_liggghts.txt`` are LIGGGHTS' logs."""
 
 import io
 import math
@@ -24,20 +25,35 @@ def counts(text):
     return COUNTS.findall(text)[-1]
 
 
-def test_regions_hold_the_grid_points_liggghts_counts(tmp_path, monkeypatch):
+DECKS = [("in.regions", "log_liggghts.txt"), ("in.regions_more", "log_more_liggghts.txt")]
+
+
+@pytest.mark.parametrize("deck, log", DECKS)
+def test_regions_hold_the_grid_points_liggghts_counts(tmp_path, monkeypatch, deck, log):
     shutil.copytree(DATA, tmp_path / "r")
     monkeypatch.chdir(tmp_path / "r")
     screen = io.StringIO()
-    run_deck("in.regions", screen=screen)
-    assert counts(screen.getvalue()) == counts((DATA / "log_liggghts.txt").read_text())
+    run_deck(deck, screen=screen)
+    assert counts(screen.getvalue()) == counts((DATA / log).read_text())
 
 
 @pytest.mark.skipif(shutil.which("liggghts") is None, reason="needs Debian's liggghts")
-def test_liggghts_still_counts_the_committed_numbers(tmp_path):
+@pytest.mark.parametrize("deck, log", DECKS)
+def test_liggghts_still_counts_the_committed_numbers(tmp_path, deck, log):
     shutil.copytree(DATA, tmp_path / "r")
-    out = subprocess.run(["liggghts", "-in", "in.regions", "-log", "none"], cwd=tmp_path / "r", check=True,
+    out = subprocess.run(["liggghts", "-in", deck, "-log", "none"], cwd=tmp_path / "r", check=True,
                          capture_output=True, text=True, timeout=600).stdout
-    assert counts(out) == counts((DATA / "log_liggghts.txt").read_text())
+    assert counts(out) == counts((DATA / log).read_text())
+
+
+def test_scalar_and_array_inside_agree_on_the_grid(tmp_path, monkeypatch):
+    shutil.copytree(DATA, tmp_path / "r")
+    monkeypatch.chdir(tmp_path / "r")
+    grid = np.array([line.split()[4:7] for line in (DATA / "data.grid").read_text().splitlines()
+                     if len(line.split()) == 7], dtype=np.float64)
+    sim = run_deck("in.regions_more", screen=io.StringIO()).sim
+    for reg in sim.regions.values():
+        assert list(reg.inside(grid)) == [reg.inside_point(*p) for p in grid], reg.id
 
 
 def test_ran_park_is_the_minimal_standard_generator():
@@ -59,6 +75,9 @@ def _region(run_text, line, box="region box block -1 1 -1 1 -1 1 units box\ncrea
     "region r block -0.5 0.5 -0.2 0.6 0 0.3 units box",
     "region r cylinder y 0.1 -0.2 0.4 -0.5 0.5 units box",
     "region r sphere 0.1 0 -0.1 0.45 units box",
+    "region r cone z 0.1 -0.1 0.5 0.2 -0.6 0.7 units box",
+    "region r cone x 0 0.1 0.0 0.6 -0.7 0.5 units box",
+    "region r prism -0.5 0.4 -0.4 0.5 -0.3 0.6 0.2 -0.3 0.1 units box",
 ])
 def test_random_points_keep_clear_of_the_surface_by_the_cut(run_text, line):
     sim, reg = _region(run_text, line)
@@ -96,3 +115,44 @@ def test_create_box_needs_a_bounding_box(run_text):
 def test_units_lattice_without_a_lattice_is_box_units(run_text):
     interp = run_text("atom_style granular\nunits si\nregion b block 0 1 0 2 0 3\ncreate_box 1 b\n")
     assert "Created orthogonal box = (0 0 0) to (1 2 3)" in interp.screen_text
+
+
+def test_plane_has_no_bounding_box_and_keeps_its_side(run_text):
+    sim, reg = _region(run_text, "region r plane 0.1 0 0 2 0 0 units box")
+    assert not reg.bboxflag
+    assert reg.match_point((0.1, 0.5, 0.5)) and not reg.match_point((0.0999, 0, 0))
+    assert reg.match_cut((0.15, 0, 0), 0.08) and not reg.match_cut((0.25, 0, 0), 0.08)
+    with pytest.raises(DeckError, match="Impossible to generate random points"):
+        reg.generate_random(sim)
+
+
+@pytest.mark.parametrize("line, message", [
+    ("region r plane 0 0 0 0 0 0", "Illegal region plane command"),
+    ("region r cone w 0 0 1 0 0 1", "Illegal region cylinder command"),
+    ("region r cone z 0 0 -1 0 0 1", "Illegal radius in region cone command"),
+    ("region r cone z 0 0 0 0 0 1", "Illegal radius in region cone command"),
+    ("region r cone z 0 0 1 0 0.5 0.5", "Illegal cone length in region cone command"),
+    ("region r prism 0 1 0 1 1 1 0 0 0", "Illegal region prism command"),
+    ("region r prism INF INF 0 1 0 1 0.1 0 0", "Illegal region prism command"),
+    ("region r prism 0 1 0 1 INF INF 0 0 0.1", "Illegal region prism command"),
+])
+def test_plane_cone_prism_refuse_what_liggghts_refuses(run_text, line, message):
+    with pytest.raises(DeckError, match=message):
+        _region(run_text, line)
+
+
+def test_cone_with_an_edge_low_end_reaches_the_box_side(run_text):
+    # LIGGGHTS 3.8 takes the box's side as hi when lo is EDGE, and along y when hi is INF
+    _, reg = _region(run_text, "region r cone z 0 0 0.5 0.5 EDGE 0.2 units box")
+    assert reg.hi == 1.0
+    _, reg = _region(run_text, "region r cone y 0 0 0.5 0.5 0 INF units box")
+    assert reg.hi == 1.0
+    _, reg = _region(run_text, "region r cone x 0 0 0.5 0.5 0 INF units box")
+    assert reg.hi == 1.0e20
+
+
+def test_prism_extent_spans_its_tilts(run_text):
+    _, reg = _region(run_text, "region r prism 0 1 0 1 0 1 0.5 -0.25 0.3 units box")
+    assert list(reg.extent_lo) == [-0.25, 0.0, 0.0] and list(reg.extent_hi) == [1.5, 1.3, 1.0]
+    _, out = _region(run_text, "region r prism 0 1 0 1 0 1 0.5 -0.25 0.3 side out units box")
+    assert not out.bboxflag
