@@ -156,3 +156,59 @@ def test_prism_extent_spans_its_tilts(run_text):
     assert list(reg.extent_lo) == [-0.25, 0.0, 0.0] and list(reg.extent_hi) == [1.5, 1.3, 1.0]
     _, out = _region(run_text, "region r prism 0 1 0 1 0 1 0.5 -0.25 0.3 side out units box")
     assert not out.bboxflag
+
+
+@pytest.mark.parametrize("line, same", [
+    ("region r cone y 0.1 -0.2 0.4 0.4 -0.5 0.5 units box", "region s cylinder y 0.1 -0.2 0.4 -0.5 0.5 units box"),
+    ("region r prism -0.5 0.5 -0.2 0.6 0 0.3 0 0 0 units box", "region s block -0.5 0.5 -0.2 0.6 0 0.3 units box"),
+])
+def test_untapered_cone_and_untilted_prism_meet_their_surfaces_as_cylinder_and_block(run_text, line, same):
+    # points near and on both sides of the surface: the same answers with and without a cut
+    interp = run_text("atom_style granular\nunits si\nregion box block -1 1 -1 1 -1 1 units box\n"
+                      "create_box 1 box\n" + line + "\n" + same + "\n")
+    reg, ref = interp.sim.regions["r"], interp.sim.regions["s"]
+    rng = np.random.default_rng(5)
+    pts = rng.uniform(-0.8, 0.8, size=(3000, 3))
+    assert (reg.inside(pts) == ref.inside(pts)).all()
+    for cut in (0.05, 0.2):
+        for p in pts:
+            assert reg.surface_interior(p, cut) == ref.surface_interior(p, cut), p
+            assert reg.surface_exterior(p, cut) == ref.surface_exterior(p, cut), p
+
+
+def _cone_surface(n):
+    # region r cone z 0.1 -0.1 0.5 0.2 -0.6 0.7: its mantle and its two end discs
+    t, u = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 2 * np.pi, 4 * n))
+    r, z = 0.5 + t * (0.2 - 0.5), -0.6 + t * 1.3
+    mantle = np.stack([0.1 + r * np.cos(u), -0.1 + r * np.sin(u), z], axis=-1).reshape(-1, 3)
+    ends = []
+    for rad, zz in ((0.5, -0.6), (0.2, 0.7)):
+        s = rad * t
+        ends.append(np.stack([0.1 + s * np.cos(u), -0.1 + s * np.sin(u), np.full_like(s, zz)], axis=-1).reshape(-1, 3))
+    return np.concatenate([mantle] + ends)
+
+
+def _prism_surface(n):
+    # region r prism -0.5 0.4 -0.4 0.5 -0.3 0.6 0.2 -0.3 0.1: its six faces
+    o, a, b, c = (np.array(v) for v in ([-0.5, -0.4, -0.3], [0.9, 0, 0], [0.2, 0.9, 0], [-0.3, 0.1, 0.9]))
+    s, t = (g.reshape(-1, 1) for g in np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n)))
+    faces = [o + s * u + t * v + k * w for u, v, w in ((a, b, c), (a, c, b), (b, c, a)) for k in (0, 1)]
+    return np.concatenate(faces)
+
+
+@pytest.mark.parametrize("line, surface", [
+    ("region r cone z 0.1 -0.1 0.5 0.2 -0.6 0.7 units box", _cone_surface),
+    ("region r prism -0.5 0.4 -0.4 0.5 -0.3 0.6 0.2 -0.3 0.1 units box", _prism_surface),
+])
+def test_tapered_cone_and_tilted_prism_find_their_surfaces_within_the_cut(run_text, line, surface):
+    # the surface sampled densely: its distance is at least the true one and at most h more
+    _, reg = _region(run_text, line)
+    samples = surface(120)
+    h = 0.03
+    rng = np.random.default_rng(11)
+    cut = 0.1
+    for p in rng.uniform(-0.9, 0.9, size=(600, 3)):
+        d = np.sqrt(((samples - p) ** 2).sum(axis=1)).min()
+        near = reg.surface_interior(p, cut) if reg.inside_point(*p) else reg.surface_exterior(p, cut)
+        assert not near or d < cut + h, (p, d)
+        assert near or d >= cut, (p, d)
