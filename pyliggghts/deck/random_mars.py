@@ -7,28 +7,7 @@ first call; the same seed gives the same stream as LIGGGHTS.
 import math
 
 from ..errors import DeckError
-
-
-def _is_prime(n):
-    if n < 2:
-        return False
-    if n % 2 == 0:
-        return n == 2
-    f = 3
-    while f * f <= n:
-        if n % f == 0:
-            return False
-        f += 2
-    return True
-
-
-def check_seed(seed):
-    """LIGGGHTS demands a prime seed above 10000 for every generator."""
-    if seed < 10000 or not _is_prime(seed):
-        raise DeckError(
-            "Random number generation: It is required that the random seed value is > 10000 and a "
-            f"prime number. The random seed used was {seed}"
-        )
+from .seeds import check_seed
 
 
 class RanMars:

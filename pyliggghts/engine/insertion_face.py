@@ -90,7 +90,7 @@ class InsertionFace:
             area = triangle_area(tri)
             total = area if not acc else acc[-1] + area
             acc.append(total)
-        self.area_acc = acc
+        self.area_acc = np.array(acc)
         # SurfaceMesh's areaMesh: the areas summed one by one (areaMeshOwned + areaMeshGhost)
         area_mesh = 0.0
         for tri in self.nodes:
@@ -128,17 +128,7 @@ class InsertionFace:
 
     def _search(self, area, lo, hi):
         """SurfaceMesh::searchElementByAreaAcc (LIGGGHTS' bisection, tests in its order)."""
-        acc = self.area_acc
-        while True:
-            if (lo < 1 or area > acc[lo - 1]) and area <= acc[lo]:
-                return lo
-            if (hi < 1 or area > acc[hi - 1]) and area <= acc[hi]:
-                return hi
-            mid = (lo + hi) // 2
-            if area > acc[mid]:
-                lo = mid
-            else:
-                hi = mid
+        return int(_search(self.area_acc, area, lo, hi))
 
     def random_point(self):
         """TriMesh::generateRandomOwnedGhost: a point of the face, from the mesh's generator."""
